@@ -1,0 +1,7 @@
+"""``python -m fuzzynsb``."""
+
+import sys
+
+from fuzzynsb.cli import main
+
+sys.exit(main())
