@@ -40,7 +40,7 @@ def atomic_path(path: str | Path, *, suffix: str | None = None) -> Iterator[Path
         raise
 
 
-def _write(path: str | Path, mode: str, writer: Callable[[IO[Any]], None]) -> Path:
+def _write(path: str | Path, mode: str, writer: Callable[[IO[Any]], object]) -> Path:
     with atomic_path(path) as tmp, open(tmp, mode, encoding=None if "b" in mode else "utf-8") as fh:
         writer(fh)
     return Path(path)

@@ -57,7 +57,7 @@ class Progress:
         self._last = now
         frac = min(self.count / self.total, 1.0)
         width = 30
-        filled = int(round(frac * width))
+        filled = round(frac * width)
         self._stream.write(f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] {frac:6.1%}")
         self._stream.flush()
 

@@ -95,7 +95,9 @@ def _walk(
             _walk(value_node, (*path, key), lines, raw, source, error)
 
 
-def parse_yaml_text(text: str, source: Path, *, error: type[InputError] = InputError) -> YamlDocument:
+def parse_yaml_text(
+    text: str, source: Path, *, error: type[InputError] = InputError
+) -> YamlDocument:
     """Parse YAML ``text`` (attributed to ``source``) into a :class:`YamlDocument`."""
     try:
         node = yaml.compose(text, Loader=yaml.SafeLoader)
@@ -124,5 +126,7 @@ def load_yaml(path: str | Path, *, error: type[InputError] = InputError) -> Yaml
     except IsADirectoryError:
         raise error("is a directory", file=p, expected="a readable YAML file") from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise error(f"cannot read file: {exc}", file=p, expected="a readable UTF-8 YAML file") from None
+        raise error(
+            f"cannot read file: {exc}", file=p, expected="a readable UTF-8 YAML file"
+        ) from None
     return parse_yaml_text(text, p, error=error)
