@@ -193,7 +193,8 @@ def _exact(design: Design) -> tuple[ExactConstants, Conditions]:
     a_min = min(val[x] for x in knots)
     a_max = max(val[x] for x in knots)
     zero = val[Fraction(0)] == 0
-    attraction = all(val[x] > 0 for x in pts if 0 < x <= hi)
+    # F is continuous, so F(0) < 0 would make F negative just right of 0
+    attraction = val[Fraction(0)] >= 0 and all(val[x] > 0 for x in pts if 0 < x <= hi)
     repulsion = (
         all(val[x] < 0 for x in pts if -d < x < 0) and val[-d] <= 0 and val[Fraction(0)] <= 0
     )

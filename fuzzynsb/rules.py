@@ -100,7 +100,7 @@ class Term:
     shape: str
     params: tuple[float, ...]
     exact: tuple[Fraction, ...]
-    line: int | None = None
+    line: int | None = field(default=None, compare=False)
 
     @property
     def peak_exact(self) -> Fraction:
