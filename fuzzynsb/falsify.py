@@ -338,12 +338,11 @@ def start_configurations(
     if dim == 3:
         k = np.arange(n) + 0.5
         phi = np.arccos(1 - 2 * k / n)
-        th3 = math.pi * (1 + 5**0.5) * k
+        t3 = math.pi * (1 + 5**0.5) * k
         r = max(d * math.sqrt(n / (4 * math.pi)) * 1.2, d)
         yield (
             "shell",
-            r
-            * np.stack([np.cos(th3) * np.sin(phi), np.sin(th3) * np.sin(phi), np.cos(phi)], axis=1),
+            r * np.stack([np.cos(t3) * np.sin(phi), np.sin(t3) * np.sin(phi), np.cos(phi)], axis=1),
         )
     yield "cluster", rng.uniform(-0.05 * d, 0.05 * d, size=(n, dim))
     half = n // 2
