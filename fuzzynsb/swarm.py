@@ -178,23 +178,26 @@ def pair_field(
         diag = np.arange(rows)
         s[diag, lo + diag] = np.inf  # self pairs contribute nothing
         row_min = s.min(axis=1)
-        overall_min = min(overall_min, float(row_min.min()))
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             g = np.divide(f, s, out=tmp)
             block = g @ q
             block -= g.sum(axis=1)[:, None] * q[lo:hi]
         slow = np.flatnonzero(row_min < near)
-        for r in slow:  # rare: nearly or exactly coincident robots
+        for r in slow:  # rare: nearly or exactly coincident robots, exact differences
             i = lo + int(r)
-            diff = q - q[i]
-            sr = s[r]
+            diff = p - p[i]
+            sr = np.sqrt(np.einsum("jk,jk->j", diff, diff))
+            fr = np.asarray(force(sr - d), dtype=np.float64)
+            sr[i] = np.inf
             vi = np.zeros(dim, dtype=np.float64)
             pos = np.isfinite(sr) & (sr > 0)
-            vi += (f[r, pos] / sr[pos]) @ diff[pos]
+            vi += (fr[pos] / sr[pos]) @ diff[pos]
             coincident = np.flatnonzero(sr == 0)
             if coincident.size:
-                vi[0] += float(np.sum(f[r, coincident] * np.sign(coincident - i)))
+                vi[0] += float(np.sum(fr[coincident] * np.sign(coincident - i)))
             block[r] = vi
+            row_min[r] = sr.min()
+        overall_min = min(overall_min, float(row_min.min()))
         out[lo:hi] = block
     return out, overall_min
 
