@@ -339,7 +339,13 @@ def _mapping(ctx: _Ctx, path: KeyPath, value: object, keys: Sequence[str]) -> Ma
     return value
 
 
+#: YAML 1.2 floats that PyYAML (YAML 1.1) reads as strings, such as ``1e-3``.
+_SCI_RE = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+$")
+
+
 def _number(ctx: _Ctx, path: KeyPath, value: object, what: str = "a finite number") -> float:
+    if isinstance(value, str) and _SCI_RE.match(value.strip()):
+        value = float(value)
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ctx.error(path, f"got {_tname(value)} {value!r}", what)
     x = float(value)
