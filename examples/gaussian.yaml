@@ -1,5 +1,6 @@
 # Gaussian sets with scikit-fuzzy's Mamdani centroid: constants are computed numerically
-# (exact: false), so no bound is certified on this design.
+# (exact: false), so no bound is certified on this design. The sets are chosen so that
+# symmetric pairs fire equally at u = 0 (NS/PS at e^-2, NB/PB at e^-8), hence F(0) = 0.
 description: Gaussian sets, centroid defuzzification, d = 10
 distance: 10
 defuzzify: centroid
@@ -11,7 +12,7 @@ input:
     NS: [gaussmf, -4, 2]
     ZE: [gaussmf, 0, 3]
     PS: [gaussmf, 12, 6]
-    PB: [gaussmf, 50, 15]
+    PB: [gaussmf, 50, 12.5]
 output:
   universe: [-1, 1]
   points: 201
@@ -19,7 +20,7 @@ output:
     NB: [gaussmf, -1, 0.25]
     NS: [gaussmf, -0.4, 0.15]
     ZE: [gaussmf, 0, 0.1]
-    PS: [gaussmf, 0.35, 0.15]
+    PS: [gaussmf, 0.4, 0.15]
     PB: [gaussmf, 1, 0.25]
 rules:
   - [NB, NB]

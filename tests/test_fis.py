@@ -221,3 +221,27 @@ def test_control_system_builds_and_runs() -> None:
     sim.input["u"] = 5.0
     sim.compute()
     assert -1.0 <= sim.output["f"] <= 1.0
+
+
+@pytest.mark.parametrize("name", ["gaussian", "paper"])
+def test_centroid_design_matches_control_system_simulation(name: str) -> None:
+    """``defuzzify: centroid`` through Design equals scikit-fuzzy's own engine within 1e-9."""
+    from skfuzzy import control as ctrl
+
+    spec = load_rules(EXAMPLES / f"{name}.yaml")
+    if spec.defuzzify != "centroid":
+        data = __import__("fuzzynsb.rules", fromlist=["spec_to_dict"]).spec_to_dict(spec)
+        data["defuzzify"] = "centroid"
+        spec = parse_rules(data)
+    design = build_design(spec)
+    sim = ctrl.ControlSystemSimulation(design.control_system())
+    lo, hi = design.universe
+    rng = np.random.default_rng(2)
+    xs = np.concatenate([rng.uniform(lo - 5, hi + 5, 150), np.array(design.peaks), [lo, hi]])
+    ref = []
+    for x in xs:
+        sim.input["u"] = float(x)
+        sim.compute()
+        ref.append(sim.output["f"])
+    np.testing.assert_allclose(design.force(xs), np.array(ref), rtol=0, atol=1e-9)
+    assert design.pieces is None and "centroid" in design.pieces_reason
