@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from fuzzynsb.constants import derive_constants
 from fuzzynsb.fis import Design, build_design, load_design
-from fuzzynsb.rules import partition_spec
+from fuzzynsb.rules import parse_rules, partition_spec
 from fuzzynsb.strategies import designs, partition_points
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -124,7 +124,7 @@ def test_condition_failures_are_detected() -> None:
 
 def test_numeric_path_for_gaussians() -> None:
     design = build_design(
-        __import__("fuzzynsb.rules", fromlist=["parse_rules"]).parse_rules(
+        parse_rules(
             {
                 "distance": 10,
                 "input": {

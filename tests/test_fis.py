@@ -13,7 +13,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from fuzzynsb.fis import Design, build_design, load_design, membership
-from fuzzynsb.rules import RuleSpec, Term, load_rules, parse_rules
+from fuzzynsb.rules import RuleSpec, Term, load_rules, parse_rules, spec_to_dict
 from fuzzynsb.strategies import designs
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -230,7 +230,7 @@ def test_centroid_design_matches_control_system_simulation(name: str) -> None:
 
     spec = load_rules(EXAMPLES / f"{name}.yaml")
     if spec.defuzzify != "centroid":
-        data = __import__("fuzzynsb.rules", fromlist=["spec_to_dict"]).spec_to_dict(spec)
+        data = spec_to_dict(spec)
         data["defuzzify"] = "centroid"
         spec = parse_rules(data)
     design = build_design(spec)
