@@ -43,7 +43,7 @@ class StandIn:
         return float(self.distance_exact)
 
 
-def interp_force(u: tuple[int, ...], a: tuple[str, ...], d: int = 10) -> StandIn:
+def interp_force(u: tuple[int | Fraction, ...], a: tuple[str, ...], d: int = 10) -> StandIn:
     uq = [Fraction(x) for x in u]
     aq = [Fraction(x) for x in a]
     pieces = []
@@ -289,11 +289,16 @@ def random_interp_force(draw: st.DrawFn) -> StandIn:
     d = draw(st.integers(2, 20))
     neg = sorted(draw(st.lists(st.integers(1, 99), min_size=nf - 1, max_size=nf - 1, unique=True)))
     pos = sorted(draw(st.lists(st.integers(1, 400), min_size=nf, max_size=nf, unique=True)))
-    u = tuple([-d] + [-d * k / 100 for k in reversed(neg)] + [0] + [d * k / 40 for k in pos])
+    u = tuple(
+        [Fraction(-d)]
+        + [Fraction(-d * k, 100) for k in reversed(neg)]
+        + [Fraction(0)]
+        + [Fraction(d * k, 40) for k in pos]
+    )
     aneg = [-Fraction(draw(st.integers(1, 20)), 10) for _ in range(nf)]
     apos = [Fraction(draw(st.integers(1, 40)), 10) for _ in range(nf)]
     a = tuple(str(x) for x in [*aneg, Fraction(0), *apos])
-    return interp_force(tuple(Fraction(x) for x in u), a, d)  # type: ignore[arg-type]
+    return interp_force(u, a, d)
 
 
 @settings(max_examples=12)
