@@ -197,18 +197,24 @@ def _runs(tl: FloatArray) -> list[tuple[int, int, int]]:
 
 @dataclass(frozen=True)
 class _Tables:
-    """Per-piece data (arrays indexed by piece) and per-term output tables."""
+    """Per-piece data (arrays indexed by piece) and the output tables.
+
+    Slot ``j`` of a piece is its term of ``j``-th largest cut; crossing column
+    ``q = j * runs + r`` is that term's crossing point on its monotone run ``r``.
+    """
 
     bounds: FloatArray  # (N,) left end of each piece, increasing
     x0: FloatArray  # (N,) left node of the piece's input cell
-    ca: FloatArray  # (N, m) cut of slot j: cs * (u - x0) + ca  (np.interp's formula)
-    cs: FloatArray  # (N, m)
-    term: IntArray  # (N, m) output term of slot j (0 with zero cut for unused slots)
-    ka: FloatArray  # (N,) base area = ka + sum_j la[:, j] * c_j
-    km: FloatArray  # (N,)
-    la: FloatArray  # (N, m)
-    lm: FloatArray  # (N, m)
-    seg: IntArray  # (N, m * R) crossing segment of slot j, run r (-1: none)
+    ca: FloatArray  # (m, N) cut of slot j: cs * (u - x0) + ca  (np.interp's formula)
+    cs: FloatArray  # (m, N)
+    base: IntArray  # (m, N) offset of slot j's term in tflat (unused slots: 0, zero cut)
+    ka: FloatArray  # (N,) base area = ka + sum_j la[j] * c_j
+    km: FloatArray  # (N,) base moment = km + sum_j lm[j] * c_j
+    la: FloatArray  # (m, N)
+    lm: FloatArray  # (m, N)
+    seg: IntArray  # (m * runs, N) crossing segment of column q (-1: none)
+    runs: int
+    share: tuple[tuple[int, int, NDArray[np.bool_]], ...]  # (q1, q2, same segment per piece)
     y: FloatArray  # (Q,) output universe
     tflat: FloatArray  # (L * Q,) output memberships, row-major
 
@@ -365,98 +371,98 @@ def _build(system: CentroidSystem) -> _Tables:
                 hit = (p > s) & (p <= e)
                 seg[rows[hit], j * r_max + r] = p[hit] - 1
 
+    share = []
+    for q2 in range(seg.shape[1]):
+        for q1 in range(q2):
+            same = (seg[:, q1] >= 0) & (seg[:, q1] == seg[:, q2])
+            if same.any():
+                share.append((q1, q2, same))
     return _Tables(
         bounds=bounds,
         x0=x0,
-        ca=ca,
-        cs=cs,
-        term=slot_term.astype(np.intp),
+        ca=np.ascontiguousarray(ca.T),
+        cs=np.ascontiguousarray(cs.T),
+        base=np.ascontiguousarray((slot_term * q).T.astype(np.intp)),
         ka=ka,
         km=km,
-        la=la,
-        lm=lm,
-        seg=seg,
+        la=np.ascontiguousarray(la.T),
+        lm=np.ascontiguousarray(lm.T),
+        seg=np.ascontiguousarray(seg.T),
+        runs=r_max,
+        share=tuple(share),
         y=y,
         tflat=t.ravel(),
     )
 
 
-def _trapezoid(
-    a: FloatArray, b: FloatArray, ga: FloatArray, gb: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Area and first moment of the linear interpolation on ``[a, b]``."""
-    w = b - a
-    area: FloatArray = w * (ga + gb) / 2
-    moment: FloatArray = w * (ga * (2 * a + b) + gb * (a + 2 * b)) / 6
-    return area, moment
-
-
 def _evaluate(tab: _Tables, u: FloatArray) -> FloatArray:
     """Centroid for a 1-D chunk of finite inputs already clipped to the universe."""
-    p = np.clip(np.searchsorted(tab.bounds, u, side="right") - 1, 0, tab.bounds.size - 1)
-    q = tab.y.size
-    du = u - tab.x0[p]
-    cuts = np.maximum(tab.cs[p] * du[:, None] + tab.ca[p], 0.0)  # (n, m)
-    terms = tab.term[p]  # (n, m)
-    area = tab.ka[p] + np.einsum("ij,ij->i", tab.la[p], cuts)
-    moment = tab.km[p] + np.einsum("ij,ij->i", tab.lm[p], cuts)
-    segs = tab.seg[p]  # (n, m * R)
-    m = cuts.shape[1]
-    r_max = segs.shape[1] // m if m else 0
-    valid_any = segs >= 0
-    if m and valid_any.any():
-        rows = np.nonzero(valid_any.any(axis=1))[0]
-        segs = segs[rows]
-        cuts = cuts[rows]
-        terms = terms[rows]
-        valid = segs >= 0
-        s0 = np.where(valid, segs, 0)
-        base = terms * q  # (n, m) row offsets of each slot's term
-        ya = tab.y[s0]
-        yb = tab.y[s0 + 1]
+    p = np.searchsorted(tab.bounds, u, side="right") - 1
+    np.clip(p, 0, tab.bounds.size - 1, out=p)
+    du = u - tab.x0.take(p)
+    m = tab.ca.shape[0]
+    cuts = [np.maximum(tab.cs[j].take(p) * du + tab.ca[j].take(p), 0.0) for j in range(m)]
+    bases = [tab.base[j].take(p) for j in range(m)]
+    area = tab.ka.take(p)
+    moment = tab.km.take(p)
+    for j in range(m):
+        area += tab.la[j].take(p) * cuts[j]
+        moment += tab.lm[j].take(p) * cuts[j]
+    y, tf = tab.y, tab.tflat
+    cols: list[
+        tuple[
+            NDArray[np.bool_],
+            FloatArray,
+            FloatArray,
+            FloatArray,
+            FloatArray,
+            FloatArray,
+            FloatArray,
+        ]
+    ] = []
+    for q in range(tab.seg.shape[0]):
+        seg = tab.seg[q].take(p)
+        valid = seg >= 0
+        s0 = np.where(valid, seg, 0)
+        ya = y.take(s0)
+        yb = y.take(s0 + 1)
         dy = yb - ya
-        tf = tab.tflat
-        # Memberships of every slot's term at both ends of every crossing segment.
-        ta = tf[base[:, None, :] + s0[:, :, None]]  # (n, m*R, m)
-        tb = tf[base[:, None, :] + s0[:, :, None] + 1]
-        own = np.repeat(np.arange(m), r_max)  # slot owning each crossing column
-        c_own = cuts[:, own]
-        t_own_a = ta[:, np.arange(m * r_max), own]
-        t_own_b = tb[:, np.arange(m * r_max), own]
+        ta = [tf.take(b + s0) for b in bases]
+        tb = [tf.take(b + s0 + 1) for b in bases]
+        own = q // tab.runs
+        c = cuts[own]
         with np.errstate(divide="ignore", invalid="ignore"):
-            z = ya + (c_own - t_own_a) * dy / (t_own_b - t_own_a)
-            frac = (z - ya) / dy
+            # scikit-fuzzy's _interp_universe_fast, operation for operation
+            z = ya + (c - ta[own]) * dy / (tb[own] - ta[own])
         z = np.where(valid, z, ya)
-        frac = np.where(valid, frac, 0.0)
-        cb = cuts[:, None, :]
-        g_a = np.minimum(cb, ta).max(axis=2)
-        g_b = np.minimum(cb, tb).max(axis=2)
-        g_z = np.minimum(cb, ta + (tb - ta) * frac[:, :, None]).max(axis=2)
-        # Sort the crossing points by (segment, position) and integrate the sub-segments.
-        key = np.where(valid, s0 + 0.5 * np.clip(frac, 0.0, 1.0), np.inf)
-        srt = np.argsort(key, axis=1, kind="stable")
-
-        def take(a: NDArray[np.generic]) -> NDArray[np.generic]:
-            return np.take_along_axis(a, srt, axis=1)
-
-        v_s, s_s, z_s = take(valid), take(s0), take(z)
-        ya_s, yb_s, ga_s, gb_s, gz_s = take(ya), take(yb), take(g_a), take(g_b), take(g_z)
-        same = v_s[:, 1:] & v_s[:, :-1] & (s_s[:, 1:] == s_s[:, :-1])
-        false = np.zeros((rows.size, 1), dtype=bool)
-        prev_same = np.concatenate([false, same], axis=1)
-        next_same = np.concatenate([same, false], axis=1)
-        left_z = np.where(prev_same, np.roll(z_s, 1, axis=1), ya_s)
-        left_g = np.where(prev_same, np.roll(gz_s, 1, axis=1), ga_s)
-        da, dm = _trapezoid(left_z, z_s, left_g, gz_s)
-        ra, rm = _trapezoid(z_s, yb_s, gz_s, gb_s)
-        ba, bm = _trapezoid(ya_s, yb_s, ga_s, gb_s)
-        last = v_s & ~next_same
-        first = v_s & ~prev_same
-        zero = np.zeros_like(da)
-        corr_a = np.where(v_s, da, zero) + np.where(last, ra, zero) - np.where(first, ba, zero)
-        corr_m = np.where(v_s, dm, zero) + np.where(last, rm, zero) - np.where(first, bm, zero)
-        area[rows] += corr_a.sum(axis=1)
-        moment[rows] += corr_m.sum(axis=1)
+        frac = (z - ya) / dy
+        ga = np.minimum(cuts[0], ta[0])
+        gb = np.minimum(cuts[0], tb[0])
+        gz = np.minimum(cuts[0], ta[0] + (tb[0] - ta[0]) * frac)
+        for j in range(1, m):
+            np.maximum(ga, np.minimum(cuts[j], ta[j]), out=ga)
+            np.maximum(gb, np.minimum(cuts[j], tb[j]), out=gb)
+            np.maximum(gz, np.minimum(cuts[j], ta[j] + (tb[j] - ta[j]) * frac), out=gz)
+        cols.append((valid, z, gz, ya, yb, ga, gb))
+    # Insert the crossing points one column at a time into their segment: each new node
+    # adds the triangle between the current chord and its own value.
+    shared: dict[int, list[tuple[int, NDArray[np.bool_]]]] = {}
+    for q1, q2, same in tab.share:
+        shared.setdefault(q2, []).append((q1, same.take(p)))
+    for q, (valid, z, gz, ya, yb, ga, gb) in enumerate(cols):
+        lo, glo, hi, ghi = ya, ga, yb, gb
+        for q1, same in shared.get(q, []):
+            z1, g1 = cols[q1][1], cols[q1][2]
+            left = same & (z1 <= z) & (z1 > lo)
+            right = same & (z1 > z) & (z1 < hi)
+            lo, glo = np.where(left, z1, lo), np.where(left, g1, glo)
+            hi, ghi = np.where(right, z1, hi), np.where(right, g1, ghi)
+        width = hi - lo
+        with np.errstate(divide="ignore", invalid="ignore"):
+            chord = glo + (ghi - glo) * ((z - lo) / width)
+        d_area = np.where(valid & (width > 0), 0.5 * width * (gz - chord), 0.0)
+        area += d_area
+        moment += d_area * ((lo + z + hi) / 3.0)
     out: FloatArray = moment / np.maximum(area, _EPS)
     return out
 
