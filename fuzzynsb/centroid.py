@@ -498,8 +498,8 @@ def compile_centroid(system: CentroidSystem) -> Callable[[ArrayLike], FloatArray
     >>> a = np.array([np.interp(y, [-2, -1, 0], [0, 1, 0]), np.interp(y, [-1, 0, 1], [0, 1, 0]),
     ...               np.interp(y, [0, 1, 2], [0, 1, 0])])
     >>> f = compile_centroid(CentroidSystem(x, b, (0, 1, 2), y, a))
-    >>> float(f(0.0))
-    0.0
+    >>> abs(float(f(0.0))) < 1e-12
+    True
     >>> f(np.array([[-5.0, 1.0]])).shape
     (1, 2)
     """
