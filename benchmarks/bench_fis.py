@@ -97,6 +97,26 @@ def _fis_setup(points_out: int | None) -> Setup:
     )
 
 
+def _gaussian_setup() -> Setup:
+    """examples/gaussian.yaml: gaussian sets, ``defuzzify: centroid`` (no center-average)."""
+    from skfuzzy import control as ctrl
+
+    from fuzzynsb.fis import control_system, load_design
+
+    design = load_design(ROOT / "examples" / "gaussian.yaml")
+    sim = ctrl.ControlSystemSimulation(control_system(design.spec))
+    spec = design.spec
+    return Setup(
+        "examples/gaussian.yaml via fuzzynsb.fis",
+        spec.input.points,
+        spec.output.points,
+        sim,
+        design.force,
+        None,
+        "",
+    )
+
+
 def make_setup(points_out: int | None) -> Setup:
     try:
         return _fis_setup(points_out)
@@ -166,6 +186,13 @@ def main(argv: list[str] | None = None) -> int:
     for points_out in sizes:
         run(make_setup(points_out), n_sk, n_fast, repeat)
         print()
+    if not args.quick:
+        try:
+            gauss = _gaussian_setup()
+        except (ImportError, AttributeError, TypeError, OSError) as exc:
+            print(f"(gaussian design skipped: {exc!r})")
+        else:
+            run(gauss, n_sk, n_fast, repeat)
     return 0
 
 
