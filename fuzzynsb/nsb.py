@@ -232,6 +232,7 @@ def nsb_velocity(
     k_vg: float = 0.0,
     chunk: int | None = None,
     rcond: float = DEFAULT_RCOND,
+    workers: int | None = None,
 ) -> NSBVelocity:
     """NSB velocity :math:`v = v_o + N_o v_g + N_{og} v_s` of every robot, batched.
 
@@ -239,8 +240,8 @@ def nsb_velocity(
     ----------
     positions:
         Shape ``(N, n)``.
-    force, distance, chunk:
-        Swarm task: the force law, ``d`` and the pair block size
+    force, distance, chunk, workers:
+        Swarm task: the force law, ``d``, the pair block size and threads
         (:func:`~fuzzynsb.swarm.pair_field`).
     obstacles:
         Obstacle centres ``(M, n)`` (``None`` or ``M = 0``: no obstacle task).
@@ -265,7 +266,7 @@ def nsb_velocity(
     if p.ndim != 2:
         raise InputError(f"positions must be (N, n), got {p.shape}", key="positions")
     n_rob, dim = p.shape
-    v_s, smin = pair_field(p, force, distance, chunk=chunk)
+    v_s, smin = pair_field(p, force, distance, chunk=chunk, workers=workers)
     eye = np.eye(dim)
 
     if goal is not None:

@@ -163,6 +163,7 @@ def simulate(
     progress: Callable[[int], None] | None = None,
     chunk: int | None = None,
     rcond: float = DEFAULT_RCOND,
+    workers: int | None = None,
 ) -> SimulationResult:
     """Run ``scenario`` with explicit Euler steps of the NSB (or pure eq. 8) dynamics.
 
@@ -172,8 +173,8 @@ def simulate(
         A validated scenario (:func:`fuzzynsb.scenario.load_scenario`).
     progress:
         Called with ``1`` after every step (e.g. ``Progress.advance``).
-    chunk:
-        Pair block size (memory bound), see :func:`fuzzynsb.swarm.pair_field`.
+    chunk, workers:
+        Pair block size (memory bound) and threads, see :func:`fuzzynsb.swarm.pair_field`.
     rcond:
         Singular-value cut-off of the pseudo-inverses (:mod:`fuzzynsb.nsb`).
 
@@ -231,6 +232,7 @@ def simulate(
             k_vg=sc.gains.k_vg,
             chunk=chunk,
             rcond=rcond,
+            workers=workers,
         )
         min_pair.append(r.min_pair_distance)
         if prev_obs is not None and prev_goal is not None:

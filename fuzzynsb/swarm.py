@@ -40,7 +40,9 @@ array([[ 1.,  0.],
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,18 +65,22 @@ __all__ = [
 #: A vectorised force law ``F(u)``: float64 array of any shape to an array of the same shape.
 ForceFunction = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 
-#: Number of pair entries processed per chunk by default (2**18 float64 = 2 MiB per buffer).
-_CHUNK_ELEMENTS = 1 << 18
+#: Number of pair entries processed per chunk by default (2**17 float64 = 1 MiB per buffer).
+_CHUNK_ELEMENTS = 1 << 17
+
+#: Blocks needed before the default uses threads, and the default largest number of threads.
+_THREAD_MIN_BLOCKS = 16
+_MAX_WORKERS = 4
 
 #: Pairs closer than this fraction of the swarm's extent are summed with exact differences.
 _NEAR = 1e-6
 
 
 def default_chunk(n_robots: int) -> int:
-    """Rows per block used when ``chunk`` is ``None``: about 2**18 pair entries per block.
+    """Rows per block used when ``chunk`` is ``None``: about 2**17 pair entries per block.
 
     >>> default_chunk(20000)
-    13
+    6
     >>> default_chunk(10)
     10
     """
@@ -108,12 +114,23 @@ def _check_chunk(chunk: int | None, n: int) -> int:
     return int(chunk)
 
 
+def _workers(workers: int | None, blocks: int) -> int:
+    if workers is None:
+        if blocks < _THREAD_MIN_BLOCKS:
+            return 1
+        return max(1, min(os.cpu_count() or 1, _MAX_WORKERS, blocks))
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise InputError(f"workers must be a positive integer, got {workers!r}", key="workers")
+    return min(workers, max(blocks, 1))
+
+
 def pair_field(
     positions: NDArray[np.float64],
     force: ForceFunction,
     distance: float,
     *,
     chunk: int | None = None,
+    workers: int | None = None,
 ) -> tuple[NDArray[np.float64], float]:
     """Right side of eq. (8) and the smallest pair distance, in one chunked pass.
 
@@ -127,7 +144,12 @@ def pair_field(
         Desired distance ``d > 0``.
     chunk:
         Robots per block (default :func:`default_chunk`); memory is about
-        ``8 * chunk * N`` bytes per temporary buffer.
+        ``8 * chunk * N`` bytes per temporary buffer (a few buffers per worker).
+    workers:
+        Threads evaluating blocks concurrently (numpy releases the GIL in its kernels). Default:
+        one thread for fewer than 16 blocks, else ``min(os.cpu_count(), 4)``. ``force`` must
+        then be thread-safe (pure numpy functions are); pass ``1`` to disable. Blocks are
+        independent, so the result does not depend on ``workers``.
 
     Returns
     -------
@@ -156,8 +178,8 @@ def pair_field(
     extent = float(np.max(np.abs(q))) if np.all(np.isfinite(q)) else math.inf
     near = _NEAR * max(extent, d)
     cols = [np.ascontiguousarray(q[:, k]) for k in range(dim)]
-    overall_min = math.inf
-    for lo in range(0, n_rob, c):
+
+    def block_rows(lo: int) -> float:
         hi = min(lo + c, n_rob)
         rows = hi - lo
         s = np.zeros((rows, n_rob), dtype=np.float64)
@@ -197,8 +219,16 @@ def pair_field(
                 vi[0] += float(np.sum(fr[coincident] * np.sign(coincident - i)))
             block[r] = vi
             row_min[r] = sr.min()
-        overall_min = min(overall_min, float(row_min.min()))
         out[lo:hi] = block
+        return float(row_min.min())
+
+    starts = range(0, n_rob, c)
+    n_workers = _workers(workers, len(starts))
+    if n_workers == 1:
+        overall_min = min(block_rows(lo) for lo in starts)
+    else:
+        with ThreadPoolExecutor(max_workers=n_workers) as pool:
+            overall_min = min(pool.map(block_rows, starts))
     return out, overall_min
 
 
@@ -208,6 +238,7 @@ def aggregation_velocity(
     distance: float,
     *,
     chunk: int | None = None,
+    workers: int | None = None,
 ) -> NDArray[np.float64]:
     """Right side of eq. (8) for every robot.
 
@@ -223,8 +254,8 @@ def aggregation_velocity(
         Vectorised ``F(u)``.
     distance:
         Desired distance ``d > 0``.
-    chunk:
-        Robots per block (memory bound); see :func:`pair_field`.
+    chunk, workers:
+        Robots per block (memory bound) and threads; see :func:`pair_field`.
 
     Returns
     -------
@@ -238,7 +269,7 @@ def aggregation_velocity(
     array([[-1.,  0.],
            [ 1.,  0.]])
     """
-    v, _ = pair_field(positions, force, distance, chunk=chunk)
+    v, _ = pair_field(positions, force, distance, chunk=chunk, workers=workers)
     return v
 
 
@@ -357,6 +388,7 @@ def aggregate(
     tol: float = 1e-6,
     chunk: int | None = None,
     max_travel: float | None = None,
+    workers: int | None = None,
 ) -> AggregationRun:
     """Integrate eq. (8) with explicit Euler, :math:`p[k+1] = p[k] + v[k]\\,\\Delta t`.
 
@@ -367,7 +399,7 @@ def aggregate(
     ----------
     positions:
         Initial positions ``(N, n)``; not modified.
-    force, distance, chunk:
+    force, distance, chunk, workers:
         As in :func:`aggregation_velocity`.
     dt:
         Time step, ``> 0``.
@@ -410,7 +442,7 @@ def aggregate(
     speed = 0.0
     converged = False
     while True:
-        v = aggregation_velocity(p, force, d, chunk=chunk)
+        v = aggregation_velocity(p, force, d, chunk=chunk, workers=workers)
         speeds = np.sqrt(np.einsum("ij,ij->i", v, v))
         speed = float(speeds.max()) if speeds.size else 0.0
         if not math.isfinite(speed):

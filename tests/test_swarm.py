@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
@@ -196,3 +196,16 @@ def test_aggregate_errors() -> None:
         aggregation_velocity(np.zeros(3), force, D)
     with pytest.raises(InputError):
         aggregation_velocity(p0, force, D, chunk=0)
+
+
+def test_threads_do_not_change_the_result() -> None:
+    rng = np.random.default_rng(9)
+    p = rng.uniform(0, 300, (400, 2))
+    p[7] = p[3]  # a coincident pair, handled in the slow path of some block
+    one, m1 = pair_field(p, force, D, chunk=9, workers=1)
+    for w in (2, 3, None):
+        other, m2 = pair_field(p, force, D, chunk=9, workers=w)
+        np.testing.assert_array_equal(one, other)
+        assert m1 == m2 == 0.0
+    with pytest.raises(InputError):
+        pair_field(p, force, D, workers=0)
