@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fuzzynsb.errors import RuleFileError
 from fuzzynsb.rules import RuleSpec, Term, load_rules
 
 __all__ = [
@@ -257,7 +258,12 @@ def _compile_centroid(spec: RuleSpec) -> Callable[[FloatArray], FloatArray]:
         output_universe=uout,
         output_mfs=np.array([membership(t, uout) for t in spec.output.terms]),
     )
-    fn = compile_centroid(system)
+    try:
+        fn = compile_centroid(system)
+    except RuleFileError as exc:  # name the design file, not the internal arrays
+        raise RuleFileError(
+            exc.message, file=spec.source, key="rules", expected=exc.expected
+        ) from None
 
     def centroid(u: FloatArray) -> FloatArray:
         return np.asarray(fn(u), dtype=np.float64)
