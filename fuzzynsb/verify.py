@@ -57,7 +57,9 @@ class VerifyReport:
     tightness:
         ``bound / observed max radius`` (``None`` without a bound or a converged run).
     consistent:
-        ``False`` if some converged run ended outside the certified bound (a bug somewhere).
+        ``False`` if some converged run ended outside the certified bound by more than
+        :math:`10^{-4} d` (converged means speed below :math:`10^{-6} d`, not exactly at rest;
+        a larger excess would mean a bug somewhere).
     elapsed:
         Seconds.
     """
@@ -220,7 +222,10 @@ def verify_design(
     bound, theorem = min(candidates) if candidates else (None, "")
     worst = fal.observed["max_radius"]
     tight = bound / worst if bound is not None and math.isfinite(worst) and worst > 0 else None
-    consistent = bound is None or not math.isfinite(worst) or worst <= bound
+    # a run "converged" when its largest speed fell below 1e-6 d, so it may still sit a
+    # hair outside an equilibrium: allow that slack before calling it a contradiction
+    slack = 1e-4 * float(design.distance)
+    consistent = bound is None or not math.isfinite(worst) or worst <= bound + slack
     return VerifyReport(
         robots=robots,
         dim=dim,
