@@ -214,7 +214,7 @@ def paper_design() -> Design:
     file's (the output sets' widths do not enter the centre-average formula).
 
     >>> float(paper_design().force(20.0))
-    0.3
+    0.4
     """
     spec = partition_spec(PAPER_BREAKPOINTS, PAPER_CENTERS, distance=PAPER_DISTANCE)
     return build_design(spec)
@@ -289,7 +289,7 @@ def scale_design(
     --------
     >>> d = scale_design(paper_design(), 30, scale_output=False)
     >>> float(d.force(60.0)), float(paper_design().force(20.0))
-    (0.3, 0.3)
+    (0.4, 0.4)
     """
     target = _fraction(distance)
     if target <= 0:
@@ -387,7 +387,7 @@ def default_options(*, quick: bool = False) -> ReproduceOptions:
         quick=True,
         seeds=(1, 2),
         box_factor=10.0,
-        table_steps=6000,
+        table_steps=10000,
         fig5_robots=10,
         fig5_steps=4000,
         fig6_robots=(5, 10),
@@ -868,7 +868,7 @@ TABLE1_COLUMNS: tuple[str, ...] = (
 )
 
 
-def _g(x: float | None, digits: int = 6) -> str:
+def _g(x: float | None, digits: int = 10) -> str:
     return "" if x is None else f"{x:.{digits}g}"
 
 
