@@ -177,7 +177,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"    one evaluation  {t_agg:10.3f} s  ({pairs:.3g} ordered pairs)")
     print(f"    pair interactions per second {pairs / t_agg:.3g}  (target >= 5e7)")
     print(f"    ... with one thread          {pairs / t_agg1:.3g}")
-    print(f"    unordered pairs per second   {pairs / 2 / t_agg:.3g}")
+    print(f"    unordered pairs per second   {pairs / 2 / t_agg:.3g}  (each evaluated once)")
     print(f"    per-robot loop (N = 150)     {loop_rate:.3g} pairs/s -> ratio "
           f"{pairs / t_agg / loop_rate:.0f} x")  # fmt: skip
     print(f"    peak traced memory {peak / 2**20:8.1f} MiB")
@@ -199,6 +199,24 @@ def main(argv: list[str] | None = None) -> int:
         peak = _peak(big)
         print(f"[3] N = {n_rob}, 2-D, one full NSB evaluation with 10 obstacles")
         print(f"    time {holder['t']:.2f} s (under tracemalloc)")
+        print(f"    peak traced memory {peak / 2**20:8.1f} MiB  (target <= 2048 MiB)")
+
+        from fuzzynsb.scenario import load_scenario
+        from fuzzynsb.simulate import simulate
+
+        sc = load_scenario(
+            ROOT / "examples" / "aggregation.yaml",
+            overrides=[
+                f"robots.count={n_rob}",
+                "robots.init.box=[[0, 0], [3000, 3000]]",
+                "time.steps=2",
+                "time.dt=1.0e-4",
+            ],
+        )
+        t = time.perf_counter()
+        peak = _peak(lambda: simulate(sc))
+        print(f"[4] N = {n_rob}, 2-D, simulate() of examples/aggregation.yaml, 2 steps")
+        print(f"    time {time.perf_counter() - t:.2f} s (under tracemalloc)")
         print(f"    peak traced memory {peak / 2**20:8.1f} MiB  (target <= 2048 MiB)")
     print(f"    process max RSS    {_rss_mib():8.1f} MiB")
     return 0

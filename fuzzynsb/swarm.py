@@ -7,10 +7,12 @@ The aggregation dynamics are
     \\dot p_i = \\sum_{j \\ne i} F(s_{ij} - d)\\, \\frac{p_j - p_i}{s_{ij}},
     \\qquad s_{ij} = \\lVert p_j - p_i \\rVert,
 
-with ``F`` the fuzzy force and ``d = sigma_s*`` the desired distance. The sum runs over all
-ordered pairs; it is evaluated for a block (``chunk``) of robots ``i`` at a time against all
-robots ``j``, so memory is :math:`O(\\text{chunk} \\cdot N)` instead of :math:`O(N^2)`, and no
-Python loop runs over robots or pairs.
+with ``F`` the fuzzy force and ``d = sigma_s*`` the desired distance. The pair terms are
+antisymmetric, so each unordered pair ``i < j`` is evaluated once and added to robot ``i`` and
+subtracted from robot ``j``. Pairs are processed for a block (``chunk``) of robots ``i`` at a time
+against the robots ``j >= i``, so memory is :math:`O(\\text{chunk} \\cdot N)` instead of
+:math:`O(N^2)`, and no Python loop runs over robots or pairs. Block results are accumulated in
+block order, so the result does not depend on the number of threads.
 
 Coincident robots
 -----------------
@@ -41,7 +43,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -70,7 +72,7 @@ _CHUNK_ELEMENTS = 1 << 17
 
 #: Blocks needed before the default uses threads, and the default largest number of threads.
 _THREAD_MIN_BLOCKS = 16
-_MAX_WORKERS = 4
+_MAX_WORKERS = 2
 
 #: Pairs closer than this fraction of the swarm's extent are summed with exact differences.
 _NEAR = 1e-6
@@ -147,7 +149,7 @@ def pair_field(
         ``8 * chunk * N`` bytes per temporary buffer (a few buffers per worker).
     workers:
         Threads evaluating blocks concurrently (numpy releases the GIL in its kernels). Default:
-        one thread for fewer than 16 blocks, else ``min(os.cpu_count(), 4)``. ``force`` must
+        one thread for fewer than 16 blocks, else ``min(os.cpu_count(), 2)``. ``force`` must
         then be thread-safe (pure numpy functions are); pass ``1`` to disable. Blocks are
         independent, so the result does not depend on ``workers``.
 
@@ -179,13 +181,16 @@ def pair_field(
     near = _NEAR * max(extent, d)
     cols = [np.ascontiguousarray(q[:, k]) for k in range(dim)]
 
-    def block_rows(lo: int) -> float:
+    def block(lo: int) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+        # Rows lo..hi against columns lo..N; each unordered pair i < j is visited once and
+        # gives +w to robot i and -w to robot j (antisymmetry).
         hi = min(lo + c, n_rob)
         rows = hi - lo
-        s = np.zeros((rows, n_rob), dtype=np.float64)
-        tmp = np.empty((rows, n_rob), dtype=np.float64)
+        width = n_rob - lo
+        s = np.zeros((rows, width), dtype=np.float64)
+        tmp = np.empty((rows, width), dtype=np.float64)
         for k in range(dim):
-            np.subtract(cols[k][None, :], cols[k][lo:hi, None], out=tmp)
+            np.subtract(cols[k][None, lo:], cols[k][lo:hi, None], out=tmp)
             np.multiply(tmp, tmp, out=tmp)
             np.add(s, tmp, out=s)
         np.sqrt(s, out=s)
@@ -197,38 +202,48 @@ def pair_field(
                 key="force",
                 expected="an array of the same shape as its input",
             )
-        diag = np.arange(rows)
-        s[diag, lo + diag] = np.inf  # self pairs contribute nothing
+        s[:, :rows][np.tril_indices(rows)] = np.inf  # pairs j <= i: self, or seen by row j
         row_min = s.min(axis=1)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             g = np.divide(f, s, out=tmp)
-            block = g @ q
-            block -= g.sum(axis=1)[:, None] * q[lo:hi]
         slow = np.flatnonzero(row_min < near)
+        g[slow] = 0.0
+        with np.errstate(invalid="ignore", over="ignore"):
+            row_part = g @ q[lo:]
+            row_part -= g.sum(axis=1)[:, None] * q[lo:hi]
+            col_part = g.T @ q[lo:hi]
+            col_part -= g.sum(axis=0)[:, None] * q[lo:]
         for r in slow:  # rare: nearly or exactly coincident robots, exact differences
             i = lo + int(r)
-            diff = p - p[i]
+            diff = p[i + 1 :] - p[i]
             sr = np.sqrt(np.einsum("jk,jk->j", diff, diff))
             fr = np.asarray(force(sr - d), dtype=np.float64)
-            sr[i] = np.inf
-            vi = np.zeros(dim, dtype=np.float64)
-            pos = np.isfinite(sr) & (sr > 0)
-            vi += (fr[pos] / sr[pos]) @ diff[pos]
-            coincident = np.flatnonzero(sr == 0)
-            if coincident.size:
-                vi[0] += float(np.sum(fr[coincident] * np.sign(coincident - i)))
-            block[r] = vi
-            row_min[r] = sr.min()
-        out[lo:hi] = block
-        return float(row_min.min())
+            w = np.zeros_like(diff)
+            pos = sr > 0
+            w[pos] = (fr[pos] / sr[pos])[:, None] * diff[pos]
+            w[~pos, 0] = fr[~pos]  # coincident: direction +e_1 from i to the later j
+            row_part[r] += w.sum(axis=0)
+            col_part[i + 1 - lo :] -= w
+            row_min[r] = sr.min() if sr.size else np.inf
+        col_part[:rows] += row_part
+        return col_part, row_min, float(row_min.min()) if rows else math.inf
 
     starts = range(0, n_rob, c)
     n_workers = _workers(workers, len(starts))
+    results: Iterator[tuple[NDArray[np.float64], NDArray[np.float64], float]]
     if n_workers == 1:
-        overall_min = min(block_rows(lo) for lo in starts)
+        results = map(block, starts)
     else:
-        with ThreadPoolExecutor(max_workers=n_workers) as pool:
-            overall_min = min(pool.map(block_rows, starts))
+        pool = ThreadPoolExecutor(max_workers=n_workers)
+        results = pool.map(block, starts)
+    overall_min = math.inf
+    try:
+        for lo, (part, _, smin) in zip(starts, results, strict=True):
+            out[lo:] += part  # accumulated in block order: independent of the thread count
+            overall_min = min(overall_min, smin)
+    finally:
+        if n_workers != 1:
+            pool.shutdown()
     return out, overall_min
 
 
