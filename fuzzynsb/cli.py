@@ -23,7 +23,7 @@ from fuzzynsb.errors import FuzzyNSBError
 __all__ = ["COMMANDS", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``--help`` lists them.
-COMMANDS: tuple[str, ...] = ("design", "simulate", "verify", "reproduce")
+COMMANDS: tuple[str, ...] = ("design", "simulate", "verify", "reproduce", "optimize")
 
 EXIT_OK = 0
 EXIT_NEGATIVE = 1
