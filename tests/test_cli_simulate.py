@@ -138,3 +138,15 @@ def test_rules_error_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
 def test_help_lists_simulate(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["simulate", "--help"]) == 0
     assert "--set KEY=VALUE" in capsys.readouterr().out
+
+
+def test_1d_outputs(scen: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    args = [
+        "simulate", str(scen), "--set", "robots.dim=1", "--set", "robots.init.box=[[0],[30]]",
+        "--set", "obstacles[0].at=[60]", "--set", "goal.at=[100]", "--set", "time.steps=30",
+        "--out", str(tmp_path / "o1"), "--animate", str(tmp_path / "a1.gif"),
+    ]  # fmt: skip
+    assert main(args) == 0
+    assert (tmp_path / "o1" / "trajectories.png").stat().st_size > 0
+    with Image.open(tmp_path / "a1.gif") as im:
+        assert im.format == "GIF"
