@@ -61,6 +61,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except FuzzyNSBError as exc:
         print(f"fuzzynsb {args.command}: error: {exc}", file=sys.stderr)
         return int(getattr(exc, "exit_code", EXIT_INPUT))
+    except BrokenPipeError:  # e.g. `fuzzynsb design x.yaml --json | head -c 100`
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_NEGATIVE
     except KeyboardInterrupt:
         print("fuzzynsb: interrupted", file=sys.stderr)
         return 130
