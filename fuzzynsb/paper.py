@@ -102,8 +102,10 @@ def _exact(x: float) -> Fraction:
 def paper_constants(design: DesignLike) -> PaperConstants:
     """Compute :math:`A_{\\min}, A_{\\max}, G_{a\\min}, \\alpha, \\beta` for ``design``.
 
-    Uses the lead's :func:`fuzzynsb.constants.derive_constants` when it is available and
-    otherwise computes them from ``design.peaks`` and ``design.centers``.
+    Uses :func:`fuzzynsb.constants.derive_constants` for a :class:`fuzzynsb.fis.Design`
+    (``A_min``/``A_max`` are then the true extrema of :math:`F`, equal to :math:`a_1`,
+    :math:`a_{2N_f+1}` for monotone designs) and otherwise computes them from
+    ``design.peaks`` and ``design.centers`` (exact decimals as written).
 
     Parameters
     ----------
@@ -158,7 +160,9 @@ def paper_constants(design: DesignLike) -> PaperConstants:
 
 
 def _derive_from_lead(design: DesignLike) -> PaperConstants | None:
-    """Use :func:`fuzzynsb.constants.derive_constants` if the module exists."""
+    """Use :func:`fuzzynsb.constants.derive_constants` for a real :class:`~fuzzynsb.fis.Design`."""
+    if not hasattr(design, "spec"):
+        return None  # a duck-typed stand-in: compute from peaks and centres
     try:
         from fuzzynsb import constants as lead  # type: ignore[attr-defined,unused-ignore]
     except ImportError:
