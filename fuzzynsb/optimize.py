@@ -632,8 +632,11 @@ def _margin_lp(model: _Model, radius: float, log: _SolveLog) -> tuple[float, Flo
 
 def _corrected(
     model: _Model, r_start: float | None, log: _SolveLog
-) -> tuple[FloatArray | None, float | None]:
-    """Bisection over R for the smallest sampled-feasible radius; (centres, radius)."""
+) -> tuple[FloatArray | None, float | None, float | None]:
+    """Bisection over R for the smallest sampled-feasible radius.
+
+    Returns (centres, feasible radius, largest radius found infeasible or ``None``).
+    """
     tol = 1e-9
     d = model.d
     hi = r_start if r_start is not None and r_start > 0 else d
@@ -641,12 +644,12 @@ def _corrected(
     while mu <= tol:
         hi *= 2.0
         if hi > 1e6 * d:
-            return None, None
+            return None, None, hi / 2.0
         mu, a_hi = _margin_lp(model, hi, log)
     lo = 1e-3 * d
     mu_lo, a_lo = _margin_lp(model, lo, log)
     if mu_lo > tol:
-        return a_lo, lo
+        return a_lo, lo, None
     while hi - lo > model.options.rel_tol * hi:
         mid = 0.5 * (lo + hi)
         mu, a_mid = _margin_lp(model, mid, log)
@@ -654,7 +657,7 @@ def _corrected(
             hi, a_hi = mid, a_mid
         else:
             lo = mid
-    return a_hi, hi
+    return a_hi, hi, lo
 
 
 def _paper(model: _Model, log: _SolveLog) -> FloatArray:
@@ -956,6 +959,11 @@ class OptimizeResult:
     proposal_radius:
         The LP's own estimate of :math:`R` (corrected objective). *Not a bound*: the sampled
         LP is a heuristic; only :attr:`after` ``.bound`` is certified.
+    lower_radius:
+        Largest radius at which the sampled LP (no rounding headroom) was infeasible. The LP
+        is a relaxation, so up to floating-point solver tolerances no admissible design
+        (same input sets) has a certified :math:`R^*` below it (``docs/optimize.rst``); not
+        certified itself.
     solver, solver_status, solver_time, solves:
         cvxpy solver, the last LP status, total solve time (s), number of LPs.
     elapsed:
@@ -978,6 +986,7 @@ class OptimizeResult:
     checks: tuple[ConstraintCheck, ...]
     conflict: tuple[str, ...]
     proposal_radius: float | None
+    lower_radius: float | None
     solver: str
     solver_status: str
     solver_time: float
@@ -999,6 +1008,7 @@ class OptimizeResult:
             "checks": {c.name: {"holds": c.holds, "detail": c.detail} for c in self.checks},
             "conflict": [{"name": g, "text": CONSTRAINT_NAMES[g]} for g in self.conflict],
             "proposal_radius": self.proposal_radius,
+            "lower_radius": self.lower_radius,
             "solver": {
                 "name": self.solver,
                 "status": self.solver_status,
@@ -1132,6 +1142,7 @@ def optimize_design(
             checks=(),
             conflict=conflict,
             proposal_radius=None,
+            lower_radius=None,
             message="infeasible: no design satisfies these constraints together: "
             + _conflict_text(conflict, cons, design),
         )
@@ -1139,13 +1150,16 @@ def optimize_design(
     cand: tuple[RuleSpec, Design, str, DesignSummary, tuple[ConstraintCheck, ...]] | None = None
     kept_reason = ""
     proposal: float | None = None
+    lower: float | None = None
     built: tuple[RuleSpec, Design, str, tuple[ConstraintCheck, ...]] | None = None
     for m in (model, _Model(design, cons, opts, slack=True)):
         # first without rounding headroom (clean numbers); if rounding to `digits` broke an
         # exact constraint, once more with the constraints tightened by four quanta
         if opts.objective == "corrected":
             start = proposal if proposal is not None else (before.bound if input_ok else None)
-            a, proposal = _corrected(m, start, log)
+            a, proposal, low = _corrected(m, start, log)
+            if m is model:
+                lower = low
         else:
             a = _paper(m, log)
         if a is None:
@@ -1186,6 +1200,7 @@ def optimize_design(
             checks=checks,
             conflict=(),
             proposal_radius=proposal,
+            lower_radius=lower,
             message=msg,
         )
     if input_ok:
@@ -1198,6 +1213,7 @@ def optimize_design(
             checks=input_checks,
             conflict=(),
             proposal_radius=proposal,
+            lower_radius=lower,
             message=f"input kept: {kept_reason}; the input design is returned unchanged",
         )
     if cand is not None and cand[3].status == "proved":
@@ -1211,6 +1227,7 @@ def optimize_design(
             checks=checks,
             conflict=(),
             proposal_radius=proposal,
+            lower_radius=lower,
             message=(
                 f"the input violates the constraints, so the constrained optimum is returned "
                 f"({kept_reason}: {what} {_fmt(_obj(before, opts.objective))} -> "

@@ -158,6 +158,11 @@ def format_report(result: OptimizeResult, *, rules: str, output: str | None) -> 
             f"  LP proposal R = {r.proposal_radius:.6g} (sampled heuristic, NOT a bound; "
             "R* above is certified by certify_radius + check_certificate)"
         )
+    if r.lower_radius is not None:
+        lines.append(
+            f"  LP infeasible at R = {r.lower_radius:.6g}: the LP is a relaxation, so (up to "
+            "solver tolerance) no admissible design with these input sets certifies below it"
+        )
     if r.checks:
         lines.append("Constraints of the returned design (exact check):")
         for chk in r.checks:
