@@ -1,6 +1,6 @@
 """A minimal progress bar that draws only on a terminal.
 
->>> bar = Progress(3, label="demo", stream=None)
+>>> bar = Progress(3, label="demo", enabled=False)
 >>> for _ in range(3):
 ...     bar.advance()
 >>> bar.close()
@@ -25,7 +25,7 @@ class Progress:
     label:
         Text shown before the bar.
     stream:
-        Where to draw (default ``sys.stderr``); ``None`` disables drawing.
+        Where to draw (default: ``sys.stderr`` at the time of the call).
     enabled:
         Force drawing on (``True``) or off (``False``); default: draw iff ``stream.isatty()``.
     """
@@ -35,21 +35,25 @@ class Progress:
         total: int,
         *,
         label: str = "",
-        stream: TextIO | None = sys.stderr,
+        stream: TextIO | None = None,
         enabled: bool | None = None,
     ) -> None:
         self.total = max(int(total), 1)
         self.label = label
         self.count = 0
-        self._stream = stream
-        isatty = bool(stream is not None and hasattr(stream, "isatty") and stream.isatty())
-        self._enabled = isatty if enabled is None else (enabled and stream is not None)
+        # resolved at call time: a default bound at import would outlive a replaced stderr
+        self._stream = sys.stderr if stream is None else stream
+        try:
+            isatty = bool(self._stream.isatty())
+        except (AttributeError, ValueError):  # no isatty, or a closed stream
+            isatty = False
+        self._enabled = isatty if enabled is None else enabled
         self._last = 0.0
 
     def advance(self, n: int = 1) -> None:
         """Record ``n`` more units done and redraw at most ten times a second."""
         self.count += n
-        if not self._enabled or self._stream is None:
+        if not self._enabled:
             return
         now = time.monotonic()
         if now - self._last < 0.1 and self.count < self.total:
@@ -63,6 +67,6 @@ class Progress:
 
     def close(self) -> None:
         """Finish the line (if anything was drawn)."""
-        if self._enabled and self._stream is not None:
+        if self._enabled:
             self._stream.write("\n")
             self._stream.flush()
