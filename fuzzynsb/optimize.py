@@ -489,9 +489,10 @@ class _Model:
                 rows.append(_Row("shared_outputs", eye[members[0]] - eye[k], 0.0, eq=True))
         return rows
 
-    def quantum_exact(self, scale: float) -> Fraction:
+    def quantum_exact(self, scale: float, digits: int | None = None) -> Fraction:
         """Rounding step of the written centres: ``10**(e - digits + 1)``, ``e`` = exponent."""
-        return Fraction(10) ** (math.floor(math.log10(scale)) - self.options.digits + 1)
+        dig = self.options.digits if digits is None else digits
+        return Fraction(10) ** (math.floor(math.log10(scale)) - dig + 1)
 
     def quantum(self, scale: float) -> float:
         """:meth:`quantum_exact` as a float."""
@@ -611,8 +612,23 @@ def _conflict(model: _Model, log: _SolveLog) -> tuple[str, ...]:
     return tuple(keep)
 
 
-def _margin_lp(model: _Model, radius: float, log: _SolveLog) -> tuple[float, FloatArray | None]:
-    """Maximise the certificate margin ``mu`` at radius ``radius``; (mu / scale, centres)."""
+def _l1_to_input(model: _Model, a: Any) -> tuple[Any, list[Any]]:
+    """``sum |a - a_input| / scale`` as a linear objective with auxiliary variables."""
+    import cvxpy as cp
+
+    a0 = np.array(model.design.centers)
+    t = cp.Variable(model.K)
+    return (np.ones(model.K) @ t) / model.scale, [t >= a - a0, t >= a0 - a]
+
+
+def _margin_lp(
+    model: _Model, radius: float, log: _SolveLog, *, keep: float | None = None
+) -> tuple[float, FloatArray]:
+    """Maximise the certificate margin ``mu`` at radius ``radius``; (mu / scale, centres).
+
+    With ``keep``: instead minimise the L1 distance of the centres to the input's subject to
+    ``mu / scale >= keep`` (a tie-break among the many optimal vertices).
+    """
     import cvxpy as cp
 
     n = model.options.robots
@@ -620,13 +636,20 @@ def _margin_lp(model: _Model, radius: float, log: _SolveLog) -> tuple[float, Flo
     alpha = cp.Variable()
     kappa = cp.Variable(nonneg=True)
     w, ca, cs = model.cert_rows(radius)
+    mu: Any = ((n - 1) * alpha + n * kappa) / model.scale
     cons = [*model.constraints(a), w @ a - ca * alpha - cs * kappa >= 0]
-    prob = cp.Problem(cp.Maximize(((n - 1) * alpha + n * kappa) / model.scale), cons)
+    if keep is None:
+        prob = cp.Problem(cp.Maximize(mu), cons)
+    else:
+        dist, extra = _l1_to_input(model, a)
+        prob = cp.Problem(cp.Minimize(dist), [*cons, *extra, mu >= keep])
     status = _solve(prob, log)
     if status not in _OK:
         raise OptimizationError(
             f"solver {log.solver} returned status {status!r} for the margin LP at R = {radius:g}"
         )
+    if keep is not None:
+        return float(mu.value), _value(a)
     return float(prob.value), _value(a)
 
 
@@ -657,6 +680,9 @@ def _corrected(
             hi, a_hi = mid, a_mid
         else:
             lo = mid
+    # tie-break: among the designs keeping half of the margin at `hi`, the nearest to the input
+    mu_hi, _ = _margin_lp(model, hi, log)
+    _, a_hi = _margin_lp(model, hi, log, keep=0.5 * mu_hi)
     return a_hi, hi, lo
 
 
@@ -681,7 +707,21 @@ def _paper(model: _Model, log: _SolveLog) -> FloatArray:
     t = float(_value(tau))
     if not t > 0:
         raise OptimizationError("Charnes-Cooper LP returned tau = 0 (unbounded feasible set)")
-    return _value(y) / t
+    ratio = float(prob.value)  # the optimal |A_min| / G_amin
+    # tie-break: the design nearest to the input (L1) with |A_min| <= ratio' * every slope
+    a = cp.Variable(model.K)
+    limit = ratio * (1.0 + 1e-7)
+    cons = model.constraints(a)
+    for k in range(nf, 2 * nf):
+        cons.append(-(w_lo @ a) <= limit * (a[k + 1] - a[k]) / (u[k + 1] - u[k]))
+    dist, extra = _l1_to_input(model, a)
+    prob = cp.Problem(cp.Minimize(dist), [*cons, *extra])
+    status = _solve(prob, log)
+    if status not in _OK:
+        raise OptimizationError(
+            f"solver {log.solver} returned status {status!r} for the paper tie-break LP"
+        )
+    return _value(a)
 
 
 # --------------------------------------------------------------------------- writing
@@ -743,8 +783,8 @@ def with_centers(
     return parse_rules(data, source=spec.source)
 
 
-def _round_centers(a: FloatArray, model: _Model) -> list[Fraction]:
-    q = model.quantum_exact(model.cons.max_force)
+def _round_centers(a: FloatArray, model: _Model, digits: int | None = None) -> list[Fraction]:
+    q = model.quantum_exact(model.cons.max_force, digits)
     out = [Fraction(round(Fraction(float(x)) / q)) * q for x in a]
     out[model.nf] = Fraction(0)
     # shared output sets: one value per group (the first member's)
@@ -1045,10 +1085,10 @@ def _better(objective: Objective, new: DesignSummary, old: DesignSummary) -> boo
 
 
 def _materialise(
-    a: FloatArray, model: _Model, design: Design, cons: Constraints
+    a: FloatArray, model: _Model, design: Design, cons: Constraints, digits: int | None = None
 ) -> tuple[RuleSpec, Design, str, tuple[ConstraintCheck, ...]]:
     """Round, write as rules-file text, parse it back as a file would be, check exactly."""
-    centers = _round_centers(a, model)
+    centers = _round_centers(a, model, digits)
     opts = model.options
     note = f"optimised by fuzzynsb optimize: objective {opts.objective}, N = {opts.robots}"
     text = spec_to_yaml(with_centers(design.spec, centers, note=note))
@@ -1059,6 +1099,37 @@ def _materialise(
         raise OptimizationError("the written centres do not parse back exactly")
     parsed_design = build_design(parsed)
     return parsed, parsed_design, text, check_constraints(parsed_design, cons)
+
+
+_SNAP_TOL = 1e-6
+
+
+def _snap(
+    a: FloatArray,
+    model: _Model,
+    design: Design,
+    cons: Constraints,
+    cand: tuple[RuleSpec, Design, str, DesignSummary, tuple[ConstraintCheck, ...]],
+) -> tuple[RuleSpec, Design, str, DesignSummary, tuple[ConstraintCheck, ...]]:
+    """Shorter centres (3, 4, ... digits) if they keep every constraint and the objective.
+
+    A shorter rounding is accepted when it passes the exact constraint checks and its
+    *certified* objective is within a relative ``1e-6`` of the full-precision one.
+    """
+    opts = model.options
+    best = cand[3]
+    ref = best.bound if opts.objective == "corrected" else best.sigma
+    if ref is None:
+        return cand
+    for digits in range(3, opts.digits):
+        parsed, parsed_design, text, checks = _materialise(a, model, design, cons, digits)
+        if not all(c.holds for c in checks):
+            continue
+        summ = summarize(parsed_design, robots=opts.robots, dim=opts.dim)
+        val = summ.bound if opts.objective == "corrected" else summ.sigma
+        if summ.status == "proved" and val is not None and val <= ref * (1 + _SNAP_TOL):
+            return parsed, parsed_design, text, summ, checks
+    return cand
 
 
 def optimize_design(
@@ -1179,6 +1250,8 @@ def optimize_design(
         step("certify result")
         after = summarize(parsed_design, robots=opts.robots, dim=opts.dim)
         cand = (parsed, parsed_design, text, after, checks)
+        if after.status == "proved" and a is not None:
+            cand = _snap(a, m, design, cons, cand)
         if after.status != "proved":
             kept_reason = "the proposed design could not be certified"
         elif not _better(opts.objective, after, before):
