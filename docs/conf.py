@@ -30,7 +30,7 @@ import fuzzynsb  # noqa: E402
 
 project = "fuzzynsb"
 author = "fuzzynsb developers"
-copyright = "fuzzynsb developers"  # noqa: A001
+copyright = "fuzzynsb developers"
 release = fuzzynsb.__version__
 version = release
 
@@ -96,6 +96,7 @@ PAGES: tuple[tuple[str, bool], ...] = (
     ("reproduce", False),
     ("api", False),
 )
+
 
 def _toctree() -> str:
     names = [name for name, optional in PAGES if not optional or (HERE / f"{name}.rst").exists()]
