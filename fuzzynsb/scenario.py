@@ -50,6 +50,8 @@ from fuzzynsb.yamlio import KeyPath, YamlDocument, format_key, load_yaml
 
 __all__ = [
     "DEFAULT_BOX_SIZE",
+    "MAX_MAGNITUDE",
+    "MAX_ROBOTS",
     "Gains",
     "Goal",
     "Obstacle",
@@ -339,6 +341,11 @@ def _mapping(ctx: _Ctx, path: KeyPath, value: object, keys: Sequence[str]) -> Ma
     return value
 
 
+#: Largest robot count accepted (pair work is chunked, but time grows like N**2).
+MAX_ROBOTS = 1_000_000
+#: Largest magnitude of any number in a scenario (squares must stay finite).
+MAX_MAGNITUDE = 1e100
+
 #: YAML 1.2 floats that PyYAML (YAML 1.1) reads as strings, such as ``1e-3``.
 _SCI_RE = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+$")
 
@@ -351,6 +358,9 @@ def _number(ctx: _Ctx, path: KeyPath, value: object, what: str = "a finite numbe
     x = float(value)
     if not math.isfinite(x):
         raise ctx.error(path, f"got {value!r}", what)
+    if abs(x) > MAX_MAGNITUDE:
+        # squares of such numbers overflow: distances would become inf
+        raise ctx.error(path, f"got {value!r}, beyond +-{MAX_MAGNITUDE:g}", what)
     return x
 
 
@@ -405,7 +415,13 @@ def _robots(ctx: _Ctx, raw: object) -> tuple[Robots, dict[str, Any]]:
                 "low < high in every coordinate",
             )
         box = (lo, hi)
-        count = _integer(ctx, (*path, "count"), m.get("count", 20), 1, "an integer >= 1")
+        count = _integer(
+            ctx, (*path, "count"), m.get("count", 20), 1, f"an integer from 1 to {MAX_ROBOTS:,}"
+        )
+        if count > MAX_ROBOTS:
+            raise ctx.error(
+                (*path, "count"), f"got {count:,}", f"an integer from 1 to {MAX_ROBOTS:,}"
+            )
     else:
         ppath: KeyPath = (*init_path, "positions")
         pts = im["positions"]

@@ -93,9 +93,16 @@ def test_examples_load() -> None:
 CASES: list[tuple[str, str, str, str]] = [
     ("rules: rules.yaml", "rules: 3", "rules", "path to a rules file"),
     ("rules: rules.yaml", "rule: rules.yaml", "rule", "unknown key"),
-    ("  count: 5", "  count: 0", "robots.count", "integer >= 1"),
+    ("  count: 5", "  count: 0", "robots.count", "integer from 1 to"),
     ("  count: 5", "  count: true", "robots.count", "boolean"),
-    ("  count: 5", "  count: 2.5", "robots.count", "integer >= 1"),
+    ("  count: 5", "  count: 2.5", "robots.count", "integer from 1 to"),
+    ("  count: 5", "  count: 10000000000", "robots.count", "integer from 1 to 1,000,000"),
+    (
+        "  init: {box: [[0, 0], [20, 20]]}",
+        "  init: {box: [[0, 0], [20, 1.0e+200]]}",
+        "robots.init.box[1][1]",
+        "beyond",
+    ),
     ("  count: 5", "  number: 5", "robots.number", "unknown key"),
     ("  dim: 2", "  dim: 4", "robots.dim", "1, 2 or 3"),
     ("  dim: 2", "  dim: 0", "robots.dim", "1, 2 or 3"),
