@@ -9,7 +9,10 @@ from __future__ import annotations
 import os
 
 import matplotlib
+import pytest
 from hypothesis import HealthCheck, settings
+
+from fuzzynsb.rules import RuleSpec, parse_rules
 
 matplotlib.use("Agg")
 
@@ -24,3 +27,18 @@ settings.register_profile(
 settings.register_profile("thorough", max_examples=1000, deadline=None)
 settings.register_profile("dev", max_examples=10, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+@pytest.fixture
+def gaussian_center_average() -> RuleSpec:
+    """A gaussian design with centre-average defuzzification (no exact description of F)."""
+    terms_in = {"N": ["gaussmf", -10, 4], "Z": ["gaussmf", 0, 3], "P": ["gaussmf", 40, 12]}
+    terms_out = {"N": ["gaussmf", -1, 0.2], "Z": ["gaussmf", 0, 0.2], "P": ["gaussmf", 1, 0.2]}
+    return parse_rules(
+        {
+            "distance": 10,
+            "input": {"universe": [-10, 40], "terms": terms_in},
+            "output": {"universe": [-1, 1], "terms": terms_out},
+            "rules": [["N", "N"], ["Z", "Z"], ["P", "P"]],
+        }
+    )

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from fuzzynsb.constants import derive_constants
 from fuzzynsb.fis import Design, build_design, load_design
-from fuzzynsb.rules import parse_rules, partition_spec
+from fuzzynsb.rules import RuleSpec, partition_spec
 from fuzzynsb.strategies import designs, partition_points
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -122,31 +122,8 @@ def test_condition_failures_are_detected() -> None:
     assert "G_amin <= 0" in " ".join(bad_att.warnings)
 
 
-def test_numeric_path_for_gaussians() -> None:
-    design = build_design(
-        parse_rules(
-            {
-                "distance": 10,
-                "input": {
-                    "universe": [-10, 40],
-                    "terms": {
-                        "N": ["gaussmf", -10, 4],
-                        "Z": ["gaussmf", 0, 3],
-                        "P": ["gaussmf", 40, 12],
-                    },
-                },
-                "output": {
-                    "universe": [-1, 1],
-                    "terms": {
-                        "N": ["gaussmf", -1, 0.2],
-                        "Z": ["gaussmf", 0, 0.2],
-                        "P": ["gaussmf", 1, 0.2],
-                    },
-                },
-                "rules": [["N", "N"], ["Z", "Z"], ["P", "P"]],
-            }
-        )
-    )
+def test_numeric_path_for_gaussians(gaussian_center_average: RuleSpec) -> None:
+    design = build_design(gaussian_center_average)
     c = derive_constants(design)
     assert c.status == "numeric" and c.exact is None
     assert c.to_dict()["exact"] is False

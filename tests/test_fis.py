@@ -85,29 +85,8 @@ def test_center_average_matches_eq3_reference(name: str) -> None:
     np.testing.assert_allclose(design.force(u), eq3_reference(design.spec, u), rtol=0, atol=1e-12)
 
 
-def test_gaussian_center_average_uses_direct_eq3() -> None:
-    spec = parse_rules(
-        {
-            "distance": 10,
-            "input": {
-                "universe": [-10, 40],
-                "terms": {
-                    "N": ["gaussmf", -10, 4],
-                    "Z": ["gaussmf", 0, 3],
-                    "P": ["gaussmf", 40, 12],
-                },
-            },
-            "output": {
-                "universe": [-1, 1],
-                "terms": {
-                    "N": ["gaussmf", -1, 0.2],
-                    "Z": ["gaussmf", 0, 0.2],
-                    "P": ["gaussmf", 1, 0.2],
-                },
-            },
-            "rules": [["N", "N"], ["Z", "Z"], ["P", "P"]],
-        }
-    )
+def test_gaussian_center_average_uses_direct_eq3(gaussian_center_average: RuleSpec) -> None:
+    spec = gaussian_center_average
     design = build_design(spec)
     assert design.pieces is None and "gaussmf" in design.pieces_reason
     u = np.linspace(-30, 60, 777)
