@@ -305,11 +305,28 @@ def force_pieces_in_s(design: _ExactDesign) -> list[_SPiece]:
 
     Outside the pieces' range :math:`F` is constant (saturation), including the unbounded
     last piece. Independent of :mod:`fuzzynsb.certify`'s own segment code.
+
+    Raises
+    ------
+    ValueError
+        If the design has no pieces, or they are empty, not contiguous, or have a
+        non-positive denominator at an end, or :math:`d \\le 0`.
     """
     pieces = design.pieces
     if pieces is None:
         raise ValueError("design has no exact description (pieces is None)")
+    if len(pieces) == 0:
+        raise ValueError("design has no pieces")
+    for k, pc in enumerate(pieces):
+        if not pc.lo < pc.hi:
+            raise ValueError(f"piece {k} is empty or reversed")
+        if k and pieces[k - 1].hi != pc.lo:
+            raise ValueError(f"pieces {k - 1} and {k} are not contiguous")
+        if pc.r * pc.lo + pc.s <= 0 or pc.r * pc.hi + pc.s <= 0:
+            raise ValueError(f"piece {k} has a non-positive denominator")
     d = _rat(design.distance_exact)
+    if d <= 0:
+        raise ValueError("the distance d is not positive")
     out: list[_SPiece] = []
     u = _S - d
     first, last = pieces[0], pieces[-1]
@@ -473,7 +490,11 @@ def recheck_certificate(cert: Any, design: _ExactDesign) -> CertificateRecheck:
     else:
         if cert.bound_exact is None or Fraction(cells[0].r_lo) != Fraction(cert.bound_exact):
             failures.append("cover does not start at bound_exact")
-        if cert.bound is None or cert.bound < float(Fraction(cert.bound_exact or 0)):
+        if (
+            cert.bound is None
+            or cert.bound_exact is None
+            or Fraction(cert.bound) < Fraction(cert.bound_exact)
+        ):
             failures.append("float bound is below the exact bound")
         for c0, c1 in itertools.pairwise(cells):
             if c0.r_hi is None or Fraction(c0.r_hi) != Fraction(c1.r_lo):
@@ -621,20 +642,27 @@ def vdot_sum_sq_bound(design: _ExactDesign, robots: int) -> VdotBound:
         return VdotBound(
             "not-proved", robots, None, None, None, "non-linear pieces: not implemented", tex
         )
+    if any(pc.s <= 0 for pc in pieces):
+        return VdotBound(
+            "not-proved", robots, None, None, None, "a piece has a non-positive denominator", tex
+        )
     d = Fraction(design.distance_exact)
+    # affine pieces F(u) = P u + Q with P = p/s, Q = q/s (r = 0: the denominator is the
+    # constant s, which need not be 1, e.g. where two trapezoid plateaus overlap)
+    aff = [(pc.lo, pc.hi, pc.p / pc.s, pc.q / pc.s) for pc in pieces]
     # linear pieces of F(s - d) = m s + b on [a, e] in s >= 0, the last one unbounded
     lin: list[tuple[Fraction, Fraction, Fraction, Fraction]] = []
-    first, last = pieces[0], pieces[-1]
-    f_lo = first.p * first.lo + first.q
-    f_hi = last.p * last.hi + last.q
-    if first.lo + d > 0:
-        lin.append((Fraction(0), first.lo + d, Fraction(0), f_lo))
-    for pc in pieces:
-        a = max(pc.lo + d, Fraction(0))
-        e = pc.hi + d
+    (lo0, _, p0, q0), (_, hi1, p1, q1) = aff[0], aff[-1]
+    f_lo = p0 * lo0 + q0
+    f_hi = p1 * hi1 + q1
+    if lo0 + d > 0:
+        lin.append((Fraction(0), lo0 + d, Fraction(0), f_lo))
+    for lo, hi, pp, qq in aff:
+        a = max(lo + d, Fraction(0))
+        e = hi + d
         if e > a:
-            lin.append((a, e, pc.p, pc.q - pc.p * d))
-    s1 = max(last.hi + d, Fraction(0))
+            lin.append((a, e, pp, qq - pp * d))
+    s1 = max(hi1 + d, Fraction(0))
     a_max = f_hi
     if a_max <= 0:
         return VdotBound("not-proved", robots, None, None, None, "saturated force <= 0", tex)

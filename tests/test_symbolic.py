@@ -103,3 +103,50 @@ def test_recheck_accepts_and_rejects(paper) -> None:  # type: ignore[no-untyped-
     # a claimed bound below what the cover starts at is rejected
     low = dataclasses.replace(cert, bound_exact=Fraction(1), bound=1.0)
     assert recheck_certificate(low, paper).status == "fails"
+
+
+def _scaled_pieces(design, k: Fraction):  # type: ignore[no-untyped-def]
+    """The same F with every other piece written as (k p u + k q) / (k r u + k s)."""
+    from fuzzynsb.fis import Piece
+
+    class Scaled:
+        distance_exact = design.distance_exact
+        pieces = tuple(
+            Piece(pc.lo, pc.hi, m * pc.p, m * pc.q, m * pc.r, m * pc.s)
+            for i, pc in enumerate(design.pieces)
+            for m in [k if i % 2 == 0 else Fraction(1)]
+        )
+
+    return Scaled()
+
+
+def test_vdot_bound_depends_on_f_not_on_its_representation(paper) -> None:  # type: ignore[no-untyped-def]
+    """(p u + q)/s with s != 1 is the same force: the statement must not change."""
+    for robots in (3, 30):
+        ref = vdot_sum_sq_bound(paper, robots)
+        for k in (Fraction(2), Fraction(1, 3)):
+            other = vdot_sum_sq_bound(_scaled_pieces(paper, k), robots)
+            assert other.status == ref.status == "proved"
+            assert other.bound_sum_sq == ref.bound_sum_sq
+
+
+def test_recheck_rejects_pieces_with_a_gap(paper) -> None:  # type: ignore[no-untyped-def]
+    from fuzzynsb.certify import certify_radius
+    from fuzzynsb.fis import Piece
+
+    cert = certify_radius(paper, robots=10)
+    pcs = list(paper.pieces)
+    first = pcs[0]
+    # drop the first quarter of the first piece's range: F is undescribed there
+    cut = first.lo + (first.hi - first.lo) / 4
+
+    class Gap:
+        distance_exact = paper.distance_exact
+        pieces = (
+            Piece(first.lo, cut, first.p, first.q, first.r, first.s),
+            Piece(cut + Fraction(1, 10**6), first.hi, first.p, first.q, first.r, first.s),
+            *pcs[1:],
+        )
+
+    res = recheck_certificate(cert, Gap())
+    assert res.status == "fails" and "contiguous" in " ".join(res.failures)
