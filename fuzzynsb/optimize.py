@@ -586,7 +586,9 @@ def _value(var: Any) -> FloatArray:
 
 
 _OK = ("optimal", "optimal_inaccurate")
-_INFEASIBLE = ("infeasible", "infeasible_inaccurate")
+# only a clean "infeasible" is reported as infeasible constraints (exit 1); an inaccurate
+# infeasibility verdict is a solver failure (an error), never silently taken as a finding
+_INFEASIBLE = ("infeasible",)
 
 
 def _feasible(model: _Model, groups: Sequence[str], log: _SolveLog) -> bool:
@@ -1316,6 +1318,7 @@ def optimize_design(
         checks=() if cand is None else cand[4],
         conflict=(),
         proposal_radius=proposal,
+        lower_radius=lower,
         message=f"not proved: {kept_reason}, and the input violates the constraints",
     )
 

@@ -369,3 +369,51 @@ def test_refuses_design_without_exact_force(
     code, _, err = _run(capsys, "optimize", str(EXAMPLES / "gaussian.yaml"))
     assert code == 2
     assert "exact" in err
+
+
+# --------------------------------------------------------------------------- failure paths
+
+
+def _never_proved(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Make every certification in the optimiser fail (a radius far below any R*)."""
+    import fuzzynsb.optimize as opt
+
+    real = opt.certify_radius
+
+    def refuse(design: Design, *, robots: int, dim: int = 2) -> object:
+        return real(design, robots=robots, dim=dim, r0=1e-6)
+
+    monkeypatch.setattr(opt, "certify_radius", refuse)
+
+
+def test_nothing_certified_is_exit_1(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    _never_proved(monkeypatch)
+    # the input satisfies its default constraints: it is returned, but has no certified R*
+    code, text, err = _run(capsys, "optimize", str(EXAMPLES / "nf2.yaml"), "--json")
+    obj = json.loads(text)
+    assert obj["after"]["status"] == "not-proved" and obj["after"]["R_star"] is None
+    assert code == 1 and "no certified radius" in err
+    # the input violates --max-force 0.9 and no proposal can be certified: "not-proved"
+    des = load_design(EXAMPLES / "paper.yaml")
+    res = optimize_design(des, options=OptimizeOptions(robots=10, max_force=0.9))
+    assert res.status == "not-proved" and res.yaml is None
+    out = tmp_path / "x.yaml"
+    argv = ["optimize", str(EXAMPLES / "paper.yaml"), "-N", "10", "--max-force", "0.9"]
+    code, _, _ = _run(capsys, *argv, "-o", str(out))
+    assert code == 1 and not out.exists()
+
+
+@pytest.mark.parametrize("status", ["infeasible_inaccurate", "unbounded", "solver_error"])
+def test_unexpected_solver_status_is_an_error(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], status: str
+) -> None:
+    """A status other than optimal/infeasible is a failure (exit 2), never a finding."""
+    import fuzzynsb.optimize as opt
+
+    monkeypatch.setattr(opt, "_solve", lambda problem, log: status)
+    with pytest.raises(OptimizationError, match=status):
+        optimize_design(load_design(EXAMPLES / "nf2.yaml"))
+    code, _, err = _run(capsys, "optimize", str(EXAMPLES / "nf2.yaml"))
+    assert code == 2 and status in err

@@ -7,8 +7,9 @@ design before the command reports success. Options come from the command line or
 ``optimize:`` section of the rules file (the command line wins).
 
 Exit codes: 0 a design was returned (improved, or the input kept because nothing better was
-certified); 1 the constraints are infeasible (the report names them) or nothing could be
-certified; 2 invalid input or a solver failure.
+certified) and, for ``--objective corrected``, it has a certified :math:`R^*`; 1 the
+constraints are infeasible (the report names them) or no certified design could be returned;
+2 invalid input or a solver failure.
 """
 
 from __future__ import annotations
@@ -303,13 +304,28 @@ def run(args: argparse.Namespace) -> int:
     result = optimize_design(design, options=OptimizeOptions(**values))
     written: str | None = None
     if args.output and result.yaml is not None and result.design is not None:
+        from fuzzynsb.certify import check_certificate
+
         write_text(args.output, result.yaml)
         back = load_design(args.output)
-        if back.pieces != result.design.pieces or back.spec.centers_exact != (
-            result.design.spec.centers_exact
+        if (
+            back.pieces != result.design.pieces
+            or back.distance_exact != result.design.distance_exact
+            or back.spec.centers_exact != result.design.spec.centers_exact
         ):
             raise OptimizationError(
                 f"{args.output} does not load back to the certified design (nothing to trust)"
+            )
+        # the reported R* must hold for the file as written: re-check its certificate on
+        # the design loaded from disk (exact, independent of the optimiser)
+        after = result.after
+        if (
+            after is not None
+            and after.status == "proved"
+            and not check_certificate(after.certificate, back)
+        ):
+            raise OptimizationError(
+                f"the certificate of the reported R* does not re-check on {args.output}"
             )
         written = str(args.output)
     curves: dict[str, list[float]] | None = None
@@ -339,7 +355,16 @@ def run(args: argparse.Namespace) -> int:
     if result.status == "infeasible":
         print(f"fuzzynsb optimize: {result.message}", file=sys.stderr)
         return 1
-    return 0 if result.status in ("improved", "input-kept") else 1
+    # for the corrected objective a returned design must carry a certified R*; the paper's
+    # sigma is never certified, so there a returned design is enough
+    proved = result.after is not None and result.after.status == "proved"
+    if result.status in ("improved", "input-kept") and (proved or result.objective == "paper"):
+        return 0
+    print(
+        f"fuzzynsb optimize: no certified radius for the returned design: {result.message}",
+        file=sys.stderr,
+    )
+    return 1
 
 
 def _json_default(x: object) -> object:
