@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from fractions import Fraction
 from typing import Any
 
 from fuzzynsb.errors import InputError
@@ -139,6 +140,20 @@ class VerifyReport:
         }
 
 
+def _sqrt_up(x: Fraction) -> float:
+    """The smallest float whose square is at least ``x`` (exact outward rounding).
+
+    >>> _sqrt_up(Fraction(2)) ** 2 >= 2, _sqrt_up(Fraction(9, 4))
+    (True, 1.5)
+    """
+    r = math.sqrt(float(x))
+    while Fraction(r) ** 2 < x:
+        r = math.nextafter(r, math.inf)
+    while r > 0 and Fraction(math.nextafter(r, 0.0)) ** 2 >= x:
+        r = math.nextafter(r, 0.0)
+    return r
+
+
 def _finite(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
@@ -212,11 +227,13 @@ def verify_design(
     if cert.status == "proved" and checked and recheck.status == "holds" and cert.bound is not None:
         candidates.append((float(cert.bound), str(cert.theorem)))
     if vb.status == "proved" and vb.bound_sum_sq is not None:
-        # max_i |e_i|^2 <= sum |e_i|^2, so the V-based statement also bounds the radius
+        # max_i |e_i|^2 <= sum |e_i|^2 and sum |e_i|^2 <= B eventually (docs/paper.rst), so
+        # sqrt(B), rounded up exactly, is also an eventual radius bound
         candidates.append(
             (
-                math.sqrt(float(vb.bound_sum_sq)) * (1 + 1e-12),
-                "V-based: V' < 0 outside sum|e|^2 <= B(N) (docs/paper.rst, corrected step)",
+                _sqrt_up(Fraction(vb.bound_sum_sq)),
+                "V-based: V' < 0 outside sum|e|^2 <= B(N), so eventually max|e_i| <= sqrt(B)"
+                " (docs/paper.rst)",
             )
         )
     bound, theorem = min(candidates) if candidates else (None, "")

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import math
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -83,4 +85,30 @@ def test_not_proved_exit_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     code = main(["verify", str(path), "--robots", "3", "--budget", "1", "--json"])
     obj = json.loads(capsys.readouterr().out.strip())
     assert obj["corrected"]["certificate"]["status"] == "not-proved"
-    assert code == (0 if obj["corrected"]["status"] == "proved" else 1)
+    # no exact pieces: neither the farthest-robot nor the V-based statement can be proved
+    assert obj["corrected"]["status"] == "not-proved" and obj["corrected"]["bound"] is None
+    assert code == 1
+
+
+def test_weak_attraction_falls_back_to_v_bound(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # N F(beta_b) <= (N - 2) |F(-d)|: no supporting line can have a positive margin
+    rules = tmp_path / "weak.yaml"
+    rules.write_text(
+        "distance: 10\npartition:\n  u: [-10, -6, -3, 0, 10, 25, 50]\n"
+        "  a: [-1, -0.6, -0.3, 0, 0.02, 0.05, 0.1]\n"
+    )
+    code = main(["verify", str(rules), "--robots", "10", "--budget", "1", "--json"])
+    obj = json.loads(capsys.readouterr().out.strip())
+    cert = obj["corrected"]["certificate"]
+    assert cert["status"] == "not-proved" and "attraction too weak" in cert["reason"]
+    lemmas = {x["name"]: x for x in obj["lemmas"]}
+    assert lemmas["farthest_robot"]["status"] == "not-proved"
+    # the V-based statement still proves a (much larger) radius: sqrt(B) >= max_i |e_i|
+    assert lemmas["vdot_sum_squares"]["status"] == "holds"
+    b = Fraction(obj["corrected"]["vdot_sum_sq_bound_exact"])
+    bound = obj["corrected"]["bound"]
+    assert obj["corrected"]["theorem"].startswith("V-based")
+    assert Fraction(bound) ** 2 >= b and bound == pytest.approx(math.sqrt(b), rel=1e-12)
+    assert code == 0
