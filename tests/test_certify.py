@@ -327,3 +327,64 @@ def test_random_designs_sound(data: st.DataObject, n: int) -> None:
         p = p * rstar * rng.uniform(1.001, 3) / np.linalg.norm(e, axis=1).max()
         _, speeds = farthest_radial_speeds(f, p)
         assert np.all(speeds < 0)
+
+
+def two_clusters(n: int, k: int, r: float, eps: float, seed: int = 0) -> np.ndarray:
+    """Robot 0 at (r, 0) with k - 1 robots just inside it on the same ray, the other n - k
+    in a tiny ball on the far side, placed so that the centroid is the origin.
+
+    This is the extremal family of the farthest-robot argument for monotone forces: every
+    near neighbour pushes outwards with almost F(-d), every far one pulls with F(2r - d).
+    """
+    rng = np.random.default_rng(seed)
+    p = np.zeros((n, 2))
+    p[:k, 0] = r - eps * np.arange(k)
+    q = rng.normal(size=(n - k, 2))
+    q -= q.mean(axis=0)
+    if n - k > 1:
+        q *= eps / np.linalg.norm(q, axis=1).max()
+    p[k:] = q
+    p[k:, 0] -= p[:k, 0].sum() / (n - k)
+    return p
+
+
+@pytest.mark.parametrize("robots", [2, 10, 30])
+def test_bound_is_attained_by_two_clusters(
+    paper_certs: dict[int, RadiusCertificate], robots: int
+) -> None:
+    """Above R* every two-cluster swarm contracts; just below R*, half-and-half expands.
+
+    So for the paper design (even N) the certified radius is the exact threshold of the
+    farthest-robot property, not merely an upper estimate of it.
+    """
+    rstar = float(paper_certs[robots].bound_exact or 0)
+    half = robots // 2
+    for factor in (1.0 + 1e-6, 1.001, 1.1, 3.0):
+        r = rstar * factor
+        for k in range(1, robots):
+            for eps in (1e-5 * r, 1e-2 * r):
+                rmax, speeds = farthest_radial_speeds(PAPER, two_clusters(robots, k, r, eps))
+                assert rmax >= rstar  # (for k > N/2 the far cluster is the farthest)
+                assert np.all(speeds < 0), (factor, k, eps)
+    rmax, speeds = farthest_radial_speeds(PAPER, two_clusters(robots, half, 0.999 * rstar, 1e-6))
+    assert np.max(speeds) > 0
+
+
+def test_certificate_is_about_f_not_its_representation(
+    paper_certs: dict[int, RadiusCertificate],
+) -> None:
+    """Each piece rewritten as (k p u + k q)/(k r u + k s): same function, same certificate."""
+    scaled = StandIn(
+        tuple(
+            Piece(pc.lo, pc.hi, m * pc.p, m * pc.q, m * pc.r, m * pc.s)
+            for i, pc in enumerate(PAPER.pieces or ())
+            for m in [Fraction(3) if i % 2 else Fraction(1, 7)]
+        ),
+        PAPER.distance_exact,
+        PAPER.u,
+        PAPER.a,
+    )
+    c = paper_certs[30]
+    assert check_certificate(c, scaled)
+    again = certify_radius(scaled, robots=30)
+    assert again.status == "proved" and again.bound_exact == c.bound_exact

@@ -51,9 +51,35 @@ def test_sigma_values(paper, robots: int, sigma: float) -> None:  # type: ignore
     assert b.sigma_sq_exact == Fraction(1 * 100, 1) / (2 * robots * Fraction(1, 50))
 
 
-def test_sigma_table1_beta_rows() -> None:
-    # Table 1 prints beta = 9.74 for N = 10, d = 10: sigma = sqrt(9.74 * 10 / (2*10*0.02))
-    assert math.sqrt(9.74 * 10 / (2 * 10 * 0.02)) == pytest.approx(15.61, abs=0.01)
+# Table 1 of the paper, as printed: (N, sigma_s*, alpha, beta, sigma).
+TABLE1 = [
+    (10, 10, "0.02", "9.74", 15.61),
+    (10, 30, "0.02", "25.37", 43.62),
+    (20, 10, "0.02", "8.40", 10.25),
+    (20, 30, "0.02", "25.33", 30.82),
+    (30, 10, "0.02", "8.23", 8.77),
+    (30, 30, "0.02", "25.25", 25.23),
+]
+
+
+@pytest.mark.parametrize(("robots", "dist", "alpha", "beta", "printed"), TABLE1)
+def test_sigma_against_table1(
+    robots: int, dist: int, alpha: str, beta: str, printed: float
+) -> None:
+    """Designs with the Table's constants (|A_min| = beta / d, attraction slope alpha).
+
+    The four N = 10, 20 rows reproduce to the printed precision; the two N = 30 rows do not
+    (theory notes §3: 8.77 and 25.23 printed, 8.28 and 25.12 from the formula).
+    """
+    a_min = -Fraction(beta) / dist
+    top = Fraction(alpha) * 50  # one attraction segment of slope alpha on [0, 50]
+    des = build_design(partition_spec([-dist, 0, 50], [a_min, 0, top], distance=dist))
+    b = paper_bound(des, robots)
+    assert b.constants.exact is not None and b.constants.exact["alpha"] == Fraction(alpha)
+    if robots < 30:
+        assert b.sigma == pytest.approx(printed, abs=0.006)
+    else:
+        assert abs(b.sigma - printed) > 0.1
 
 
 def test_alpha_is_abs_amin_when_smaller() -> None:

@@ -1,7 +1,13 @@
 """Property-based suite (hypothesis) over built-valid random designs (fuzzynsb.strategies).
 
 Profiles ``ci`` (default, derandomised, bounded) and ``thorough`` come from tests/conftest.py;
-the slow simulation properties lower their example counts with ``@settings``.
+the slow simulation property lowers its count with ``@settings(max_examples=_n(k))``: ``k``
+under ``ci`` (25 examples), proportionally more under ``thorough`` (1000: 40 k), never above
+the profile's own count; the other properties use the profile's count.
+
+Independent references: the farthest-robot velocities are computed with a numpy eq. (8)
+written here and the force as ``np.interp`` through the design's breakpoints (the strategies
+build partitions of unity, for which eq. (3) is that interpolation, constant outside).
 """
 
 from __future__ import annotations
@@ -13,6 +19,7 @@ from typing import Any
 import numpy as np
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
+from hypothesis.errors import InvalidArgument
 
 from fuzzynsb.certify import certify_radius
 from fuzzynsb.falsify import falsify_paper, simulation_dt
@@ -24,6 +31,43 @@ from fuzzynsb.symbolic import vdot_sum_sq_bound
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 robots_st = st.integers(2, 40)
+
+
+def _n(ci_examples: int) -> int:
+    """Examples for a slow property: ``ci_examples`` under ``ci``, scaled with the profile."""
+    try:
+        base = settings.default.max_examples  # type: ignore[union-attr]
+    except (AttributeError, InvalidArgument):  # pragma: no cover - no profile loaded
+        base = 25
+    return max(1, min(base, ci_examples * base // 25))
+
+
+def _force_ref(design: Any, u: np.ndarray) -> np.ndarray:
+    """F by interpolation through (u_k, a_k), constant outside (partition-of-unity designs)."""
+    return np.interp(u, design.peaks, design.centers)
+
+
+def _velocity_ref(design: Any, p: np.ndarray) -> np.ndarray:
+    """Eq. (8), written independently of fuzzynsb.swarm: v_i = sum_j g(s_ij) (p_j - p_i)."""
+    diff = p[None, :, :] - p[:, None, :]
+    s = np.linalg.norm(diff, axis=2)
+    np.fill_diagonal(s, 1.0)
+    w = _force_ref(design, s - design.distance) / s
+    np.fill_diagonal(w, 0.0)
+    return np.einsum("ij,ijk->ik", w, diff)
+
+
+def _two_clusters(robots: int, dim: int, k: int, eps: float) -> np.ndarray:
+    """Robot 0 at radius 1 with k - 1 robots just inside it on its ray, the rest in a tiny
+    cluster on the far side, centroid at the origin (extremal for the farthest-robot bound)."""
+    p = np.zeros((robots, dim))
+    p[:k, 0] = 1.0 - eps * np.arange(k)
+    spread = eps * np.linspace(-1.0, 1.0, robots - k)
+    p[k:, dim - 1] = spread  # along the ray itself in dimension 1
+    p[k:, 0] += -p[:k, 0].sum() / (robots - k) - (spread.mean() if dim == 1 else 0.0)
+    return p
+
+
 dims_st = st.integers(1, 3)
 seeds_st = st.integers(0, 2**31 - 1)
 
@@ -53,7 +97,7 @@ def _vdot_closed(p: np.ndarray, design: Any) -> float:
     return -0.5 * total
 
 
-@settings(max_examples=8)
+@settings(max_examples=_n(8))
 @given(design=designs(), robots=robots_st, dim=dims_st, seed=seeds_st)
 def test_simulated_radius_within_certified(design: Any, robots: int, dim: int, seed: int) -> None:
     cert = certify_radius(design, robots=robots, dim=dim)
@@ -77,7 +121,6 @@ def test_simulated_radius_within_certified(design: Any, robots: int, dim: int, s
         assert r_end <= max(r0, r_star) + dt * robots * 2 * max(map(abs, design.centers))
 
 
-@settings(max_examples=15)
 @given(design=designs(), robots=robots_st, dim=dims_st, seed=seeds_st)
 def test_farthest_robot_moves_inward(design: Any, robots: int, dim: int, seed: int) -> None:
     cert = certify_radius(design, robots=robots, dim=dim)
@@ -86,6 +129,7 @@ def test_farthest_robot_moves_inward(design: Any, robots: int, dim: int, seed: i
         return
     rng = np.random.default_rng(seed)
     speed = float(cert.inward_speed) if cert.inward_speed is not None else 0.0
+    shapes: list[tuple[np.ndarray, float]] = []
     for k in range(6):
         if k % 3 == 2 and dim >= 2:  # a regular polygon: every robot is a farthest robot
             th = 2 * math.pi * np.arange(robots) / robots
@@ -96,19 +140,26 @@ def test_farthest_robot_moves_inward(design: Any, robots: int, dim: int, seed: i
             p[0] += 1.0
         else:
             p = rng.normal(size=(robots, dim))
+        shapes.append((p, float(rng.uniform(1.0001, 4.0))))
+    # the extremal two-cluster family, just above R* (where the bound is tight)
+    for k in sorted({1, max(1, robots // 2), robots - 1}):
+        for eps in (1e-4, 1e-2):
+            shapes.append((_two_clusters(robots, dim, k, eps), 1.0 + 1e-6))
+    checked = 0
+    for p, factor in shapes:
         e = _offsets(p)
-        scale = float(cert.bound) * rng.uniform(1.0001, 4.0) / _radius(p)
-        e = e * scale
-        v = aggregation_velocity(e, design.force, design.distance)
+        e = e * (float(cert.bound) * factor / _radius(p))
+        v = _velocity_ref(design, e)
         r = np.sqrt(np.sum(e * e, axis=1))
         far = np.flatnonzero(r >= r.max() * (1 - 1e-12))
         for i in far:
             radial = float(np.dot(e[i] / r[i], v[i]))
             assert radial < 0
             assert radial <= -speed * (1 - 1e-9) + 1e-9
+            checked += 1
+    assert checked >= len(shapes)
 
 
-@settings(max_examples=15)
 @given(design=designs(), robots=st.integers(3, 30), seed=seeds_st)
 def test_vdot_negative_where_v_statement_says(design: Any, robots: int, seed: int) -> None:
     b = vdot_sum_sq_bound(design, robots)
@@ -123,7 +174,6 @@ def test_vdot_negative_where_v_statement_says(design: Any, robots: int, seed: in
     assert _vdot_closed(e, design) < 0
 
 
-@settings(max_examples=15)
 @given(design=designs(), robots=robots_st, dim=dims_st, seed=seeds_st)
 def test_vdot_identity_vs_finite_difference(design: Any, robots: int, dim: int, seed: int) -> None:
     rng = np.random.default_rng(seed)
