@@ -44,7 +44,7 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
-from fuzzynsb.errors import ScenarioError
+from fuzzynsb.errors import RuleFileError, ScenarioError
 from fuzzynsb.fis import Design, load_design
 from fuzzynsb.yamlio import KeyPath, YamlDocument, format_key, load_yaml
 
@@ -214,6 +214,21 @@ def _initial_positions(robots: Robots) -> NDArray[np.float64]:
 _KEY_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\[\d+\])*(\.[A-Za-z_][A-Za-z0-9_]*(\[\d+\])*)*$")
 
 
+def _yaml_problem(exc: yaml.YAMLError) -> str:
+    """One line for a YAML error in an override value: the problem and its column."""
+    if isinstance(exc, yaml.MarkedYAMLError) and exc.problem:
+        mark = exc.problem_mark
+        return exc.problem + ("" if mark is None else f" at column {mark.column + 1} of the value")
+    return " ".join(str(exc).split())
+
+
+def _short(text: str, limit: int = 80) -> str:
+    """``repr`` of an override, shortened in the middle when long."""
+    if len(text) <= limit:
+        return repr(text)
+    return repr(text[: limit // 2] + " ... " + text[-limit // 4 :])
+
+
 def parse_override(text: str) -> tuple[KeyPath, Any]:
     """Split ``KEY=VALUE`` into a key path and a YAML-typed value.
 
@@ -226,7 +241,7 @@ def parse_override(text: str) -> tuple[KeyPath, Any]:
     key = key.strip()
     if not sep or not _KEY_RE.match(key):
         raise ScenarioError(
-            f"bad override {text!r}",
+            f"bad override {_short(text)}",
             key="--set",
             expected="KEY=VALUE with a dotted key such as gains.k_vg=0.05 or obstacles[0].at=[1,2]",
         )
@@ -237,9 +252,10 @@ def parse_override(text: str) -> tuple[KeyPath, Any]:
         path.extend(int(i.rstrip("]")) for i in idx)
     try:
         parsed = yaml.safe_load(value) if value.strip() else None
-    except yaml.YAMLError as exc:
+    except (yaml.YAMLError, RecursionError) as exc:
+        reason = "nested too deeply" if isinstance(exc, RecursionError) else _yaml_problem(exc)
         raise ScenarioError(
-            f"bad value in override {text!r}: {exc}",
+            f"bad value in override {_short(text)}: {reason}",
             key=key,
             expected="a YAML value (number, list, mapping, null)",
         ) from None
@@ -264,18 +280,20 @@ def apply_overrides(data: Any, overrides: Iterable[str]) -> tuple[dict[str, Any]
             if isinstance(part, int):
                 if not isinstance(node, list) or not 0 <= part < len(node):
                     raise ScenarioError(
-                        f"override {text!r}: no list item {here}",
+                        f"override {_short(text)}: no list item {here}",
                         key=here,
                         expected="an index of an existing list item",
                     )
                 node = node[part]
                 continue
             if not isinstance(node, dict):
-                raise ScenarioError(f"override {text!r}: {here} is inside a non-mapping", key=here)
+                raise ScenarioError(
+                    f"override {_short(text)}: {here} is inside a non-mapping", key=here
+                )
             if node.get(part) is None:
                 if isinstance(nxt, int):
                     raise ScenarioError(
-                        f"override {text!r}: no list at {here}",
+                        f"override {_short(text)}: no list at {here}",
                         key=here,
                         expected="an index of an existing list item",
                     )
@@ -285,7 +303,7 @@ def apply_overrides(data: Any, overrides: Iterable[str]) -> tuple[dict[str, Any]
         if isinstance(last, int):
             if not isinstance(node, list) or not 0 <= last < len(node):
                 raise ScenarioError(
-                    f"override {text!r}: no list item {format_key(path)}",
+                    f"override {_short(text)}: no list item {format_key(path)}",
                     key=format_key(path),
                     expected="an index of an existing list item",
                 )
@@ -293,7 +311,7 @@ def apply_overrides(data: Any, overrides: Iterable[str]) -> tuple[dict[str, Any]
         else:
             if not isinstance(node, dict):
                 raise ScenarioError(
-                    f"override {text!r}: {format_key(path[:-1])} is not a mapping",
+                    f"override {_short(text)}: {format_key(path[:-1])} is not a mapping",
                     key=format_key(path),
                 )
             node[last] = value
@@ -319,6 +337,10 @@ class _Ctx:
             message += " (from --set)"
         else:
             line = None if self.doc is None else self.doc.line(path)
+            inner = sorted(format_key(t) for t in self.touched if t[: len(path)] == path)
+            if inner:
+                # e.g. --set robots.init.positions=... next to the file's robots.init.box
+                message += " (after --set " + ", ".join(inner) + ")"
         return ScenarioError(
             message, file=self.source, line=line, key=format_key(path) or None, expected=expected
         )
@@ -332,12 +354,25 @@ def _tname(value: object) -> str:
     )
 
 
+def _key_text(key: object) -> str:
+    """A mapping key as YAML writes it (``null``, ``true``, ``3``, ``name``)."""
+    if isinstance(key, str):
+        return key
+    if key is None:
+        return "null"
+    if isinstance(key, bool):
+        return "true" if key else "false"
+    return str(key)
+
+
 def _mapping(ctx: _Ctx, path: KeyPath, value: object, keys: Sequence[str]) -> Mapping[str, Any]:
     if not isinstance(value, dict):
         raise ctx.error(path, f"got {_tname(value)}", "a mapping with keys " + ", ".join(keys))
     for k in value:
         if k not in keys:
-            raise ctx.error((*path, str(k)), f"unknown key {k!r}", "one of " + ", ".join(keys))
+            name = _key_text(k)
+            shown = repr(k) if isinstance(k, str) else name
+            raise ctx.error((*path, name), f"unknown key {shown}", "one of " + ", ".join(keys))
     return value
 
 
@@ -597,7 +632,16 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
         On any problem with the rules file it names (from :func:`fuzzynsb.fis.load_design`).
     """
     source = Path(path)
-    doc = load_yaml(source, error=ScenarioError)
+    try:
+        doc = load_yaml(source, error=ScenarioError)
+    except RecursionError:
+        raise ScenarioError(
+            "the YAML is nested too deeply", file=source, expected="a scenario mapping"
+        ) from None
+    except ValueError as exc:  # e.g. a path with a NUL byte
+        raise ScenarioError(
+            f"cannot read file: {exc}", file=source, expected="a readable YAML file"
+        ) from None
     data, touched = _apply(doc, source, overrides)
     ctx = _Ctx(doc, source, touched)
     top = _mapping(ctx, (), data, _TOP_KEYS)
@@ -606,10 +650,17 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
     rules_value = top["rules"]
     if not isinstance(rules_value, str) or not rules_value.strip():
         raise ctx.error(("rules",), f"got {_tname(rules_value)}", "a path to a rules file")
+    if "\0" in rules_value:
+        raise ctx.error(("rules",), "the path contains a NUL character", "a path to a rules file")
     rules_path = Path(rules_value)
     if not rules_path.is_absolute():
         rules_path = source.parent / rules_path
-    design = load_design(rules_path)
+    try:
+        design = load_design(rules_path)
+    except RecursionError:
+        raise RuleFileError(
+            "the YAML is nested too deeply", file=rules_path, expected="a rules mapping"
+        ) from None
     robots, robots_resolved = _robots(ctx, top.get("robots"))
     obstacles = _obstacles(ctx, top.get("obstacles"), robots.dim)
     goal = _goal(ctx, top.get("goal"), robots.dim)
@@ -649,3 +700,7 @@ def _apply(doc: YamlDocument, source: Path, overrides: Sequence[str]) -> tuple[A
         return apply_overrides(doc.data, overrides)
     except ScenarioError as exc:
         raise ScenarioError(exc.message, file=source, key=exc.key, expected=exc.expected) from None
+    except RecursionError:
+        raise ScenarioError(
+            "the YAML is nested too deeply", file=source, expected="a scenario mapping"
+        ) from None

@@ -351,3 +351,42 @@ def test_parse_override_types() -> None:
     assert parse_override("a=yes") == (("a",), True)
     data, touched = apply_overrides(None, ["x.y=1"])
     assert data == {"x": {"y": 1}} and touched == {("x", "y")}
+
+
+def test_odd_documents_give_clean_errors(tmp_path: Path) -> None:
+    # a NUL byte in the rules path (YAML escape): an error on the rules key, not a ValueError
+    path = write(tmp_path, 'rules: "rules\\0.yaml"\n')
+    with pytest.raises(ScenarioError, match="NUL") as info:
+        load_scenario(path)
+    assert info.value.key == "rules" and info.value.line == 1
+    # nesting deeper than the YAML parser's recursion: the scenario, then the rules file
+    path = write(tmp_path, "rules: rules.yaml\nrobots: " + "[" * 3000 + "]" * 3000 + "\n")
+    with pytest.raises(ScenarioError, match="nested too deeply"):
+        load_scenario(path)
+    path = write(tmp_path, "rules: rules.yaml\n", rules="distance: " + "[" * 3000 + "]" * 3000)
+    with pytest.raises(RuleFileError, match="nested too deeply"):
+        load_scenario(path)
+    with pytest.raises(ScenarioError, match="nested too deeply"):
+        load_scenario(path, overrides=["robots=" + "[" * 3000 + "]" * 3000])
+    # non-string keys are shown as YAML writes them
+    with pytest.raises(ScenarioError, match="unknown key null") as info:
+        load_scenario(write(tmp_path, "rules: rules.yaml\nnull: 3\n"))
+    assert info.value.key == "null"
+
+
+def test_override_next_to_file_value_is_named(tmp_path: Path) -> None:
+    # --set robots.init.positions adds to the file's robots.init, which has a box already
+    with pytest.raises(ScenarioError, match=r"exactly one .*after --set robots\.init\.positions"):
+        load_scenario(write(tmp_path, BASE), overrides=["robots.init.positions=[[0, 0]]"])
+    # the whole mapping replaced works
+    sc = load_scenario(
+        write(tmp_path, BASE), overrides=["robots.init={positions: [[0, 0]]}", "robots.count=1"]
+    )
+    assert sc.robots.count == 1 and sc.robots.box is None
+
+
+def test_long_override_is_shortened_in_messages(tmp_path: Path) -> None:
+    bad = "gains.k_vg=[" + "1, " * 500
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(write(tmp_path, BASE), overrides=[bad])
+    assert " ... " in str(info.value) and len(str(info.value)) < 400
