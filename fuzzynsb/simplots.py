@@ -13,11 +13,18 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
+from numpy.typing import NDArray
 
 from fuzzynsb.fileio import atomic_path
 from fuzzynsb.simulate import SimulationResult
 
-__all__ = ["radius_figure", "save_animation", "save_figure", "trajectories_figure"]
+__all__ = [
+    "radius_figure",
+    "save_animation",
+    "save_figure",
+    "trajectories_figure",
+    "view_limits",
+]
 
 
 def _draw_scene(ax: Any, result: SimulationResult) -> None:
@@ -118,6 +125,36 @@ def save_figure(fig: Figure, path: str | Path, *, dpi: int = 120) -> Path:
     return Path(path)
 
 
+def view_limits(result: SimulationResult) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Lower and upper corners of a view holding the whole run.
+
+    Every saved position, every obstacle's safe circle (sphere) and the goal's tolerance
+    circle fit inside, with a margin of 5 % of the largest side plus 1.
+
+    >>> import numpy as np
+    >>> from fuzzynsb.reproduce import make_scenario, paper_design
+    >>> from fuzzynsb.simulate import simulate
+    >>> sc = make_scenario(paper_design(), robots=2, seed=1, box=([0, 0], [5, 5]), dt=0.05,
+    ...                    steps=0, goal=([100.0, 50.0], 10.0))
+    >>> lo, hi = view_limits(simulate(sc))
+    >>> bool(hi[0] >= 110 and hi[1] >= 60 and lo[0] <= 0)
+    True
+    """
+    frames = result.frames
+    flat = frames.reshape(-1, frames.shape[2])
+    lo = flat.min(axis=0)
+    hi = flat.max(axis=0)
+    sc = result.scenario
+    discs = [(np.array(o.at), o.safe_distance) for o in sc.obstacles]
+    if sc.goal is not None:
+        discs.append((np.array(sc.goal.at), sc.goal.tolerance))
+    for q, r in discs:
+        lo = np.minimum(lo, q - r)
+        hi = np.maximum(hi, q + r)
+    pad = 0.05 * float(np.max(hi - lo)) + 1.0
+    return lo - pad, hi + pad
+
+
 def save_animation(
     result: SimulationResult, path: str | Path, *, fps: int = 15, max_frames: int = 120
 ) -> Path:
@@ -132,34 +169,36 @@ def save_animation(
     count = frames.shape[0]
     idx = np.unique(np.linspace(0, count - 1, min(count, max_frames)).round().astype(int))
     fig = Figure(figsize=(5.5, 5.0))
-    lo = frames.reshape(-1, frames.shape[2]).min(axis=0)
-    hi = frames.reshape(-1, frames.shape[2]).max(axis=0)
     sc = result.scenario
-    pts = [np.array(o.at) for o in sc.obstacles] + (
-        [] if sc.goal is None else [np.array(sc.goal.at)]
-    )
-    for q in pts:
-        lo = np.minimum(lo, q)
-        hi = np.maximum(hi, q)
-    pad = 0.05 * float(np.max(hi - lo)) + 1.0
+    lo, hi = view_limits(result)
     if dim == 3:
         ax = fig.add_subplot(projection="3d")
         _draw_scene(ax, result)
         (art,) = ax.plot(*frames[0].T, "o", ms=3, color="tab:blue")
-        ax.set_xlim(lo[0] - pad, hi[0] + pad)
-        ax.set_ylim(lo[1] - pad, hi[1] + pad)
-        ax.set_zlim(lo[2] - pad, hi[2] + pad)
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_zlim(lo[2], hi[2])
     else:
         ax = fig.add_subplot()
         if dim == 2:
             _draw_scene(ax, result)
             (art,) = ax.plot(frames[0, :, 0], frames[0, :, 1], "o", ms=3, color="tab:blue")
-            ax.set_ylim(lo[1] - pad, hi[1] + pad)
+            ax.set_ylim(lo[1], hi[1])
             ax.set_aspect("equal")
         else:
+            for o in sc.obstacles:
+                ax.axvspan(
+                    o.at[0] - o.safe_distance,
+                    o.at[0] + o.safe_distance,
+                    color="tab:red",
+                    alpha=0.15,
+                )
+            if sc.goal is not None:
+                ax.axvline(sc.goal.at[0], color="tab:green")
             (art,) = ax.plot(frames[0, :, 0], np.zeros(frames.shape[1]), "o", ms=3)
             ax.set_ylim(-1, 1)
-        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+            ax.set_yticks([])
+        ax.set_xlim(lo[0], hi[0])
     title = ax.set_title("")
 
     def update(k: int) -> tuple[Any, ...]:

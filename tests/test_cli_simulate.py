@@ -150,3 +150,17 @@ def test_1d_outputs(scen: Path, tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert (tmp_path / "o1" / "trajectories.png").stat().st_size > 0
     with Image.open(tmp_path / "a1.gif") as im:
         assert im.format == "GIF"
+
+
+def test_animation_view_holds_goal_and_safe_circles(scen: Path) -> None:
+    from fuzzynsb.scenario import load_scenario
+    from fuzzynsb.simplots import view_limits
+    from fuzzynsb.simulate import simulate
+
+    result = simulate(load_scenario(scen, overrides=["time.steps=5"]))
+    lo, hi = view_limits(result)
+    # goal (100, 100) with tolerance 20, obstacle (60, 50) with safe distance 12, robots in
+    # [0, 30]^2 moving less than 1 in five steps: the whole of each circle is in view
+    assert hi[0] >= 120 and hi[1] >= 120
+    assert lo[0] <= min(48, result.frames[..., 0].min())
+    assert lo[1] <= min(38, result.frames[..., 1].min())

@@ -34,11 +34,17 @@ from sphinx.util.nodes import nested_parse_with_titles
 __all__ = ["CliRefDirective", "OptDocRole", "ReproduceTableDirective", "cli_lines", "setup"]
 
 _SPECIAL = re.compile(r"([\\*`|_])")
+#: Option names in help texts (``--robots``, ``-h``): set as literals, so that they keep their
+#: hyphens (the smart-quotes transform would turn ``--`` into an en dash).
+_OPTION = re.compile(r"(?<![\w-])(--?[A-Za-z][\w-]*)")
 
 
 def _esc(text: str) -> str:
-    """Escape inline reST markup characters."""
-    return _SPECIAL.sub(r"\\\1", text)
+    """Escape inline reST markup characters; set option names as literals."""
+    parts = _OPTION.split(text)
+    return "".join(
+        f"``{part}``" if k % 2 else _SPECIAL.sub(r"\\\1", part) for k, part in enumerate(parts)
+    )
 
 
 def _help(parser: argparse.ArgumentParser, action: argparse.Action) -> str:
@@ -92,7 +98,7 @@ def _arguments(lines: list[str], parser: argparse.ArgumentParser) -> None:
         lines.append("")
 
 
-def _fix_width(parser: argparse.ArgumentParser, width: int = 88) -> None:
+def _fix_width(parser: argparse.ArgumentParser, width: int = 80) -> None:
     """Format usage at a fixed width, whatever the terminal of the build."""
     parser.formatter_class = functools.partial(argparse.HelpFormatter, width=width)
     sub = _subparsers(parser)
