@@ -390,3 +390,48 @@ def test_long_override_is_shortened_in_messages(tmp_path: Path) -> None:
     with pytest.raises(ScenarioError) as info:
         load_scenario(write(tmp_path, BASE), overrides=[bad])
     assert " ... " in str(info.value) and len(str(info.value)) < 400
+
+
+def _documented_defaults() -> dict[str, str]:
+    """``key -> default`` cells of the key table of docs/scenario.rst."""
+    text = (Path(__file__).resolve().parents[1] / "docs" / "scenario.rst").read_text("utf-8")
+    rows = text.split("   * - ")[1:]
+    out = {}
+    for row in rows:
+        cells = [c.strip() for c in row.split("\n     - ")]
+        if len(cells) >= 3 and cells[0].startswith("``"):
+            out[cells[0].strip("`")] = " ".join(cells[2].split())
+    return out
+
+
+def test_reference_page_documents_every_key_and_default(tmp_path: Path) -> None:
+    import fuzzynsb.scenario as scn
+
+    documented = _documented_defaults()
+    keys = {*scn._TOP_KEYS}
+    keys |= {f"robots.{k}" for k in scn._ROBOT_KEYS} | {f"robots.init.{k}" for k in scn._INIT_KEYS}
+    keys |= {f"obstacles[i].{k}" for k in scn._OBSTACLE_KEYS}
+    keys |= {f"goal.{k}" for k in scn._GOAL_KEYS} | {f"gains.{k}" for k in scn._GAIN_KEYS}
+    keys |= {f"time.{k}" for k in scn._TIME_KEYS}
+    assert keys <= set(documented), keys - set(documented)
+    # the numeric defaults on the page are the parser's: a file with only the rules key,
+    # and a goal without a tolerance
+    sc = load_scenario(write(tmp_path, "rules: rules.yaml\ngoal: {at: [500, 500]}\n"))
+    parsed = {
+        "robots.count": sc.robots.count,
+        "robots.dim": sc.robots.dim,
+        "robots.seed": sc.robots.seed,
+        "goal.tolerance": sc.goal.tolerance if sc.goal else None,
+        "gains.k_vo": sc.gains.k_vo,
+        "gains.k_vg": sc.gains.k_vg,
+        "time.dt": sc.time.dt,
+        "time.steps": sc.time.steps,
+        "time.tol": sc.time.tol,
+    }
+    for key, value in parsed.items():
+        cell = documented[key].split()[0].strip("`")
+        assert float(cell) == value, (key, cell, value)
+    assert sc.time.save_every == max(1, 5000 // 200)  # "max(1, steps // 200)"
+    assert "max(1, steps // 200)" in documented["time.save_every"]
+    assert sc.time.max_travel == sc.design.distance  # "d of the rules file"
+    assert sc.robots.box == ((0.0, 0.0), (100.0, 100.0))  # "[[0, ...], [100, ...]]"
