@@ -535,6 +535,13 @@ def simulate_starts(
         have not raised any reading's maximum (relative 1e-9): more runs only repeat the same
         equilibria.
 
+    Notes
+    -----
+    An adversarial start that has not converged within its share of the budget is continued
+    later from where it stopped (the Euler state is the positions, so the pieces form one
+    trajectory); its :class:`Observation` keeps the original start and the total number of
+    steps, which is what a replay needs.
+
     Returns
     -------
     tuple of Observation
@@ -551,8 +558,12 @@ def simulate_starts(
     adversarial = [next(starts) for _ in range(5 if dim < 3 else 6)]
     if dim == 1:
         adversarial = adversarial[:4]
-    queue: list[tuple[str, NDArray[np.float64]]] = adversarial[:3] + list(extra_starts)
-    queue += adversarial[3:]
+    fixed: list[tuple[str, NDArray[np.float64]]] = adversarial[:3] + list(extra_starts)
+    fixed += adversarial[3:]
+    # queue entries: (label, start, current positions, steps so far, slot in `out` or -1)
+    queue: list[tuple[str, NDArray[np.float64], NDArray[np.float64], int, int]] = [
+        (label, x, x, 0, -1) for label, x in fixed
+    ]
     out: list[Observation] = []
     n_fixed = len(queue)
     best: dict[str, float] = {name: -math.inf for name in READINGS}
@@ -564,36 +575,56 @@ def simulate_starts(
     while True:
         elapsed = time.perf_counter() - t0
         remaining = budget - elapsed
-        if remaining <= 0 or (max_runs is not None and len(out) >= max_runs):
+        if remaining <= 0 or (max_runs is not None and len(out) >= max_runs and not queue):
             break
-        if len(out) >= n_fixed and stale >= patience:
+        if not queue and stale >= patience:
             break
-        # the fixed starts share the budget evenly; later random runs may use half of the rest
+        # the fixed starts share the budget evenly; a continued one may finish in what is left
+        # (one converged run is worth more than several cut short); later random runs may use
+        # half of the rest
         share = 1.0 / max(len(queue), 2) if queue else 0.5
-        label, x0 = queue.pop(0) if queue else next(starts)
+        if queue:
+            label, x0, cur, done, slot = queue.pop(0)
+            if done > 0:
+                share = 1.0
+        else:
+            if max_runs is not None and len(out) >= max_runs:
+                break
+            label, x0 = next(starts)
+            cur, done, slot = x0, 0, -1
         steps = int(min(400_000, max(200, share * remaining / per_step)))
+        t_run = time.perf_counter()
         try:
-            run = aggregate(x0, force, d, dt=dt, max_steps=steps, tol=tol)
+            run = aggregate(cur, force, d, dt=dt, max_steps=steps, tol=tol)
         except SimulationError:
             continue
+        if run.steps >= 200:  # keep the step-cost estimate honest (the probe is optimistic)
+            per_step = max(per_step, (time.perf_counter() - t_run) / run.steps)
         final = np.asarray(run.positions, dtype=np.float64)
-        out.append(
-            Observation(
-                start=label,
-                positions=np.array(x0, dtype=np.float64),
-                final_positions=final,
-                dt=dt,
-                steps=int(run.steps),
-                converged=bool(run.converged),
-                max_speed=float(run.max_speed),
-                status=str(run.status),
-                final=_readings(final),
-                vdot0=_vdot_fast(np.asarray(x0, dtype=np.float64), force, d),
-            )
+        obs = Observation(
+            start=label,
+            positions=np.array(x0, dtype=np.float64),
+            final_positions=final,
+            dt=dt,
+            steps=done + int(run.steps),
+            converged=bool(run.converged),
+            max_speed=float(run.max_speed),
+            status=str(run.status),
+            final=_readings(final),
+            vdot0=_vdot_fast(np.asarray(x0, dtype=np.float64), force, d),
         )
+        if slot >= 0:
+            out[slot] = obs  # the same trajectory, continued (Euler state = positions)
+        else:
+            slot = len(out)
+            out.append(obs)
+        if not run.converged and slot < n_fixed and done + run.steps < 2_000_000:
+            # an adversarial start that has not settled yet: continue it later rather than
+            # drop it (a long run is one trajectory; the replay uses the total step count)
+            queue.append((label, x0, final, done + int(run.steps), slot))
         if run.converged:
             improved = False
-            for name, value in out[-1].final.items():
+            for name, value in obs.final.items():
                 if value > best[name] * (1 + 1e-9) + 1e-12:
                     best[name] = value
                     improved = True
