@@ -275,12 +275,16 @@ def _check_farthest(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]
     if second and third.status == "holds":
         return (
             "holds",
-            f"N = {ctx.robots}: R* = {cert.bound:.6g} ({len(cert.cells)} cells); "
+            f"N = {ctx.robots}: R* = {cert.bound:.6g} ({_cells(len(cert.cells))}); "
             f"check_certificate and the sympy re-check ({third.inequalities} inequalities) agree",
             None,
         )
     why = "; ".join(third.failures) or "check_certificate rejected it"
     return "not-proved", f"N = {ctx.robots}: certificate did not re-check: {why}", None
+
+
+def _cells(k: int) -> str:
+    return f"{k} cell" if k == 1 else f"{k} cells"
 
 
 def _check_vbound(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:

@@ -100,7 +100,8 @@ def format_report(report: Any) -> str:
         f"  theorem: {report.theorem or '-'}"
     )
     lines.append(
-        f"    farthest-robot R* = {_f(cert.bound, 6)} [{cert.status}; {len(cert.cells)} cells; "
+        f"    farthest-robot R* = {_f(cert.bound, 6)} [{cert.status}; "
+        f"{len(cert.cells)} cell{'' if len(cert.cells) == 1 else 's'}; "
         f"check_certificate {'ok' if report.certificate_checked else 'no'}; sympy re-check "
         f"{report.recheck.status} ({report.recheck.inequalities} inequalities)]"
     )
