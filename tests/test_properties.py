@@ -17,13 +17,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from hypothesis import event, given, settings
+from hypothesis import event, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 
 from fuzzynsb.certify import certify_radius
 from fuzzynsb.falsify import falsify_paper, simulation_dt
-from fuzzynsb.fis import load_design
+from fuzzynsb.fis import build_design, load_design
+from fuzzynsb.rules import partition_spec
 from fuzzynsb.strategies import designs
 from fuzzynsb.swarm import aggregate, aggregation_velocity
 from fuzzynsb.symbolic import vdot_sum_sq_bound
@@ -97,8 +98,17 @@ def _vdot_closed(p: np.ndarray, design: Any) -> float:
     return -0.5 * total
 
 
+# found by the thorough profile: N = 2 converges to the equilibrium s = d, i.e. R = R* = d/2
+_N2_AT_RSTAR = build_design(
+    partition_spec(
+        ["-1", "-1/2", "0", "1/2", "3/4"], ["-1/4", "-1/8", "0", "1/24", "1/4"], distance=1
+    )
+)
+
+
 @settings(max_examples=_n(8))
 @given(design=designs(), robots=robots_st, dim=dims_st, seed=seeds_st)
+@example(design=_N2_AT_RSTAR, robots=2, dim=2, seed=0)
 def test_simulated_radius_within_certified(design: Any, robots: int, dim: int, seed: int) -> None:
     cert = certify_radius(design, robots=robots, dim=dim)
     if cert.status != "proved" or cert.bound is None:
@@ -113,8 +123,16 @@ def test_simulated_radius_within_certified(design: Any, robots: int, dim: int, s
     r_end = _radius(run.positions)
     if run.converged:
         event("converged")
-        # an equilibrium cannot have R >= R*: there every farthest robot moves inward
-        assert r_end <= r_star * (1 + 1e-6)
+        # an equilibrium cannot have R >= R*: there every farthest robot moves inward. A
+        # converged run is only within tol of an equilibrium, which may sit exactly at R*
+        # (N = 2: R* = d/2); a final state a hair above R* must then be moving inward.
+        if r_end > r_star * (1 + 1e-9):
+            assert r_end - r_star <= 1e-3 * design.distance
+            e = _offsets(run.positions)
+            v = _velocity_ref(design, e)
+            r = np.sqrt(np.sum(e * e, axis=1))
+            far = np.flatnonzero(r >= r.max() * (1 - 1e-12))
+            assert all(float(np.dot(e[i], v[i])) < 0 for i in far)
     else:
         event("not converged")
         # R(t) <= max(R(0), R*) along the flow, up to one Euler step of travel
