@@ -51,11 +51,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dim", type=int, default=2)
     args = ap.parse_args(argv)
     print(
-        f"{'design':8} {'N':>5} {'status':>10} {'R*':>12} {'certify s':>10} "
+        f"{'design':10} {'N':>5} {'status':>10} {'R*':>12} {'cells':>5} {'certify s':>10} "
         f"{'check s':>8} {'float-grid s':>12} {'ratio':>8}"
     )
     worst = 0.0
-    for name in ("paper", "strong"):
+    # monotone piecewise-linear (paper, strong) and non-monotone linear-fractional
+    # (trapezoids: the search adds bounded cells below the tail for some N)
+    for name in ("paper", "strong", "trapezoids"):
         design = load_design(f"examples/{name}.yaml")
         for n in args.robots:
             best = np.inf
@@ -77,7 +79,8 @@ def main(argv: list[str] | None = None) -> int:
             worst = max(worst, best)
             shown = f"{cert.bound:.6f}" if cert.bound is not None else "-"
             print(
-                f"{name:8} {n:>5} {cert.status:>10} {shown:>12} {best:>10.3f} "
+                f"{name:10} {n:>5} {cert.status:>10} {shown:>12} {len(cert.cells):>5} "
+                f"{best:>10.3f} "
                 f"{t_check:>8.3f} {base:>12.4f} {best / base:>8.1f}"
                 + ("" if ok or cert.status != "proved" else "  CHECK FAILED")
             )
