@@ -586,7 +586,7 @@ def simulate_starts(
         if queue:
             label, x0, cur, done, slot = queue.pop(0)
             if done > 0:
-                share = 1.0
+                share = 0.9
         else:
             if max_runs is not None and len(out) >= max_runs:
                 break
@@ -598,8 +598,8 @@ def simulate_starts(
             run = aggregate(cur, force, d, dt=dt, max_steps=steps, tol=tol)
         except SimulationError:
             continue
-        if run.steps >= 200:  # keep the step-cost estimate honest (the probe is optimistic)
-            per_step = max(per_step, (time.perf_counter() - t_run) / run.steps)
+        if run.steps >= 200:  # track the step cost (the 20-step probe is optimistic)
+            per_step = 0.5 * per_step + 0.5 * (time.perf_counter() - t_run) / run.steps
         final = np.asarray(run.positions, dtype=np.float64)
         obs = Observation(
             start=label,
