@@ -16,7 +16,8 @@ Statuses of a result:
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable
+import sys
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -27,6 +28,8 @@ __all__ = [
     "LemmaContext",
     "LemmaResult",
     "get_lemma",
+    "obligation",
+    "obligation_main",
     "run_lemma",
     "run_lemmas",
 ]
@@ -382,3 +385,35 @@ def run_lemma(lemma: Lemma, ctx: LemmaContext) -> LemmaResult:
 def run_lemmas(ctx: LemmaContext, names: tuple[str, ...] | None = None) -> tuple[LemmaResult, ...]:
     """Run every registered obligation (or those in ``names``) for ``ctx``."""
     return tuple(run_lemma(lem, ctx) for lem in LEMMAS if names is None or lem.name in names)
+
+
+def obligation(name: str) -> tuple[Lemma, Callable[..., LemmaResult]]:
+    """The lemma ``name`` and a ``check(design, *, robots, dim, budget, seed)`` that runs it.
+
+    This is what each module in ``proofs/`` exposes as ``LEMMA, check``.
+    """
+    lemma = get_lemma(name)
+
+    def check(
+        design: object, *, robots: int = 30, dim: int = 2, budget: float = 3.0, seed: int = 0
+    ) -> LemmaResult:
+        """Run the obligation for ``design``."""
+        return run_lemma(lemma, LemmaContext(design, robots, dim, budget, seed))
+
+    return lemma, check
+
+
+def obligation_main(name: str, argv: Sequence[str] | None = None) -> int:
+    """Command line of a ``proofs/lemma_*.py`` file: ``[RULES.yaml] [N]``.
+
+    Prints the status next to the documented one and returns 0 when they agree.
+    """
+    from fuzzynsb.fis import load_design
+
+    args = list(sys.argv[1:] if argv is None else argv)
+    path = args[0] if args else "examples/paper.yaml"
+    robots = int(args[1]) if len(args) > 1 else 30
+    _, check = obligation(name)
+    res = check(load_design(path), robots=robots)
+    print(f"{res.name}: {res.status} (documented: {res.expected})\n  {res.detail}")
+    return 0 if res.status == res.expected else 1

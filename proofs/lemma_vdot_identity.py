@@ -16,25 +16,11 @@ from __future__ import annotations
 
 import sys
 
-from fuzzynsb.lemmas import LemmaContext, LemmaResult, get_lemma, run_lemma
+from fuzzynsb.lemmas import obligation, obligation_main
 
 __all__ = ["LEMMA", "check"]
 
-LEMMA = get_lemma("vdot_identity")
-
-
-def check(
-    design: object, *, robots: int = 30, dim: int = 2, budget: float = 3.0, seed: int = 0
-) -> LemmaResult:
-    """Run the obligation for ``design``."""
-    return run_lemma(LEMMA, LemmaContext(design, robots, dim, budget, seed))
-
+LEMMA, check = obligation("vdot_identity")
 
 if __name__ == "__main__":  # pragma: no cover
-    from fuzzynsb.fis import load_design
-
-    path = sys.argv[1] if len(sys.argv) > 1 else "examples/paper.yaml"
-    n = int(sys.argv[2]) if len(sys.argv) > 2 else 30
-    res = check(load_design(path), robots=n)
-    print(f"{res.name}: {res.status} (documented: {res.expected})\n  {res.detail}")
-    sys.exit(0 if res.status == res.expected else 1)
+    sys.exit(obligation_main("vdot_identity"))
