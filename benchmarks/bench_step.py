@@ -39,7 +39,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from fuzzynsb.fis import load_design  # noqa: E402
-from fuzzynsb.nsb import nsb_velocity  # noqa: E402
+from fuzzynsb.nsb import DEFAULT_RCOND, NULL_RCOND, nsb_velocity  # noqa: E402
 from fuzzynsb.swarm import pair_field  # noqa: E402
 
 __all__ = ["loop_nsb_step", "main"]
@@ -86,13 +86,13 @@ def loop_nsb_step(
         vo, no = np.zeros(dim), eye
         if rows:
             jo = np.array(rows)
-            jp = np.linalg.pinv(jo, rcond=1e-3)
+            jp = np.linalg.pinv(jo, rcond=DEFAULT_RCOND)
             vo = k_vo * jp @ np.array(errs)
             no = eye - jp @ jo
         nog = eye
         if og:
             jog = np.array(og)
-            nog = eye - np.linalg.pinv(jog, rcond=1e-3) @ jog
+            nog = eye - np.linalg.pinv(jog, rcond=NULL_RCOND) @ jog
         v[i] = vo + no @ vg + nog @ vs
     return v
 

@@ -44,14 +44,26 @@ eigen-decomposition of the ``n x n`` Gram matrix
 :math:`J^{+} = V \\Lambda^{+} V^{\\mathsf T} J^{\\mathsf T}` and
 :math:`J^{+} J = V_r V_r^{\\mathsf T}` (kept eigenvectors). Singular values at most
 ``rcond`` times the largest (eigenvalues at most ``rcond**2`` times the largest) count as zero,
-which bounds the amplification of the obstacle errors by ``1/rcond``. Consequences:
+which bounds the amplification of the obstacle errors by ``1/rcond`` (:math:`\\lVert J^{+}
+\\rVert \\le 1/(\\text{rcond}\\,\\sigma_{\\max})` and :math:`\\sigma_{\\max} \\ge 1` for unit rows).
+Two unit rows at an angle :math:`\\theta` have singular values :math:`\\sqrt2\\cos(\\theta/2)`
+and :math:`\\sqrt2\\sin(\\theta/2)`, so with the default ``rcond = 0.05`` rows within
+:math:`2\\arctan(0.05) \\approx 5.7°` of parallel (or of opposite) count as parallel. A smaller
+cut-off lets a robot inside two overlapping safe discs be thrown sideways: with ``1e-3``, a
+robot whose two obstacle rows were 0.18° apart got an obstacle velocity of 326 from distance
+errors below 0.62. The cut-off is for the obstacle stack :math:`J_o` (its pseudo-inverse
+amplifies the errors); the projector :math:`N_{og}` only needs the numerical rank of
+:math:`J_{og}` and uses :data:`NULL_RCOND` (``1e-6``: the Gram matrix squares the singular
+values, so a smaller cut-off would fall below rounding), so the swarm velocity has no component
+along a row of the obstacle or goal tasks. Consequences:
 
 * 0 active rows: :math:`J^{+} = 0`, :math:`N = I`;
 * 1 row: :math:`J^{+} = J^{\\mathsf T}` (the paper's transpose is then exact);
 * independent rows (2 obstacles in 2-D not in line with the robot): the exact inverse; the
   obstacle task then uses all ``n`` directions, :math:`N_o = 0` and goal and swarm are off;
-* parallel rows or more rows than ``n``: the least-squares, minimum-norm compromise (two
-  identical rows average their errors; opposite rows take half the difference).
+* parallel (or nearly parallel, see above) rows or more rows than ``n``: the least-squares,
+  minimum-norm compromise (two identical rows average their errors; opposite rows take half
+  the difference).
 
 A robot exactly on an obstacle's centre uses the direction :math:`+e_1` (deterministic, never
 NaN).
@@ -79,6 +91,7 @@ from fuzzynsb.swarm import ForceFunction, pair_field
 
 __all__ = [
     "DEFAULT_RCOND",
+    "NULL_RCOND",
     "NSBVelocity",
     "gram_pinv",
     "nsb_velocity",
@@ -86,8 +99,13 @@ __all__ = [
     "pinv_and_null_projector",
 ]
 
-#: Default relative cut-off for singular values of the stacked Jacobians.
-DEFAULT_RCOND = 1e-3
+#: Default relative cut-off for singular values of the obstacle stack :math:`J_o` (for
+#: :math:`v_o = k_{vo} J_o^{+}\tilde\sigma_o` and :math:`N_o`): bounds the amplification of the
+#: obstacle errors by ``1 / DEFAULT_RCOND = 20``.
+DEFAULT_RCOND = 0.05
+#: Relative cut-off of the numerical rank of :math:`J_{og}` for :math:`N_{og}` (a projector only,
+#: nothing is amplified): rows count as parallel only to rounding.
+NULL_RCOND = 1e-6
 
 
 def gram_pinv(
@@ -206,7 +224,7 @@ class NSBVelocity:
         Smallest robot-robot distance at these positions (``inf`` below two robots).
     status:
         ``"ok"``, or ``"swarm-off"`` when the swarm task is fully projected away for at least
-        one robot (e.g. an active obstacle plus the goal in 2-D).
+        one robot (an active obstacle plus the goal in 2-D, or the goal alone in 1-D).
     """
 
     velocity: NDArray[np.float64]
@@ -256,7 +274,8 @@ def nsb_velocity(
     k_vg:
         Goal gain; positive attracts.
     rcond:
-        Relative singular-value cut-off of the pseudo-inverses.
+        Relative singular-value cut-off of the obstacle stack's pseudo-inverse (:math:`v_o`,
+        :math:`N_o`); :math:`N_{og}` uses :data:`NULL_RCOND`.
 
     Returns
     -------
@@ -294,7 +313,8 @@ def nsb_velocity(
 
     # Robots with no active obstacle: N_o = I and N_og = I - g g^T (or I without goal).
     velocity = v_g + v_s - g_hat * np.einsum("ij,ij->i", g_hat, v_s)[:, None]
-    swarm_off = False
+    # in 1-D an active goal alone leaves N_og = 1 - g^2 = 0: the swarm task is off
+    swarm_off = dim == 1 and bool(goal_active.any())
     busy = np.flatnonzero(obs_active.any(axis=1)) if obs_active.size else np.zeros(0, int)
     if busy.size:
         jo = rows[busy]
@@ -303,7 +323,7 @@ def nsb_velocity(
         vo_b = float(k_vo) * np.einsum("bij,bj->bi", gram_plus, rhs)
         n_o = eye[None] - proj_o
         jog = np.concatenate([jo, g_hat[busy][:, None, :]], axis=1)
-        _, proj_og = gram_pinv(jog, rcond=rcond)
+        _, proj_og = gram_pinv(jog, rcond=NULL_RCOND)
         n_og = eye[None] - proj_og
         v_o[busy] = vo_b
         velocity[busy] = (
@@ -311,7 +331,7 @@ def nsb_velocity(
             + np.einsum("bij,bj->bi", n_o, v_g[busy])
             + np.einsum("bij,bj->bi", n_og, v_s[busy])
         )
-        swarm_off = bool(np.any(np.all(np.abs(n_og) < 1e-12, axis=(1, 2))))
+        swarm_off = swarm_off or bool(np.any(np.all(np.abs(n_og) < 1e-12, axis=(1, 2))))
     return NSBVelocity(
         velocity=velocity,
         v_o=v_o,

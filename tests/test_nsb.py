@@ -11,7 +11,13 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from fuzzynsb.errors import InputError
-from fuzzynsb.nsb import DEFAULT_RCOND, nsb_velocity, obstacle_rows, pinv_and_null_projector
+from fuzzynsb.nsb import (
+    DEFAULT_RCOND,
+    NULL_RCOND,
+    nsb_velocity,
+    obstacle_rows,
+    pinv_and_null_projector,
+)
 
 U = [-10.0, -6.0, -3.0, 0.0, 10.0, 25.0, 50.0]
 A = [-1.0, -0.6, -0.3, 0.0, 0.2, 0.5, 1.0]
@@ -60,7 +66,7 @@ def reference_nsb(p, obstacles, safe, goal, tol, k_vo, k_vg, rcond=DEFAULT_RCOND
         og = rows + ([grow] if grow is not None else [])
         if og:
             jog = np.array(og)
-            nog = eye - np.linalg.pinv(jog, rcond=rcond) @ jog
+            nog = eye - np.linalg.pinv(jog, rcond=NULL_RCOND) @ jog
         else:
             nog = eye
         out[i] = vo + no @ vg + nog @ vs
@@ -95,7 +101,7 @@ def test_pinv_penrose_conditions(j: np.ndarray) -> None:
     pinv, nul = pinv_and_null_projector(j[None])
     x = pinv[0]
     s = np.linalg.svd(j, compute_uv=False)
-    if s.size and s.max() > 0 and s[s > 0].min() <= 1e-2 * s.max():
+    if s.size and s.max() > 0 and s[s > 0].min() <= 2 * DEFAULT_RCOND * s.max():
         return  # truncation on purpose: the Penrose identities hold for the truncated J only
     scale = 1.0 + float(np.abs(j).max()) * (1.0 + float(np.abs(x).max()))
     np.testing.assert_allclose(j @ x @ j, j, atol=1e-9 * scale**2)
@@ -248,3 +254,34 @@ def test_errors() -> None:
         nsb_velocity(np.zeros((1, 2)), force, D, obstacles=np.zeros((1, 2)))
     with pytest.raises(InputError):
         pinv_and_null_projector(np.zeros((2, 2)))
+
+
+def test_one_dimension_goal_switches_the_swarm_off() -> None:
+    # in 1-D the goal row spans the line: N_og = 0, so only the goal moves the robots
+    p = np.array([[0.0], [3.0], [40.0]])
+    r = nsb_velocity(p, force, D, goal=np.array([100.0]), goal_tolerance=1.0, k_vg=0.1)
+    assert r.status == "swarm-off"
+    np.testing.assert_allclose(r.velocity, 0.1 * (100.0 - p))
+    np.testing.assert_allclose(
+        r.velocity, reference_nsb(p, [], [], np.array([100.0]), 1.0, -1, 0.1)
+    )
+    # no robot outside the tolerance: the swarm task is back
+    r = nsb_velocity(p, force, D, goal=np.array([3.0]), goal_tolerance=50.0, k_vg=0.1)
+    assert r.status == "ok"
+
+
+def test_nearly_parallel_rows_are_not_amplified() -> None:
+    # two overlapping discs, the robot inside both; their rows are 0.17 degrees apart
+    p = [10.0, 0.0]
+    obs = [[0.0, 0.0], [0.0, 0.03]]
+    safe = [10.6, 10.2]
+    rows = np.array([(np.array(p) - o) / np.linalg.norm(np.array(p) - o) for o in np.array(obs)])
+    pairs = zip(np.array(obs), safe, strict=True)
+    errs = np.array([np.linalg.norm(np.array(p) - o) - s for o, s in pairs])
+    assert np.degrees(np.arccos(rows[0] @ rows[1])) < 0.2
+    # the exact inverse would throw the robot sideways at a speed of hundreds
+    assert np.linalg.norm(np.linalg.solve(rows, -1.0 * errs)) > 100
+    r = one_robot(p, obs, safe, k_vo=-1.0)
+    # treated as one obstacle: pushed out along +x by the mean error, (0.6 + 0.2) / 2
+    np.testing.assert_allclose(r.v_o[0], [0.4, 0.0], atol=2e-3)
+    assert np.linalg.norm(r.v_o[0]) <= np.linalg.norm(errs) / DEFAULT_RCOND

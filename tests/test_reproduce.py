@@ -233,3 +233,39 @@ def test_plan_size_counts_simulations() -> None:
 def test_module_doctests() -> None:
     result = doctest.testmod(rp, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
+
+
+COMMITTED = ROOT / "docs" / "_static" / "reproduce"
+
+
+def test_committed_outputs_are_a_full_default_run() -> None:
+    # docs/_static/reproduce is what the reproduce page shows: one full run with the defaults
+    table = json.loads((COMMITTED / "table1.json").read_text(encoding="utf-8"))
+    assert table["options"] == rp.default_options().to_dict()
+    assert table["status"] == "ok"
+    for row in table["rows"]:
+        assert row["R_star_status"] == "proved" and row["converged"] == row["seeds"] == 5
+        assert row["R_star"] >= max(run["max_radius"] for run in row["runs"])
+    assert (COMMITTED / "table1.md").read_text(encoding="utf-8") == rp.markdown_table(table)
+    names = {p.name for p in COMMITTED.iterdir()}
+    assert names == {"table1.csv", "table1.md", "table1.json", "fig5.png", "fig6.png",
+                     "fig7.png", "figures.json"}  # fmt: skip
+
+
+def test_reproduce_page_quotes_the_committed_figures() -> None:
+    figures = json.loads((COMMITTED / "figures.json").read_text(encoding="utf-8"))
+    runs = {(r["k_vo"], r["k_vg"]): r for r in figures["fig7"]}
+    page = (ROOT / "docs" / "reproduce.rst").read_text(encoding="utf-8")
+    page = " ".join(page.split())
+    times = [runs[(-1.0, k)]["time_to_goal"] for k in (0.01, 0.02, 0.05)]
+    assert "the times to goal are {:g}, {:g} and {:g}".format(*times) in page
+    at_02 = [runs[(k, 0.02)]["time_to_goal"] for k in (-0.5, -1.0, -2.0)]
+    assert "({:g}, {:g}, {:g} for".format(*at_02) in page
+    spread = max(at_02) / min(at_02) - 1
+    assert 0.10 < spread <= 0.15  # "at most 15 %"
+    switches = [runs[(k, 0.01)]["obstacle_switches"] for k in (-0.5, -1.0, -2.0)]
+    assert "({}, {}, {} at".format(*switches) in page
+    for k_vg in (0.01, 0.02, 0.05):  # "grows with |k_vo| at every k_vg"
+        s = [runs[(k, k_vg)]["obstacle_switches"] for k in (-0.5, -1.0, -2.0)]
+        assert s == sorted(s)
+    assert sum(r["reached_goal"] == 0.95 for r in runs.values()) == 2  # "in two runs"

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from fuzzynsb.errors import SimulationError
+from fuzzynsb.nsb import DEFAULT_RCOND, NULL_RCOND
 from fuzzynsb.scenario import Scenario, load_scenario
 from fuzzynsb.simulate import obstacle_clearance, simulate
 
@@ -55,12 +56,12 @@ def reference_step(p: np.ndarray, sc: Scenario) -> np.ndarray:
         vo, no = np.zeros(dim), eye
         if rows:
             jo = np.array(rows)
-            jp = np.linalg.pinv(jo, rcond=1e-3)
+            jp = np.linalg.pinv(jo, rcond=DEFAULT_RCOND)
             vo, no = sc.gains.k_vo * jp @ np.array(errs), eye - jp @ jo
         nog = eye
         if og:
             jog = np.array(og)
-            nog = eye - np.linalg.pinv(jog, rcond=1e-3) @ jog
+            nog = eye - np.linalg.pinv(jog, rcond=NULL_RCOND) @ jog
         new[i] = p[i] + (vo + no @ vg + nog @ vs) * sc.time.dt
     return new
 
@@ -212,3 +213,22 @@ def test_progress_callback(tmp_path: Path) -> None:
     calls: list[int] = []
     simulate(sc, progress=calls.append)
     assert calls == [1] * 7
+
+
+def test_overlapping_obstacles_do_not_throw_robots(tmp_path: Path) -> None:
+    # two safe discs whose centres are 0.13 apart; with a cut-off of 1e-3 on the
+    # pseudo-inverse this run stopped at step 83 (a robot would have jumped 26.6)
+    sc = scenario(
+        tmp_path,
+        "robots: {count: 8, init: {box: [[0, 0], [20, 20]]}, seed: 61}\n"
+        "obstacles:\n  - {at: [50, 50], safe_distance: 15}\n"
+        "  - {at: [49.9586, 49.8739], safe_distance: 14.5423}\n"
+        "goal: {at: [100, 100], tolerance: 20}\n"
+        "gains: {k_vo: -6.0445, k_vg: 0.1}\n"
+        "time: {dt: 0.05, steps: 800, save_every: 1, tol: 0}\n",
+    )
+    r = simulate(sc)
+    step = np.linalg.norm(np.diff(r.frames, axis=0), axis=2).max()
+    assert r.steps == 800 and step < 2.0
+    assert r.min_clearance.min() >= -step
+    assert r.min_clearance.min() < 0  # the discs were in the way
