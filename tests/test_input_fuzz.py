@@ -123,3 +123,34 @@ def test_scenario_overrides_never_crash(tmp_path_factory: Any, data: st.DataObje
     )
     with contextlib.suppress(ScenarioError, RuleFileError):
         load_scenario(target, overrides=[f"{key}={value}"])
+
+
+@settings(max_examples=40)
+@given(st.data())
+def test_mutated_scenarios_run_or_exit_2_through_the_cli(
+    tmp_path_factory: Any, data: st.DataObject
+) -> None:
+    # the whole command, not only the parser: a mutated scenario either runs (exit 0) or
+    # stops with one error line (exit 2), also when the run itself has to stop
+    import io
+
+    from fuzzynsb.cli import main
+
+    path = data.draw(st.sampled_from([p for p in _paths(SCENARIO) if p[:1] != ("rules",)]))
+    mutated = _mutate(SCENARIO, path, data.draw(ODD_VALUES), data.draw(st.booleans()))
+    folder = tmp_path_factory.mktemp("fuzzcli")
+    (folder / "paper.yaml").write_text((EXAMPLES / "paper.yaml").read_text())
+    target = folder / "scenario.yaml"
+    target.write_text(yaml.safe_dump(mutated))
+    with contextlib.suppress(ScenarioError, RuleFileError):
+        if load_scenario(target).robots.count > 200:
+            return  # valid, but too many robots for a quick run
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(["simulate", str(target), "--set", "time.steps=3", "--json"])
+    assert code in (0, 2), err.getvalue()
+    if code == 2:
+        lines = err.getvalue().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("fuzzynsb simulate: error: ")
+    else:
+        assert '"steps"' in out.getvalue()
