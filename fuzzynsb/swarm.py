@@ -213,18 +213,21 @@ def pair_field(
             row_part -= g.sum(axis=1)[:, None] * q[lo:hi]
             col_part = g.T @ q[lo:hi]
             col_part -= g.sum(axis=0)[:, None] * q[lo:]
-        for r in slow:  # rare: nearly or exactly coincident robots, exact differences
-            i = lo + int(r)
-            diff = p[i + 1 :] - p[i]
-            sr = np.sqrt(np.einsum("jk,jk->j", diff, diff))
+        if slow.size:  # rare: nearly or exactly coincident robots, exact differences
+            # rows `slow` against columns lo..N at once, (k, width, n) <= chunk * N * n entries
+            diff = p[None, lo:, :] - p[lo + slow, None, :]
+            sr = np.sqrt(np.einsum("rjk,rjk->rj", diff, diff))
+            later = np.arange(width)[None, :] > slow[:, None]  # pairs i < j only
             fr = np.asarray(force(sr - d), dtype=np.float64)
-            w = np.zeros_like(diff)
+            fr[~later] = 0.0
             pos = sr > 0
-            w[pos] = (fr[pos] / sr[pos])[:, None] * diff[pos]
-            w[~pos, 0] = fr[~pos]  # coincident: direction +e_1 from i to the later j
-            row_part[r] += w.sum(axis=0)
-            col_part[i + 1 - lo :] -= w
-            row_min[r] = sr.min() if sr.size else np.inf
+            gr = np.zeros_like(sr)
+            np.divide(fr, sr, out=gr, where=pos)
+            w = gr[:, :, None] * diff
+            w[:, :, 0] += np.where(pos, 0.0, fr)  # coincident: direction +e_1 from i to j
+            row_part[slow] += w.sum(axis=1)
+            col_part -= w.sum(axis=0)
+            row_min[slow] = np.where(later, sr, np.inf).min(axis=1)
         col_part[:rows] += row_part
         return col_part, row_min, float(row_min.min()) if rows else math.inf
 

@@ -209,3 +209,20 @@ def test_threads_do_not_change_the_result() -> None:
         assert m1 == m2 == 0.0
     with pytest.raises(InputError):
         pair_field(p, force, D, workers=0)
+
+
+@pytest.mark.parametrize("chunk", [1, 4, None])
+def test_many_coincident_and_near_coincident_robots(chunk: int | None) -> None:
+    # clusters of identical robots and near-duplicates spread over several blocks: every row
+    # takes the exact-difference path, which must still match the per-robot reference
+    rng = np.random.default_rng(21)
+    centres = rng.uniform(0, 30, (3, 2))
+    p = np.repeat(centres, 5, axis=0)
+    p[::4] += rng.uniform(-1e-9, 1e-9, p[::4].shape)
+    p = np.vstack([p, rng.uniform(0, 30, (4, 2))])
+    rng.shuffle(p)
+    got, smin = pair_field(p, force, D, chunk=chunk)
+    ref = np.array(reference_velocity(p.tolist()))
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
+    assert smin == min(math.dist(a, b) for a, b in itertools.combinations(p.tolist(), 2))
+    np.testing.assert_allclose(got.sum(axis=0), 0.0, atol=1e-9)
