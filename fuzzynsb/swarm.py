@@ -77,17 +77,26 @@ _MAX_WORKERS = 2
 #: Pairs closer than this fraction of the swarm's extent are summed with exact differences.
 _NEAR = 1e-6
 
+#: Swarms up to this size are evaluated in one block by default.
+_SMALL = 64
+
 
 def default_chunk(n_robots: int) -> int:
     """Rows per block used when ``chunk`` is ``None``: about 2**17 pair entries per block.
 
+    Above 64 robots a block has at most a quarter of the rows: a block of rows ``lo..hi``
+    evaluates columns ``lo..N``, so fewer rows per block waste less on the pairs ``j <= i``.
+
     >>> default_chunk(20000)
     6
-    >>> default_chunk(10)
-    10
+    >>> default_chunk(200), default_chunk(10)
+    (50, 10)
     """
     n = max(int(n_robots), 1)
-    return max(1, min(n, _CHUNK_ELEMENTS // n))
+    rows = min(n, _CHUNK_ELEMENTS // n)
+    if n > _SMALL:
+        rows = min(rows, -(-n // 4))
+    return max(1, rows)
 
 
 def _as_positions(positions: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -173,13 +182,14 @@ def pair_field(
     out = np.zeros((n_rob, dim), dtype=np.float64)
     if n_rob < 2:
         return out, math.inf
-    c = _check_chunk(chunk, n_rob)
+    c = min(_check_chunk(chunk, n_rob), n_rob)
     # The dynamics are translation invariant: centring the positions keeps the matrix-product
     # form below accurate when the swarm is far from the origin.
     q = p - p.mean(axis=0)
     extent = float(np.max(np.abs(q))) if np.all(np.isfinite(q)) else math.inf
     near = _NEAR * max(extent, d)
     cols = [np.ascontiguousarray(q[:, k]) for k in range(dim)]
+    lower = np.tri(c, dtype=bool)  # [r, j] with j <= r, shared by every block
 
     def block(lo: int) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
         # Rows lo..hi against columns lo..N; each unordered pair i < j is visited once and
@@ -202,7 +212,7 @@ def pair_field(
                 key="force",
                 expected="an array of the same shape as its input",
             )
-        s[:, :rows][np.tril_indices(rows)] = np.inf  # pairs j <= i: self, or seen by row j
+        s[:, :rows][lower[:rows, :rows]] = np.inf  # pairs j <= i: self, or seen by row j
         row_min = s.min(axis=1)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             g = np.divide(f, s, out=tmp)
@@ -302,7 +312,7 @@ def min_pair_distance(positions: NDArray[np.float64], *, chunk: int | None = Non
     n_rob = p.shape[0]
     if n_rob < 2:
         return math.inf
-    c = _check_chunk(chunk, n_rob)
+    c = min(_check_chunk(chunk, n_rob), n_rob)
     best = math.inf
     for lo in range(0, n_rob, c):
         hi = min(lo + c, n_rob)
