@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fuzzynsb.errors import SimulationError
 from fuzzynsb.nsb import DEFAULT_RCOND, NULL_RCOND
@@ -232,3 +234,40 @@ def test_overlapping_obstacles_do_not_throw_robots(tmp_path: Path) -> None:
     assert r.steps == 800 and step < 2.0
     assert r.min_clearance.min() >= -step
     assert r.min_clearance.min() < 0  # the discs were in the way
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    dim=st.integers(1, 3),
+    robots=st.integers(1, 6),
+    seed=st.integers(0, 10**6),
+    n_obstacles=st.integers(1, 4),
+    k_vo=st.floats(-8.0, -0.2),
+    k_vg=st.floats(0.01, 0.5),
+)
+def test_no_robot_enters_a_safe_distance_by_more_than_one_step(
+    dim: int, robots: int, seed: int, n_obstacles: int, k_vo: float, k_vg: float
+) -> None:
+    from fuzzynsb.errors import ScenarioError
+    from fuzzynsb.reproduce import make_scenario, paper_design
+
+    rng = np.random.default_rng(seed)
+    obstacles = [
+        (rng.uniform(20, 70, dim).tolist(), float(rng.uniform(3, 20))) for _ in range(n_obstacles)
+    ]
+    goal = (rng.uniform(90, 110, dim).tolist(), float(rng.uniform(0, 10)))
+    try:
+        sc = make_scenario(
+            paper_design(), robots=robots, seed=seed, box=([0] * dim, [15] * dim), dt=0.05,
+            steps=300, save_every=1, obstacles=obstacles, goal=goal, k_vo=k_vo, k_vg=k_vg,
+        )  # fmt: skip
+    except ScenarioError:
+        return  # a robot or the goal inside a safe distance: not a valid start
+    r = simulate(sc)
+    travel = np.linalg.norm(np.diff(r.frames, axis=0), axis=2)  # (steps, robots)
+    # per robot: its smallest clearance over the run against its own largest step
+    diff = r.frames[:, :, None, :] - sc.obstacle_centers[None, None, :, :]
+    clearance = np.linalg.norm(diff, axis=3) - sc.safe_distances  # (frames, robots, obstacles)
+    worst = clearance.min(axis=(0, 2))
+    biggest = travel.max(axis=0) if travel.size else np.zeros(robots)
+    assert np.all(worst >= -biggest - 1e-9)
