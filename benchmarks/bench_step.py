@@ -15,6 +15,11 @@ It measures, in the same process:
    evaluation; target 5e7/s) and the peak memory of one evaluation;
 3. N = 20,000 in 2-D: peak memory of one full NSB velocity evaluation (target <= 2 GiB).
 
+With ``--overlap`` it also runs the experiment behind the pseudo-inverse cut-off of
+:mod:`fuzzynsb.nsb` (``docs/nsb.rst``): 150 random runs of 8 robots passing two overlapping safe
+discs, with the old cut-off ``1e-3`` and the default, counting runs that had to stop (a robot
+would jump farther than ``d`` in one step), the largest step and entries deeper than one step.
+
 Peak memory is reported twice: the peak of Python/numpy allocations during the call
 (``tracemalloc``) and the process's maximum resident set size (``resource.getrusage``), which
 includes the interpreter and libraries.
@@ -120,11 +125,54 @@ def _rss_mib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
+def overlap_experiment(runs: int = 150) -> int:
+    """Overlapping safe discs with the old (``1e-3``) and the default pseudo-inverse cut-off."""
+    from fuzzynsb.errors import ScenarioError, SimulationError
+    from fuzzynsb.reproduce import make_scenario, paper_design
+    from fuzzynsb.simulate import simulate
+
+    design = paper_design()
+    print(f"[5] {runs} runs, 8 robots past two overlapping safe discs, 800 steps")
+    for rcond in (1e-3, DEFAULT_RCOND):
+        rng = np.random.default_rng(1)
+        stopped = made = deeper = 0
+        largest = 0.0
+        for t in range(runs):
+            centre = np.array([50.0, 50.0])
+            offset = rng.normal(size=2) * rng.uniform(0.1, 3)
+            discs = [(centre.tolist(), 15.0), ((centre + offset).tolist(), 15 + rng.uniform(-2, 2))]
+            try:
+                sc = make_scenario(
+                    design, robots=8, seed=t, box=([0, 0], [20, 20]), dt=0.05, steps=800,
+                    obstacles=discs, goal=([100.0, 100.0], 20.0),
+                    k_vo=-float(rng.uniform(1, 10)), k_vg=0.1, save_every=1,
+                )  # fmt: skip
+            except ScenarioError:
+                continue
+            made += 1
+            try:
+                res = simulate(sc, rcond=rcond)
+            except SimulationError:
+                stopped += 1
+                continue
+            step = float(np.linalg.norm(np.diff(res.frames, axis=0), axis=2).max())
+            largest = max(largest, step)
+            deeper += bool(res.min_clearance.min() < -step)
+        print(
+            f"    rcond = {rcond:g}: {made} runs, {stopped} stopped, largest step of the others "
+            f"{largest:.2f}, {deeper} entered a disc deeper than one step"
+        )
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark and print its figures."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip N = 20,000")
+    ap.add_argument("--overlap", action="store_true", help="only the overlapping-discs experiment")
     args = ap.parse_args(argv)
+    if args.overlap:
+        return overlap_experiment()
     design = load_design(ROOT / "examples" / "paper.yaml")
     force: Force = design.force
     d = design.distance

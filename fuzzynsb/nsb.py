@@ -50,12 +50,13 @@ Two unit rows at an angle :math:`\\theta` have singular values :math:`\\sqrt2\\c
 and :math:`\\sqrt2\\sin(\\theta/2)`, so with the default ``rcond = 0.05`` rows within
 :math:`2\\arctan(0.05) \\approx 5.7°` of parallel (or of opposite) count as parallel. A smaller
 cut-off lets a robot inside two overlapping safe discs be thrown sideways: with ``1e-3``, a
-robot whose two obstacle rows were 0.18° apart got an obstacle velocity of 326 from distance
-errors below 0.62. The cut-off is for the obstacle stack :math:`J_o` (its pseudo-inverse
-amplifies the errors); the projector :math:`N_{og}` only needs the numerical rank of
-:math:`J_{og}` and uses :data:`NULL_RCOND` (``1e-6``: the Gram matrix squares the singular
-values, so a smaller cut-off would fall below rounding), so the swarm velocity has no component
-along a row of the obstacle or goal tasks. Consequences:
+robot whose two obstacle rows are 0.17° apart, with distance errors -0.6 and -0.2, gets
+:math:`v_o = (0.6, 133.3)` for ``k_vo = -1`` (``(0.4, 0.0)`` with 0.05; ``docs/nsb.rst``).
+The cut-off is for the obstacle stack :math:`J_o` (its pseudo-inverse amplifies the errors);
+the projector :math:`N_{og}` only needs the numerical rank of :math:`J_{og}` and uses
+:data:`NULL_RCOND` (``1e-6``: the Gram matrix squares the singular values, so a smaller cut-off
+would fall below rounding), so the swarm velocity has no component along a row of the obstacle
+or goal tasks. Consequences:
 
 * 0 active rows: :math:`J^{+} = 0`, :math:`N = I`;
 * 1 row: :math:`J^{+} = J^{\\mathsf T}` (the paper's transpose is then exact);
