@@ -2,8 +2,9 @@
 
 Run from the repository root::
 
-    python benchmarks/bench_step.py            # everything (about a minute)
+    python benchmarks/bench_step.py            # sections 1-4 (about 20 s)
     python benchmarks/bench_step.py --quick    # skip N = 20,000
+    python benchmarks/bench_step.py --overlap  # only the overlapping-discs experiment (~1 min)
 
 It measures, in the same process:
 
