@@ -109,10 +109,17 @@ def parse_yaml_text(
         raise error(f"invalid YAML: {problem}", file=source, line=line) from None
     except yaml.YAMLError as exc:
         raise error(f"invalid YAML: {exc}", file=source) from None
+    except RecursionError:
+        raise error("invalid YAML: nested too deeply", file=source) from None
+    except ValueError as exc:  # e.g. a value PyYAML's constructors reject outright
+        raise error(f"invalid YAML: {exc}", file=source) from None
     lines: dict[KeyPath, int] = {}
     raw: dict[KeyPath, str] = {}
     if node is not None:
-        _walk(node, (), lines, raw, source, error)
+        try:
+            _walk(node, (), lines, raw, source, error)
+        except RecursionError:
+            raise error("invalid YAML: nested too deeply", file=source) from None
     return YamlDocument(path=source, data=data, lines=lines, raw=raw)
 
 
@@ -125,7 +132,7 @@ def load_yaml(path: str | Path, *, error: type[InputError] = InputError) -> Yaml
         raise error("file not found", file=p, expected="a readable YAML file") from None
     except IsADirectoryError:
         raise error("is a directory", file=p, expected="a readable YAML file") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError) as exc:  # ValueError: a NUL in the path
         raise error(
             f"cannot read file: {exc}", file=p, expected="a readable UTF-8 YAML file"
         ) from None

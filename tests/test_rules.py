@@ -301,3 +301,14 @@ def test_partition_errors(partition: dict[str, Any], fragment: str) -> None:
         parse_rules({"distance": 10, "partition": partition})
     assert fragment in str(info.value)
     assert (info.value.key or "").startswith("partition")
+
+
+def test_deeply_nested_yaml_is_a_clean_error(tmp_path: Path) -> None:
+    p = write(tmp_path, "distance: " + "[" * 3000 + "]" * 3000 + "\n")
+    with pytest.raises(RuleFileError, match="nested too deeply"):
+        load_rules(p)
+
+
+def test_nul_in_path_is_a_clean_error() -> None:
+    with pytest.raises(RuleFileError, match="cannot read"):
+        load_rules("a\0b.yaml")
