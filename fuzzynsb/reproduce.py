@@ -68,7 +68,7 @@ from numpy.typing import NDArray
 
 from fuzzynsb.errors import InputError, ScenarioError
 from fuzzynsb.fis import Design, build_design
-from fuzzynsb.paper import diameter, paper_bound
+from fuzzynsb.paper import diameter, paper_bound, reading_values
 from fuzzynsb.rules import RuleSpec, Variable, parse_rules, partition_spec
 from fuzzynsb.scenario import Gains, Goal, Obstacle, Robots, Scenario, TimeGrid
 from fuzzynsb.simulate import SimulationResult, obstacle_clearance, simulate
@@ -741,11 +741,7 @@ def _seed_run(result: SimulationResult, seed: int, sigma: float) -> SeedRun:
     p = result.final_positions
     shape = swarm_shape(p)
     diam = diameter(p)
-    holds = {
-        "sum_sq": shape.sum_sq <= sigma * sigma,
-        "max_radius": shape.max_radius <= sigma,
-        "diameter": diam <= sigma,
-    }
+    holds = {name: ok for name, (_, _, ok) in reading_values(p, sigma).items()}
     return SeedRun(
         seed=seed,
         steps=result.steps,
