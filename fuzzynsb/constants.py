@@ -38,7 +38,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from fuzzynsb.fis import Design, membership
+from fuzzynsb.fis import Design, membership, membership_exact
 
 __all__ = ["Conditions", "DesignConstants", "ExactConstants", "derive_constants", "fraction_str"]
 
@@ -203,7 +203,7 @@ def _exact(design: Design) -> tuple[ExactConstants, Conditions]:
     # pieces are normalised per interval; check the membership sum directly at the knots too
     if pou:
         pou = all(
-            sum((Fraction(_mu(t, x)) for t in spec.input.terms), Fraction(0)) == 1 for x in pts
+            sum((membership_exact(t, x) for t in spec.input.terms), Fraction(0)) == 1 for x in pts
         )
     peaks, centers = spec.peaks_exact, spec.centers_exact
     slopes, gamin, gamax, grmin, grmax = _slope_constants(peaks, centers, spec.nf)
@@ -226,12 +226,6 @@ def _exact(design: Design) -> tuple[ExactConstants, Conditions]:
     )
     del lo
     return exact, Conditions(zero, attraction, repulsion, monotone, pou, True)
-
-
-def _mu(term: Any, x: Fraction) -> Fraction:
-    from fuzzynsb.fis import membership_exact
-
-    return membership_exact(term, x)
 
 
 def _numeric(design: Design) -> tuple[dict[str, float], Conditions]:

@@ -46,7 +46,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fuzzynsb.errors import RuleFileError
-from fuzzynsb.rules import RuleSpec, Term, load_rules
+from fuzzynsb.membership import membership, membership_exact
+from fuzzynsb.rules import RuleSpec, input_knots, load_rules
 
 __all__ = [
     "Design",
@@ -86,59 +87,6 @@ class Piece:
         return self.r == 0
 
 
-# --------------------------------------------------------------------------- memberships
-
-
-def membership(term: Term, x: ArrayLike) -> FloatArray:
-    """Membership of ``x`` (any shape) in ``term``, with scikit-fuzzy's conventions.
-
-    Matches :func:`skfuzzy.trimf`, :func:`skfuzzy.trapmf` and :func:`skfuzzy.gaussmf` exactly,
-    including degenerate shoulders (``a == b``), but accepts arrays of any shape.
-    """
-    xs = np.asarray(x, dtype=np.float64)
-    p = term.params
-    if term.shape == "gaussmf":
-        mean, sigma = p
-        out: FloatArray = np.exp(-((xs - mean) ** 2) / (2.0 * sigma**2))
-        return out
-    if term.shape == "trimf":
-        return _trimf(xs, *p)
-    a, b, c, d = p
-    y = np.ones_like(xs)
-    lo = xs <= b
-    y = np.where(lo, _trimf(xs, a, b, b), y)
-    hi = xs >= c
-    y = np.where(hi, _trimf(xs, c, c, d), y)
-    y = np.where((xs < a) | (xs > d), 0.0, y)
-    return y
-
-
-def _trimf(x: FloatArray, a: float, b: float, c: float) -> FloatArray:
-    y = np.zeros_like(x)
-    if a != b:
-        m = (a < x) & (x < b)
-        y = np.where(m, (x - a) / (b - a), y)
-    if b != c:
-        m = (b < x) & (x < c)
-        y = np.where(m, (c - x) / (c - b), y)
-    return np.where(x == b, 1.0, y)
-
-
-def membership_exact(term: Term, x: Fraction) -> Fraction:
-    """Exact membership of a piecewise-linear term at a rational point.
-
-    Raises
-    ------
-    ValueError
-        For a ``gaussmf`` term (not rational).
-    """
-    if not term.piecewise_linear:
-        raise ValueError(f"{term.shape} has no exact rational membership")
-    from fuzzynsb.rules import _mu_exact
-
-    return _mu_exact(term, x)
-
-
 def sampled_universe(lo: float, hi: float, points: int) -> FloatArray:
     """The discrete universe handed to scikit-fuzzy: ``np.linspace(lo, hi, points)``."""
     return np.linspace(lo, hi, points)
@@ -155,11 +103,7 @@ def _exact_pieces(spec: RuleSpec) -> tuple[tuple[Piece, ...] | None, str]:
     if not all(t.piecewise_linear for t in terms):
         return None, "an input set is not piecewise linear (gaussmf)"
     centers = spec.centers_exact
-    lo, hi = spec.input.universe_exact
-    knots_set = {lo, hi, Fraction(0), -spec.distance_exact}
-    for t in terms:
-        knots_set.update(x for x in t.exact if lo <= x <= hi)
-    knots = sorted(k for k in knots_set if lo <= k <= hi)
+    knots = input_knots(spec.input, Fraction(0), -spec.distance_exact)
 
     def num_den(x: Fraction) -> tuple[Fraction, Fraction]:
         mus = [membership_exact(t, x) for t in terms]

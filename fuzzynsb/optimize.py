@@ -70,7 +70,7 @@ from fuzzynsb.constants import derive_constants, fraction_str
 from fuzzynsb.errors import OptimizationError, RuleFileError
 from fuzzynsb.fis import Design, build_design, membership, membership_exact
 from fuzzynsb.paper import paper_bound
-from fuzzynsb.rules import RuleSpec, parse_rules, spec_to_dict, spec_to_yaml
+from fuzzynsb.rules import RuleSpec, input_knots, parse_rules, spec_to_dict, spec_to_yaml
 from fuzzynsb.yamlio import KeyPath, format_key, parse_yaml_text
 
 __all__ = [
@@ -298,11 +298,7 @@ def _knots(spec: RuleSpec) -> list[Fraction]:
     :math:`F` is linear-fractional there (the merged :attr:`~fuzzynsb.fis.Design.pieces` of
     one design may have fewer breakpoints; the optimiser needs the ones valid for all).
     """
-    lo, hi = spec.input.universe_exact
-    knots = {lo, hi, Fraction(0), -spec.distance_exact}
-    for t in spec.input.terms:
-        knots.update(x for x in t.exact if lo <= x <= hi)
-    return sorted(k for k in knots if lo <= k <= hi)
+    return input_knots(spec.input, Fraction(0), -spec.distance_exact)
 
 
 def _slope_rows(spec: RuleSpec, knots: Sequence[Fraction]) -> tuple[FloatArray, FloatArray]:

@@ -32,7 +32,10 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any, Literal
 
+import numpy as np
+
 from fuzzynsb.errors import RuleFileError
+from fuzzynsb.membership import membership, membership_exact
 from fuzzynsb.yamlio import KeyPath, YamlDocument, format_key, load_yaml
 
 __all__ = [
@@ -43,6 +46,7 @@ __all__ = [
     "RuleSpec",
     "Term",
     "Variable",
+    "input_knots",
     "load_rules",
     "parse_rules",
     "partition_spec",
@@ -458,39 +462,28 @@ def _partition(
 # --------------------------------------------------------------------------- coverage
 
 
-def _mu_exact(term: Term, x: Fraction) -> Fraction:
-    """Exact membership of a piecewise-linear term, with scikit-fuzzy's edge conventions."""
-    p = term.exact
-    if term.shape == "trimf":
-        a, b, c = p
-        if x == b:
-            return Fraction(1)
-        if a < x < b:
-            return (x - a) / (b - a)
-        if b < x < c:
-            return (c - x) / (c - b)
-        return Fraction(0)
-    a, b, c, d = p
-    if x < a or x > d:
-        return Fraction(0)
-    if b <= x <= c:
-        return Fraction(1)
-    if x <= b:
-        return Fraction(1) if x == b else ((x - a) / (b - a) if a < x else Fraction(0))
-    return Fraction(1) if x == c else ((d - x) / (d - c) if x < d else Fraction(0))
+def input_knots(variable: Variable, *extra: Fraction) -> list[Fraction]:
+    """Sorted breakpoints of the piecewise-linear sets of ``variable`` inside its universe.
+
+    The universe ends and any ``extra`` points inside it are included. Between consecutive
+    knots every piecewise-linear membership is affine.
+    """
+    lo, hi = variable.universe_exact
+    pts = {lo, hi, *extra}
+    for t in variable.terms:
+        if t.piecewise_linear:
+            pts.update(t.exact)
+    return sorted(x for x in pts if lo <= x <= hi)
 
 
 def _check_coverage(ctx: _Ctx, spec_input: Variable, path: KeyPath) -> None:
     """Raise if some input of the universe fires no rule (total membership zero)."""
     lo, hi = spec_input.universe_exact
     if all(t.piecewise_linear for t in spec_input.terms):
-        pts = {lo, hi}
-        for t in spec_input.terms:
-            pts.update(x for x in t.exact if lo <= x <= hi)
-        knots = sorted(pts)
+        knots = input_knots(spec_input)
 
         def total(x: Fraction) -> Fraction:
-            return sum((_mu_exact(t, x) for t in spec_input.terms), Fraction(0))
+            return sum((membership_exact(t, x) for t in spec_input.terms), Fraction(0))
 
         def fail(x: Fraction) -> RuleFileError:
             return ctx.error(
@@ -511,12 +504,10 @@ def _check_coverage(ctx: _Ctx, spec_input: Variable, path: KeyPath) -> None:
             if left < 0 or right < 0 or (left == 0 and right == 0):
                 raise fail(x0 if left <= 0 else x1)
         return
-    import numpy as np
-
     grid = np.linspace(float(lo), float(hi), 20001)
     strength = np.zeros_like(grid)
     for t in spec_input.terms:
-        strength += _mu_float(t, grid)
+        strength += membership(t, grid)
     bad = np.nonzero(strength < 1e-12)[0]
     if bad.size:
         raise ctx.error(
@@ -524,12 +515,6 @@ def _check_coverage(ctx: _Ctx, spec_input: Variable, path: KeyPath) -> None:
             f"no rule fires near u = {grid[bad[0]]:g} (total membership below 1e-12)",
             "input sets that cover the whole input universe",
         )
-
-
-def _mu_float(term: Term, x: Any) -> Any:
-    from fuzzynsb.fis import membership
-
-    return membership(term, x)
 
 
 # --------------------------------------------------------------------------- entry points
@@ -668,11 +653,9 @@ def parse_rules(
     rules = tuple(sorted(rules, key=lambda r: inp.names.index(r[0])))
     # ---- output sets must have some membership on the (discrete) output universe
     if defuzzify == "centroid":
-        import numpy as np
-
         grid = np.linspace(out.universe[0], out.universe[1], out.points)
         for t in out.terms:
-            if t.name in used and float(np.max(_mu_float(t, grid))) <= 0.0:
+            if t.name in used and float(np.max(membership(t, grid))) <= 0.0:
                 raise ctx.error(
                     ("output", "terms", t.name),
                     f"output set {t.name} has zero membership on the output universe",
