@@ -7,11 +7,13 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import matplotlib
 import pytest
 from hypothesis import HealthCheck, settings
 
+from fuzzynsb.fis import Design, load_design
 from fuzzynsb.rules import RuleSpec, parse_rules
 
 matplotlib.use("Agg")
@@ -42,3 +44,9 @@ def gaussian_center_average() -> RuleSpec:
             "rules": [["N", "N"], ["Z", "Z"], ["P", "P"]],
         }
     )
+
+
+@pytest.fixture(scope="session")
+def paper() -> Design:
+    """The bundled design ``examples/paper.yaml`` (the notes' §3 design)."""
+    return load_design(Path(__file__).resolve().parent.parent / "examples" / "paper.yaml")

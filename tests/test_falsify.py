@@ -10,14 +10,8 @@ import pytest
 import yaml
 
 from fuzzynsb.falsify import counterexample_scenario, falsify_paper, search_vdot
-from fuzzynsb.fis import load_design
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
-
-
-@pytest.fixture(scope="module")
-def paper():  # type: ignore[no-untyped-def]
-    return load_design(EXAMPLES / "paper.yaml")
 
 
 def _vdot_ref(p: np.ndarray, design) -> float:  # type: ignore[no-untyped-def]

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fuzzynsb.fis import build_design, load_design
+from fuzzynsb.fis import build_design
 from fuzzynsb.paper import (
     diameter,
     max_radius,
@@ -23,11 +23,6 @@ from fuzzynsb.paper import (
 from fuzzynsb.rules import partition_spec
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
-
-
-@pytest.fixture(scope="module")
-def paper():  # type: ignore[no-untyped-def]
-    return load_design(EXAMPLES / "paper.yaml")
 
 
 def test_constants_paper_design(paper) -> None:  # type: ignore[no-untyped-def]

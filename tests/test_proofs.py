@@ -8,7 +8,6 @@ from types import ModuleType
 
 import pytest
 
-from fuzzynsb.fis import load_design
 from fuzzynsb.lemmas import LEMMAS
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -26,11 +25,6 @@ def _load(path: Path) -> ModuleType:
 def test_every_lemma_has_a_proof_module() -> None:
     names = {_load(p).LEMMA.name for p in PROOFS}
     assert names == {lem.name for lem in LEMMAS}
-
-
-@pytest.fixture(scope="module")
-def paper():  # type: ignore[no-untyped-def]
-    return load_design(ROOT / "examples" / "paper.yaml")
 
 
 @pytest.mark.parametrize("path", PROOFS, ids=[p.stem for p in PROOFS])

@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from fuzzynsb.fis import load_design
 from fuzzynsb.symbolic import (
     centroid_invariance,
     force_pieces_in_s,
@@ -24,11 +23,6 @@ from fuzzynsb.symbolic import (
 )
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
-
-
-@pytest.fixture(scope="module")
-def paper():  # type: ignore[no-untyped-def]
-    return load_design(EXAMPLES / "paper.yaml")
 
 
 @pytest.mark.parametrize("robots", [2, 3, 4, 5])
