@@ -1255,56 +1255,39 @@ def optimize_design(
         elif not _better(opts.objective, after, before):
             kept_reason = "the certified result is not better than the input"
     what = "R*" if opts.objective == "corrected" else "the paper's sigma"
+
+    def returned(c: Any, status: str, message: str) -> OptimizeResult:
+        parsed, parsed_design, text, after, checks = c
+        return finish(
+            status=status,
+            after=after,
+            spec=parsed,
+            design=parsed_design,
+            yaml=text,
+            checks=checks,
+            conflict=(),
+            proposal_radius=proposal,
+            lower_radius=lower,
+            message=message,
+        )
+
     if cand is not None and not kept_reason:
-        parsed, parsed_design, text, after, checks = cand
-        old = before.bound if opts.objective == "corrected" else before.sigma
-        new = after.bound if opts.objective == "corrected" else after.sigma
+        old, new = _obj(before, opts.objective), _obj(cand[3], opts.objective)
         msg = f"improved: {what} {_fmt(old)} -> {_fmt(new)} (N = {opts.robots})"
         if not input_ok:
             msg += "; note: the input itself violates the constraints"
-        return finish(
-            status="improved",
-            after=after,
-            spec=parsed,
-            design=parsed_design,
-            yaml=text,
-            checks=checks,
-            conflict=(),
-            proposal_radius=proposal,
-            lower_radius=lower,
-            message=msg,
-        )
+        return returned(cand, "improved", msg)
     if input_ok:
-        return finish(
-            status="input-kept",
-            after=before,
-            spec=design.spec,
-            design=design,
-            yaml=spec_to_yaml(design.spec),
-            checks=input_checks,
-            conflict=(),
-            proposal_radius=proposal,
-            lower_radius=lower,
-            message=f"input kept: {kept_reason}; the input design is returned unchanged",
-        )
+        kept = (design.spec, design, spec_to_yaml(design.spec), before, input_checks)
+        msg = f"input kept: {kept_reason}; the input design is returned unchanged"
+        return returned(kept, "input-kept", msg)
     if cand is not None and cand[3].status == "proved":
-        parsed, parsed_design, text, after, checks = cand
-        return finish(
-            status="improved",
-            after=after,
-            spec=parsed,
-            design=parsed_design,
-            yaml=text,
-            checks=checks,
-            conflict=(),
-            proposal_radius=proposal,
-            lower_radius=lower,
-            message=(
-                f"the input violates the constraints, so the constrained optimum is returned "
-                f"({kept_reason}: {what} {_fmt(_obj(before, opts.objective))} -> "
-                f"{_fmt(_obj(after, opts.objective))})"
-            ),
+        msg = (
+            f"the input violates the constraints, so the constrained optimum is returned "
+            f"({kept_reason}: {what} {_fmt(_obj(before, opts.objective))} -> "
+            f"{_fmt(_obj(cand[3], opts.objective))})"
         )
+        return returned(cand, "improved", msg)
     return finish(
         status="not-proved",
         after=None if cand is None else cand[3],
