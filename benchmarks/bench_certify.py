@@ -17,8 +17,8 @@ import time
 
 import numpy as np
 
-from fuzzynsb.certify import certify_radius, check_certificate
-from fuzzynsb.fis import Design, load_design
+from fuzzynsb.bounds.farthest import certify_radius, check_certificate
+from fuzzynsb.fuzzy.design import Design, load_design
 
 __all__ = ["baseline_grid", "main"]
 

@@ -4,7 +4,7 @@ Per evaluated input, measured in one run on the design of ``examples/paper.yaml`
 
 * scikit-fuzzy ``ControlSystemSimulation`` (Mamdani, centroid), a Python loop over a few
   hundred random inputs: the baseline;
-* ``fuzzynsb.centroid`` (``defuzzify: centroid``, the same universes) on 10^6 inputs;
+* ``fuzzynsb.fuzzy.centroid`` (``defuzzify: centroid``, the same universes) on 10^6 inputs;
 * ``Design.force`` with ``defuzzify: center-average`` (eq. 3) on 10^6 inputs.
 
 Targets (issue 2, item 10): centroid at least 1,000x, center-average at least 10,000x faster
@@ -45,11 +45,13 @@ class Setup:
 
 
 def _own_setup(points_in: int, points_out: int) -> Setup:
-    """The notes' section-3 design built here (stand-in when fuzzynsb.fis is unavailable)."""
+    """The notes' section-3 design built here (stand-in when fuzzynsb.fuzzy.design is
+    unavailable).
+    """
     import skfuzzy as fuzz
     from skfuzzy import control as ctrl
 
-    from fuzzynsb.centroid import CentroidSystem, compile_centroid
+    from fuzzynsb.fuzzy.centroid import CentroidSystem, compile_centroid
 
     x = np.linspace(PEAKS[0], PEAKS[-1], points_in)
     y = np.linspace(-1.0, 1.0, points_out)
@@ -75,10 +77,12 @@ def _own_setup(points_in: int, points_out: int) -> Setup:
 
 
 def _fis_setup(points_out: int | None) -> Setup:
-    """The design of examples/paper.yaml through fuzzynsb.fis (file's universes by default)."""
+    """The design of examples/paper.yaml through fuzzynsb.fuzzy.design (file's universes by
+    default).
+    """
     from skfuzzy import control as ctrl
 
-    from fuzzynsb.fis import build_design, control_system, load_design
+    from fuzzynsb.fuzzy.design import build_design, control_system, load_design
 
     design = load_design(ROOT / "examples" / "paper.yaml")
     spec = design.spec
@@ -87,13 +91,13 @@ def _fis_setup(points_out: int | None) -> Setup:
     centroid = build_design(dataclasses.replace(spec, defuzzify="centroid"))
     sim = ctrl.ControlSystemSimulation(control_system(spec))
     return Setup(
-        "examples/paper.yaml via fuzzynsb.fis",
+        "examples/paper.yaml via fuzzynsb.fuzzy.design",
         spec.input.points,
         spec.output.points,
         sim,
         centroid.force,
         design.force,
-        "fuzzynsb.fis.load_design(...).force",
+        "fuzzynsb.fuzzy.design.load_design(...).force",
     )
 
 
@@ -101,13 +105,13 @@ def _gaussian_setup() -> Setup:
     """examples/gaussian.yaml: gaussian sets, ``defuzzify: centroid`` (no center-average)."""
     from skfuzzy import control as ctrl
 
-    from fuzzynsb.fis import control_system, load_design
+    from fuzzynsb.fuzzy.design import control_system, load_design
 
     design = load_design(ROOT / "examples" / "gaussian.yaml")
     sim = ctrl.ControlSystemSimulation(control_system(design.spec))
     spec = design.spec
     return Setup(
-        "examples/gaussian.yaml via fuzzynsb.fis",
+        "examples/gaussian.yaml via fuzzynsb.fuzzy.design",
         spec.input.points,
         spec.output.points,
         sim,
@@ -121,7 +125,7 @@ def make_setup(points_out: int | None) -> Setup:
     try:
         return _fis_setup(points_out)
     except (ImportError, AttributeError, TypeError) as exc:
-        print(f"  (fuzzynsb.fis unusable: {exc!r}; using the benchmark's own design)")
+        print(f"  (fuzzynsb.fuzzy.design unusable: {exc!r}; using the benchmark's own design)")
         return _own_setup(601, points_out or 201)
 
 

@@ -1,6 +1,6 @@
 """Benchmark ``fuzzynsb optimize`` for N = 30, Nf = 3 (target: <= 60 s on this machine).
 
-Prints the wall time of :func:`fuzzynsb.optimize.optimize_design` (certification of the input
+Prints the wall time of :func:`fuzzynsb.optimize.search.optimize_design` (certification of the input
 and of the result included) on ``examples/paper.yaml`` and ``examples/strong.yaml`` and its
 ratio to a baseline measured in the same run: one ``certify_radius`` call (plus
 ``check_certificate``) on the same design and N. Also prints R* before/after.
@@ -15,9 +15,9 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from fuzzynsb.certify import certify_radius, check_certificate
-from fuzzynsb.fis import Design, load_design
-from fuzzynsb.optimize import OptimizeOptions, optimize_design
+from fuzzynsb.bounds.farthest import certify_radius, check_certificate
+from fuzzynsb.fuzzy.design import Design, load_design
+from fuzzynsb.optimize.search import OptimizeOptions, optimize_design
 
 __all__ = ["main"]
 

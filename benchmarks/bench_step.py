@@ -9,7 +9,7 @@ Run from the repository root::
 It measures, in the same process:
 
 1. a full NSB step (obstacle, goal and swarm tasks) at N = 200 with 10 obstacles, vectorised
-   (:func:`fuzzynsb.nsb.nsb_velocity`) against the paper's algorithm as it reads -- a Python
+   (:func:`fuzzynsb.swarm.nsb.nsb_velocity`) against the paper's algorithm as it reads -- a Python
    loop over robots and pairs, one ``numpy.linalg.pinv`` per robot (kept only here, as the
    baseline); target: at least 100x faster;
 2. pure aggregation (eq. 8) at N = 5,000: ordered pair interactions per second (N (N - 1) per
@@ -17,7 +17,8 @@ It measures, in the same process:
 3. N = 20,000 in 2-D: peak memory of one full NSB velocity evaluation (target <= 2 GiB).
 
 With ``--overlap`` it also runs the experiment behind the pseudo-inverse cut-off of
-:mod:`fuzzynsb.nsb` (``docs/nsb.rst``): 150 random runs of 8 robots passing two overlapping safe
+:mod:`fuzzynsb.swarm.nsb` (``docs/nsb.rst``): 150 random runs of 8 robots passing two overlapping
+safe
 discs, with the old cut-off ``1e-3`` and the default, counting runs that had to stop (a robot
 would jump farther than ``d`` in one step), the largest step and entries deeper than one step.
 
@@ -44,9 +45,9 @@ from numpy.typing import NDArray
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from fuzzynsb.fis import load_design  # noqa: E402
-from fuzzynsb.nsb import DEFAULT_RCOND, NULL_RCOND, nsb_velocity  # noqa: E402
-from fuzzynsb.swarm import pair_field  # noqa: E402
+from fuzzynsb.fuzzy.design import load_design  # noqa: E402
+from fuzzynsb.swarm.dynamics import pair_field  # noqa: E402
+from fuzzynsb.swarm.nsb import DEFAULT_RCOND, NULL_RCOND, nsb_velocity  # noqa: E402
 
 __all__ = ["loop_nsb_step", "main"]
 
@@ -129,8 +130,8 @@ def _rss_mib() -> float:
 def overlap_experiment(runs: int = 150) -> int:
     """Overlapping safe discs with the old (``1e-3``) and the default pseudo-inverse cut-off."""
     from fuzzynsb.errors import ScenarioError, SimulationError
-    from fuzzynsb.reproduce import make_scenario, paper_design
-    from fuzzynsb.simulate import simulate
+    from fuzzynsb.experiments.reproduce import make_scenario, paper_design
+    from fuzzynsb.swarm.simulate import simulate
 
     design = paper_design()
     print(f"[5] {runs} runs, 8 robots past two overlapping safe discs, 800 steps")
@@ -250,8 +251,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"    time {holder['t']:.2f} s (under tracemalloc)")
         print(f"    peak traced memory {peak / 2**20:8.1f} MiB  (target <= 2048 MiB)")
 
-        from fuzzynsb.scenario import load_scenario
-        from fuzzynsb.simulate import simulate
+        from fuzzynsb.swarm.scenario import load_scenario
+        from fuzzynsb.swarm.simulate import simulate
 
         sc = load_scenario(
             ROOT / "examples" / "aggregation.yaml",

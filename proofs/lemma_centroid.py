@@ -7,7 +7,7 @@ Check
     Checked by exact sympy simplification for N = 2..5, n = 2, F an undefined function.
 
 Run: ``python proofs/lemma_centroid.py [RULES.yaml] [N]`` (defaults: examples/paper.yaml, 30).
-The definition lives in :mod:`fuzzynsb.lemmas` (``centroid``) so ``fuzzynsb verify`` runs it
+The definition lives in :mod:`fuzzynsb.theory.lemmas` (``centroid``) so ``fuzzynsb verify`` runs it
 too.
 """
 
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import sys
 
-from fuzzynsb.lemmas import obligation, obligation_main
+from fuzzynsb.theory.lemmas import obligation, obligation_main
 
 __all__ = ["LEMMA", "check"]
 

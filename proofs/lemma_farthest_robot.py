@@ -3,12 +3,13 @@
 Statement
     Whenever max_i |e_i| >= R*(N), every farthest robot moves inward at a certified speed.
 Check
-    fuzzynsb.certify.certify_radius builds the certificate; check_certificate and
-    fuzzynsb.symbolic.recheck_certificate (sympy, independent) re-check it exactly.
+    fuzzynsb.bounds.farthest.certify_radius builds the certificate; check_certificate and
+    fuzzynsb.theory.symbolic.recheck_certificate (sympy, independent) re-check it exactly.
 
 Run: ``python proofs/lemma_farthest_robot.py [RULES.yaml] [N]`` (defaults: examples/paper.yaml,
 30).
-The definition lives in :mod:`fuzzynsb.lemmas` (``farthest_robot``) so ``fuzzynsb verify`` runs
+The definition lives in :mod:`fuzzynsb.theory.lemmas` (``farthest_robot``) so ``fuzzynsb verify``
+runs
 it too.
 """
 
@@ -16,7 +17,7 @@ from __future__ import annotations
 
 import sys
 
-from fuzzynsb.lemmas import obligation, obligation_main
+from fuzzynsb.theory.lemmas import obligation, obligation_main
 
 __all__ = ["LEMMA", "check"]
 

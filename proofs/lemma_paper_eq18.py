@@ -7,7 +7,8 @@ Check
     d)/s < G_amin; e.g. paper.yaml: g(15) = 1/150 < 1/50.
 
 Run: ``python proofs/lemma_paper_eq18.py [RULES.yaml] [N]`` (defaults: examples/paper.yaml, 30).
-The definition lives in :mod:`fuzzynsb.lemmas` (``paper_eq18``) so ``fuzzynsb verify`` runs it
+The definition lives in :mod:`fuzzynsb.theory.lemmas` (``paper_eq18``) so ``fuzzynsb verify`` runs
+it
 too.
 """
 
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 import sys
 
-from fuzzynsb.lemmas import obligation, obligation_main
+from fuzzynsb.theory.lemmas import obligation, obligation_main
 
 __all__ = ["LEMMA", "check"]
 

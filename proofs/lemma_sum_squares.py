@@ -7,7 +7,8 @@ Check
 
 Run: ``python proofs/lemma_sum_squares.py [RULES.yaml] [N]`` (defaults: examples/paper.yaml,
 30).
-The definition lives in :mod:`fuzzynsb.lemmas` (``sum_squares``) so ``fuzzynsb verify`` runs it
+The definition lives in :mod:`fuzzynsb.theory.lemmas` (``sum_squares``) so ``fuzzynsb verify`` runs
+it
 too.
 """
 
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 import sys
 
-from fuzzynsb.lemmas import obligation, obligation_main
+from fuzzynsb.theory.lemmas import obligation, obligation_main
 
 __all__ = ["LEMMA", "check"]
 

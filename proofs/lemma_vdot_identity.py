@@ -8,7 +8,8 @@ Check
 
 Run: ``python proofs/lemma_vdot_identity.py [RULES.yaml] [N]`` (defaults: examples/paper.yaml,
 30).
-The definition lives in :mod:`fuzzynsb.lemmas` (``vdot_identity``) so ``fuzzynsb verify`` runs
+The definition lives in :mod:`fuzzynsb.theory.lemmas` (``vdot_identity``) so ``fuzzynsb verify``
+runs
 it too.
 """
 
@@ -16,7 +17,7 @@ from __future__ import annotations
 
 import sys
 
-from fuzzynsb.lemmas import obligation, obligation_main
+from fuzzynsb.theory.lemmas import obligation, obligation_main
 
 __all__ = ["LEMMA", "check"]
 

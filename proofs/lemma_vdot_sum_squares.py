@@ -3,11 +3,11 @@
 Statement
     V' < 0 whenever sum |e_i|^2 > B(N) (B grows like N^2).
 Check
-    Exact rational constants from the pieces of F; see fuzzynsb.symbolic.VdotBound.
+    Exact rational constants from the pieces of F; see fuzzynsb.theory.symbolic.VdotBound.
 
 Run: ``python proofs/lemma_vdot_sum_squares.py [RULES.yaml] [N]`` (defaults:
 examples/paper.yaml, 30).
-The definition lives in :mod:`fuzzynsb.lemmas` (``vdot_sum_squares``) so ``fuzzynsb verify``
+The definition lives in :mod:`fuzzynsb.theory.lemmas` (``vdot_sum_squares``) so ``fuzzynsb verify``
 runs it too.
 """
 
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import sys
 
-from fuzzynsb.lemmas import obligation, obligation_main
+from fuzzynsb.theory.lemmas import obligation, obligation_main
 
 __all__ = ["LEMMA", "check"]
 

@@ -13,8 +13,8 @@ import matplotlib
 import pytest
 from hypothesis import HealthCheck, settings
 
-from fuzzynsb.fis import Design, load_design
-from fuzzynsb.rules import RuleSpec, parse_rules
+from fuzzynsb.fuzzy.design import Design, load_design
+from fuzzynsb.fuzzy.rules import RuleSpec, parse_rules
 
 matplotlib.use("Agg")
 

@@ -8,7 +8,7 @@ from types import ModuleType
 
 import pytest
 
-from fuzzynsb.lemmas import LEMMAS
+from fuzzynsb.theory.lemmas import LEMMAS
 
 ROOT = Path(__file__).resolve().parent.parent
 PROOFS = sorted((ROOT / "proofs").glob("lemma_*.py"))

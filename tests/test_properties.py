@@ -1,4 +1,4 @@
-"""Property-based suite (hypothesis) over built-valid random designs (fuzzynsb.strategies).
+"""Property-based suite (hypothesis) over built-valid random designs (fuzzynsb.fuzzy.strategies).
 
 Profiles ``ci`` (default, derandomised, bounded) and ``thorough`` come from tests/conftest.py;
 the slow simulation property lowers its count with ``@settings(max_examples=_n(k))``: ``k``
@@ -21,13 +21,13 @@ from hypothesis import event, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 
-from fuzzynsb.certify import certify_radius
-from fuzzynsb.falsify import falsify_paper, simulation_dt
-from fuzzynsb.fis import build_design, load_design
-from fuzzynsb.rules import partition_spec
-from fuzzynsb.strategies import designs
-from fuzzynsb.swarm import aggregate, aggregation_velocity
-from fuzzynsb.symbolic import vdot_sum_sq_bound
+from fuzzynsb.bounds.farthest import certify_radius
+from fuzzynsb.fuzzy.design import build_design, load_design
+from fuzzynsb.fuzzy.rules import partition_spec
+from fuzzynsb.fuzzy.strategies import designs
+from fuzzynsb.swarm.dynamics import aggregate, aggregation_velocity
+from fuzzynsb.theory.falsify import falsify_paper, simulation_dt
+from fuzzynsb.theory.symbolic import vdot_sum_sq_bound
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -49,7 +49,7 @@ def _force_ref(design: Any, u: np.ndarray) -> np.ndarray:
 
 
 def _velocity_ref(design: Any, p: np.ndarray) -> np.ndarray:
-    """Eq. (8), written independently of fuzzynsb.swarm: v_i = sum_j g(s_ij) (p_j - p_i)."""
+    """Eq. (8), written independently of fuzzynsb.swarm.dynamics: v_i = sum_j g(s_ij) (p_j - p_i)."""
     diff = p[None, :, :] - p[:, None, :]
     s = np.linalg.norm(diff, axis=2)
     np.fill_diagonal(s, 1.0)

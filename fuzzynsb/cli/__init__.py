@@ -1,0 +1,78 @@
+"""Command-line interface: ``fuzzynsb <command> ...``.
+
+Each subcommand lives in its own module under :mod:`fuzzynsb.cli` and exposes
+``register(subparsers)``, which adds its parser and sets ``func`` (a callable taking the parsed
+namespace and returning an exit code). The CLI may import every other subpackage; nothing
+imports it. Exit codes are shared by every command:
+
+* 0 -- success;
+* 1 -- a valid input whose result is negative (a design violating eq. (4), a bound not proved,
+  an infeasible optimisation);
+* 2 -- invalid input (the message names the file, line, key and what was expected).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from fuzzynsb import __version__
+from fuzzynsb.errors import FuzzyNSBError
+
+__all__ = ["COMMANDS", "build_parser", "main"]
+
+#: Subcommand modules, in the order ``--help`` lists them.
+COMMANDS: tuple[str, ...] = ("design", "simulate", "verify", "reproduce", "optimize")
+
+EXIT_OK = 0
+EXIT_NEGATIVE = 1
+EXIT_INPUT = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argparse parser whose usage errors exit with code 2 and no traceback (argparse's own)."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the full argument parser (also used to generate the CLI reference in the docs)."""
+    parser = _Parser(
+        prog="fuzzynsb",
+        description="Fuzzy swarm control with NSB multitasking, and a verifier for its theorem.",
+    )
+    parser.add_argument("--version", action="version", version=f"fuzzynsb {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for name in COMMANDS:
+        module = importlib.import_module(f"fuzzynsb.cli.{name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI with ``argv`` (default: ``sys.argv[1:]``) and return the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(None if argv is None else list(argv))
+    except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
+        return int(exc.code) if isinstance(exc.code, int) else EXIT_INPUT
+    try:
+        code: int = args.func(args)
+    except FuzzyNSBError as exc:
+        print(f"fuzzynsb {args.command}: error: {exc}", file=sys.stderr)
+        return int(getattr(exc, "exit_code", EXIT_INPUT))
+    except BrokenPipeError:  # e.g. `fuzzynsb design x.yaml --json | head -c 100`
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_NEGATIVE
+    except KeyboardInterrupt:
+        print("fuzzynsb: interrupted", file=sys.stderr)
+        return 130
+    return code
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

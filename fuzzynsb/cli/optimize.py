@@ -1,0 +1,373 @@
+"""``fuzzynsb optimize RULES.yaml``: output centres that minimise the certified radius.
+
+The optimiser (:mod:`fuzzynsb.optimize.search`) only *proposes* centres; the reported :math:`R^*` is
+the certificate of the written design (``certify_radius`` + ``check_certificate``, the path of
+``fuzzynsb verify``), and the written file is loaded back and compared with the certified
+design before the command reports success. Options come from the command line or from an
+``optimize:`` section of the rules file (the command line wins).
+
+Exit codes: 0 a design was returned (improved, or the input kept because nothing better was
+certified) and, for ``--objective corrected``, it has a certified :math:`R^*`; 1 the
+constraints are infeasible (the report names them) or no certified design could be returned;
+2 invalid input or a solver failure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from fuzzynsb.fuzzy.design import Design
+    from fuzzynsb.optimize.search import DesignSummary, OptimizeResult
+
+__all__ = ["format_report", "plot_robots", "register", "run", "save_optimize_plot"]
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the ``optimize`` subcommand."""
+    p = sub.add_parser(
+        "optimize",
+        help="search output centres that minimise the certified radius R*(N) (cvxpy)",
+        description=(
+            "Search the output centres a_k (input sets fixed) that minimise the certified "
+            "farthest-robot radius R*(N) (--objective corrected, default) or the paper's sigma "
+            "(--objective paper, for comparison), under the sign conditions of eq. (4), a "
+            "monotone F, a force limit, a minimum repulsion and optionally a minimum slope at "
+            "0. The result is re-certified by the code path of `fuzzynsb verify`; that is the "
+            "number reported. Options may also be given in an `optimize:` section of the rules "
+            "file. Exit 0: a design was returned; 1: infeasible constraints or nothing "
+            "certified; 2: invalid input or a solver failure."
+        ),
+    )
+    p.add_argument("rules", metavar="RULES.yaml", help="design file to start from")
+    p.add_argument("--robots", "-N", type=int, help="number of robots N (default 30)")
+    p.add_argument("--dim", type=int, help="dimension n of the swarm (default 2)")
+    p.add_argument(
+        "--objective",
+        choices=("corrected", "paper"),
+        help="minimise the certified R* (corrected, default) or the paper's sigma (paper)",
+    )
+    p.add_argument(
+        "--max-force",
+        type=float,
+        help="bound on |A_min| and A_max (default: the input's max(|A_min|, A_max))",
+    )
+    p.add_argument(
+        "--min-repulsion",
+        type=float,
+        help="require F(-d/2) <= -MIN_REPULSION (default: the input's -F(-d/2))",
+    )
+    p.add_argument("--min-slope", type=float, help="require F'(0-), F'(0+) >= MIN_SLOPE")
+    p.add_argument(
+        "--sign-margin",
+        type=float,
+        help="strictness of eq. (4): |a_k| >= margin off the middle (default max_force/1000)",
+    )
+    p.add_argument("--samples", type=int, help="LP grid points per piece of F (default 24)")
+    p.add_argument("--digits", type=int, help="significant digits of written centres (8)")
+    p.add_argument("--solver", help="cvxpy LP solver (default SCIPY, i.e. HiGHS via scipy)")
+    p.add_argument("-o", "--output", metavar="OUT.yaml", help="write the resulting design here")
+    p.add_argument(
+        "--plot",
+        metavar="OUT.png",
+        help="draw F(u) and R*(N), N = 2..100, before and after, to this file",
+    )
+    p.add_argument(
+        "--plot-step",
+        type=int,
+        default=1,
+        metavar="K",
+        help="certify every K-th N for the R*(N) plot (default 1: all of 2..100)",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of a report")
+    p.set_defaults(func=run)
+
+
+def _num(x: float | None, *, none: str = "-") -> str:
+    return none if x is None else f"{x:.6g}"
+
+
+def _column(s: DesignSummary) -> list[str]:
+    return [
+        _num(s.bound, none="not proved"),
+        s.status + (" (re-checked)" if s.checked else ""),
+        _num(s.sigma, none="undefined (alpha <= 0)"),
+        _num(s.A_min),
+        _num(s.A_max),
+        _num(s.G_amin),
+        _num(s.alpha),
+        ", ".join(s.centers),
+    ]
+
+
+def format_report(result: OptimizeResult, *, rules: str, output: str | None) -> str:
+    """The human-readable report printed by ``fuzzynsb optimize``."""
+    r = result
+    what = (
+        "minimise the certified farthest-robot radius R*"
+        if r.objective == "corrected"
+        else "minimise the paper's sigma (for comparison only)"
+    )
+    c = r.constraints
+    dflt = set(c.defaults)
+
+    def tag(name: str) -> str:
+        return " (default)" if name in dflt else ""
+
+    lines = [
+        f"Optimise: {rules}",
+        f"  objective {r.objective}: {what}; N = {r.robots}, dim = {r.dim}",
+        f"  constraints: max_force = {c.max_force:g}{tag('max_force')}, "
+        f"min_repulsion = {c.min_repulsion:g}{tag('min_repulsion')}, "
+        f"sign_margin = {c.sign_margin:g}{tag('sign_margin')}, "
+        f"min_slope = {_num(c.min_slope)}",
+        f"  the input {'satisfies' if r.input_feasible else 'VIOLATES'} the constraints",
+        "",
+    ]
+    labels = [
+        "R* (certified)",
+        "certificate",
+        "paper's sigma",
+        "A_min",
+        "A_max",
+        "G_amin",
+        "alpha",
+        "centres a_k",
+    ]
+    before = _column(r.before)
+    after = _column(r.after) if r.after is not None else ["-"] * len(labels)
+    width = max(14, *(len(x) for x in before[:-1]))
+    lines.append(f"  {'':<16}{'before':<{width + 2}}after")
+    for lab, b, a in zip(labels, before, after, strict=True):
+        if lab == "centres a_k":
+            lines.append(f"  {lab:<16}before: {b}")
+            lines.append(f"  {'':<16}after:  {a}")
+        else:
+            lines.append(f"  {lab:<16}{b:<{width + 2}}{a}")
+    lines.append("")
+    lines.append(
+        f"Solver: {r.solver}, {r.solves} LP(s), last status {r.solver_status}, "
+        f"{r.solver_time:.3g} s solving, {r.elapsed:.3g} s in all (certification included)"
+    )
+    if r.proposal_radius is not None:
+        lines.append(
+            f"  LP proposal R = {r.proposal_radius:.6g} (sampled heuristic, NOT a bound; "
+            "R* above is certified by certify_radius + check_certificate)"
+        )
+    if r.lower_radius is not None:
+        lines.append(
+            f"  LP infeasible at R = {r.lower_radius:.6g}: the LP is a relaxation, so (up to "
+            "solver tolerance) no admissible design with these input sets certifies below it"
+        )
+    if r.checks:
+        lines.append("Constraints of the returned design (exact check):")
+        for chk in r.checks:
+            lines.append(f"  {'pass' if chk.holds else 'FAIL'}  {chk.name}: {chk.detail}")
+    lines.append("")
+    lines.append(f"Result: {r.message}")
+    if output is not None:
+        lines.append(f"Written: {output}" if r.yaml is not None else "Nothing written.")
+    return "\n".join(lines)
+
+
+def plot_robots(step: int = 1) -> tuple[int, ...]:
+    """The swarm sizes of the R*(N) plot: 2..100 every ``step`` (100 always included)."""
+    ns = list(range(2, 101, max(1, step)))
+    if ns[-1] != 100:
+        ns.append(100)
+    return tuple(ns)
+
+
+def _curve(design: Design, robots: Sequence[int], dim: int) -> list[float]:
+    from fuzzynsb.bounds.farthest import certify_radius, check_certificate
+
+    out: list[float] = []
+    for n in robots:
+        cert = certify_radius(design, robots=n, dim=dim)
+        ok = cert.status == "proved" and cert.bound is not None and check_certificate(cert, design)
+        out.append(float(cert.bound) if ok and cert.bound is not None else float("nan"))
+    return out
+
+
+def save_optimize_plot(
+    before: Design,
+    after: Design,
+    path: str | Path,
+    *,
+    robots: Sequence[int],
+    chosen: int,
+    dim: int = 2,
+) -> dict[str, list[float]]:
+    """Draw F(u) before/after and the certified R*(N) before/after; return the curves.
+
+    Every R*(N) point is certified (``certify_radius`` + ``check_certificate``); unproved
+    points are left out. The file is written atomically.
+    """
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    from fuzzynsb.io.atomic import atomic_path
+    from fuzzynsb.io.progress import Progress
+
+    lo, hi = before.universe
+    pad = 0.1 * (hi - lo)
+    u = np.linspace(lo - pad, hi + pad, 1201)
+    fig = Figure(figsize=(11, 4.2), layout="constrained")
+    ax1, ax2 = fig.subplots(1, 2)
+    ax1.plot(u, before.force(u), label="before", color="tab:gray")
+    ax1.plot(u, after.force(u), label="after", color="tab:blue")
+    ax1.axhline(0, color="k", lw=0.5)
+    ax1.axvline(0, color="k", lw=0.5)
+    ax1.set_xlabel("u = s - d")
+    ax1.set_ylabel("F(u)")
+    ax1.set_title("force law")
+    ax1.legend()
+    bar = Progress(2 * len(robots), label="certify R*(N)")
+    curves: dict[str, list[float]] = {"robots": [float(n) for n in robots]}
+    for name, des, color in (("before", before, "tab:gray"), ("after", after, "tab:blue")):
+        vals: list[float] = []
+        for n in robots:
+            vals.extend(_curve(des, [n], dim))
+            bar.advance()
+        curves[name] = vals
+        ax2.plot(list(robots), vals, label=f"{name}: certified R*", color=color, marker=".")
+    bar.close()
+    ax2.axvline(chosen, color="tab:red", lw=0.8, ls=":", label=f"optimised for N = {chosen}")
+    ax2.set_xlabel("robots N")
+    ax2.set_ylabel("R*(N)")
+    full = len(robots) == 99
+    sub = "" if full else f" (subset: {len(robots)} of N = 2..100 certified)"
+    ax2.set_title("certified farthest-robot radius" + sub)
+    ax2.set_ylim(bottom=0)
+    ax2.legend()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110)
+    return curves
+
+
+def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key in (
+        "robots",
+        "dim",
+        "objective",
+        "max_force",
+        "min_repulsion",
+        "min_slope",
+        "sign_margin",
+        "samples",
+        "digits",
+        "solver",
+    ):
+        value = getattr(args, key)
+        if value is not None:
+            out[key] = value.upper() if key == "solver" else value
+    return out
+
+
+def _check_cli(values: dict[str, Any]) -> None:
+    from fuzzynsb.errors import OptimizationError
+
+    limits = {"robots": 2, "dim": 1, "samples": 2, "digits": 4}
+    for key, low in limits.items():
+        if key in values and values[key] < low:
+            raise OptimizationError(f"--{key} must be >= {low}, got {values[key]}")
+    if "digits" in values and values["digits"] > 15:
+        raise OptimizationError(f"--digits must be <= 15, got {values['digits']}")
+    for key in ("max_force", "sign_margin"):
+        if key in values and not values[key] > 0:
+            raise OptimizationError(f"--{key.replace('_', '-')} must be > 0, got {values[key]}")
+    for key in ("min_repulsion", "min_slope"):
+        if key in values and not values[key] >= 0:
+            raise OptimizationError(f"--{key.replace('_', '-')} must be >= 0, got {values[key]}")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``fuzzynsb optimize``."""
+    from fuzzynsb.errors import OptimizationError
+    from fuzzynsb.fuzzy.design import load_design
+    from fuzzynsb.io.atomic import write_text
+    from fuzzynsb.optimize.search import OptimizeOptions, optimize_design, options_from_spec
+
+    design = load_design(args.rules)
+    values = options_from_spec(design.spec)
+    cli = _overrides(args)
+    _check_cli(cli)
+    values.update(cli)
+    if args.plot_step < 1:
+        raise OptimizationError(f"--plot-step must be >= 1, got {args.plot_step}")
+    result = optimize_design(design, options=OptimizeOptions(**values))
+    written: str | None = None
+    if args.output and result.yaml is not None and result.design is not None:
+        from fuzzynsb.bounds.farthest import check_certificate
+
+        write_text(args.output, result.yaml)
+        back = load_design(args.output)
+        if (
+            back.pieces != result.design.pieces
+            or back.distance_exact != result.design.distance_exact
+            or back.spec.centers_exact != result.design.spec.centers_exact
+        ):
+            raise OptimizationError(
+                f"{args.output} does not load back to the certified design (nothing to trust)"
+            )
+        # the reported R* must hold for the file as written: re-check its certificate on
+        # the design loaded from disk (exact, independent of the optimiser)
+        after = result.after
+        if (
+            after is not None
+            and after.status == "proved"
+            and not check_certificate(after.certificate, back)
+        ):
+            raise OptimizationError(
+                f"the certificate of the reported R* does not re-check on {args.output}"
+            )
+        written = str(args.output)
+    curves: dict[str, list[float]] | None = None
+    if args.plot and result.design is not None:
+        curves = save_optimize_plot(
+            design,
+            result.design,
+            args.plot,
+            robots=plot_robots(args.plot_step),
+            chosen=result.robots,
+            dim=result.dim,
+        )
+    if args.json:
+        out: dict[str, Any] = {"rules": str(args.rules), "output": written, **result.to_dict()}
+        if args.plot:
+            out["plot"] = str(args.plot) if curves is not None else None
+            out["plot_curves"] = (
+                None
+                if curves is None
+                else {k: [None if v != v else v for v in vs] for k, vs in curves.items()}
+            )
+        print(json.dumps(out, indent=2, allow_nan=False, default=_json_default))
+    else:
+        print(format_report(result, rules=str(args.rules), output=args.output))
+        if args.plot:
+            print(f"Plot written to {args.plot}" if curves is not None else "No plot written.")
+    if result.status == "infeasible":
+        print(f"fuzzynsb optimize: {result.message}", file=sys.stderr)
+        return 1
+    # for the corrected objective a returned design must carry a certified R*; the paper's
+    # sigma is never certified, so there a returned design is enough
+    proved = result.after is not None and result.after.status == "proved"
+    if result.status in ("improved", "input-kept") and (proved or result.objective == "paper"):
+        return 0
+    print(
+        f"fuzzynsb optimize: no certified radius for the returned design: {result.message}",
+        file=sys.stderr,
+    )
+    return 1
+
+
+def _json_default(x: object) -> object:
+    if isinstance(x, float):  # pragma: no cover - NaN/inf are filtered before
+        return None
+    raise TypeError(f"not JSON serialisable: {type(x).__name__}")

@@ -1,0 +1,126 @@
+"""``fuzzynsb reproduce``: re-run the paper's Table 1 and Figures 5–7 and write the results.
+
+Writes into ``--out DIR`` (default ``reproduce``), each file atomically: ``table1.csv``,
+``table1.md``, ``table1.json``, ``fig5.png``, ``fig6.png``, ``fig7.png`` and ``figures.json``
+(the numbers behind the figures). The experiments are those of
+:mod:`fuzzynsb.experiments.reproduce`.
+Exit codes: 0 every certified ``R*`` was proved and dominates every observed farthest radius;
+1 some ``R*`` was not proved (or, a bug, an observed radius exceeds it); 2 invalid input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+__all__ = ["OUTPUT_FILES", "register", "run"]
+
+#: Files written into ``--out``.
+OUTPUT_FILES: tuple[str, ...] = (
+    "table1.csv",
+    "table1.md",
+    "table1.json",
+    "fig5.png",
+    "fig6.png",
+    "fig7.png",
+    "figures.json",
+)
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the ``reproduce`` subcommand."""
+    p = sub.add_parser(
+        "reproduce",
+        help="re-run the paper's Table 1 and Figures 5-7 with the bundled design",
+        description=(
+            "Run Table 1 (N = 10, 20, 30 x sigma_s* = 10, 30, the design scaled to each "
+            "distance, a few seeds per row: median and range of the paper's R and of the "
+            "farthest radius, the paper's sigma and its verdict per reading, the certified R*) "
+            "and the simulations of Figures 5-7, and write table1.csv, table1.md, table1.json, "
+            "fig5.png, fig6.png, fig7.png and figures.json. Exit 0: every R* proved and at "
+            "least every observed farthest radius; 1: some R* not proved; 2: invalid input."
+        ),
+    )
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        default="reproduce",
+        help="output folder (default: %(default)s)",
+    )
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="reduced run: 2 seeds, a smaller field, fewer steps and a 2 x 2 gain grid",
+    )
+    p.add_argument(
+        "--rules",
+        metavar="RULES.yaml",
+        help="use this design instead of the bundled one (examples/paper.yaml)",
+    )
+    p.add_argument(
+        "--json", action="store_true", help="print a JSON summary (files, status, table)"
+    )
+    p.set_defaults(func=run)
+
+
+def _csv_text(rows: list[list[str]]) -> str:
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerows(rows)
+    return buf.getvalue()
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the experiments, write the files, print a summary; return the exit code."""
+    from fuzzynsb.experiments import reproduce as rp
+    from fuzzynsb.io.atomic import write_json, write_text
+    from fuzzynsb.io.progress import Progress
+    from fuzzynsb.plotting.simulation import save_figure
+
+    start = time.monotonic()
+    design = None
+    if args.rules is not None:
+        from fuzzynsb.fuzzy.design import load_design
+
+        design = load_design(args.rules)
+    options = rp.default_options(quick=bool(args.quick))
+    bar = Progress(rp.plan_size(options), label="reproduce")
+    try:
+        result = rp.reproduce(options=options, design=design, progress=bar.advance)
+    finally:
+        bar.close()
+    out = Path(args.out)
+    table = result.table.to_dict()
+    table["options"] = options.to_dict()
+    write_text(out / "table1.csv", _csv_text(rp.table1_csv_rows(result.table)))
+    write_text(out / "table1.md", rp.markdown_table(table))
+    write_json(out / "table1.json", table)
+    save_figure(rp.figure5(result.fig5), out / "fig5.png")
+    save_figure(rp.figure6(result.fig6), out / "fig6.png")
+    save_figure(rp.figure7(result.fig7), out / "fig7.png")
+    write_json(out / "figures.json", rp.figures_dict(result.fig5, result.fig6, result.fig7))
+    elapsed = time.monotonic() - start
+    files = [str(out / name) for name in OUTPUT_FILES]
+    code = 0 if result.status == "ok" else 1
+    if args.json:
+        summary: dict[str, Any] = {
+            "status": result.status,
+            "quick": options.quick,
+            "elapsed_seconds": round(elapsed, 2),
+            "files": files,
+            "table1": table,
+        }
+        print(json.dumps(summary))
+        return code
+    stream = sys.stdout
+    kind = "quick run" if options.quick else "full run"
+    stream.write(f"fuzzynsb reproduce ({kind}, {elapsed:.1f} s): status {result.status}\n\n")
+    stream.write(rp.markdown_table(table))
+    stream.write("\nwritten:\n" + "".join(f"  {f}\n" for f in files))
+    return code

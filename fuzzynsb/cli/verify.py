@@ -1,0 +1,221 @@
+"""``fuzzynsb verify RULES.yaml``: decide what is true about the paper's convergence theorem.
+
+For each swarm size the report lists every lemma (holds / fails / not-falsified /
+not-proved), the paper's :math:`\\sigma` with its verdict under each reading and the
+counterexample found, the certified corrected bound with its status and certificate summary,
+the worst radius observed in the budget and the tightness ``R*/observed``.
+
+Without ``--robots`` a table over N = 2, 5, 10, 20, 30, 50, 100 is computed; ``--budget`` is
+then the *total* search time, shared over the sizes in proportion to :math:`\\sqrt N` (time a
+small N does not use passes to the larger ones). With ``--robots N`` it is the time for that N.
+
+``--json`` prints one JSON object per N (one per line). ``--out DIR`` writes, atomically, for
+each N: ``N<k>/report.json``, ``N<k>/certificate.json`` and one
+``N<k>/counterexample_<reading>.yaml`` scenario per falsified reading, which
+``fuzzynsb simulate`` replays (its ``rules:`` points at the rules file).
+
+Exit codes: 0 the corrected bound is proved for every N asked (the paper being falsified is a
+finding, not a failure); 1 not proved for some N; 2 bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+__all__ = ["format_report", "register", "run"]
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the ``verify`` subcommand."""
+    p = sub.add_parser(
+        "verify",
+        help="verify the paper's theorem: lemmas, falsify sigma, certify a corrected radius",
+        description=(
+            "Run the proof obligations, search for counterexamples to the paper's radius "
+            "sigma under three readings (sum of squares, largest radius, diameter) and "
+            "certify the farthest-robot radius R*(N). Exit 0: corrected bound proved for "
+            "every N; 1: not proved for some N; 2: bad input."
+        ),
+    )
+    p.add_argument("rules", metavar="RULES.yaml", help="design file")
+    p.add_argument(
+        "--robots",
+        type=int,
+        action="append",
+        metavar="N",
+        help="swarm size (repeatable; default: the table N = 2, 5, 10, 20, 30, 50, 100)",
+    )
+    p.add_argument("--dim", type=int, default=2, help="dimension n in 1..3 (default 2)")
+    p.add_argument(
+        "--budget",
+        type=float,
+        default=30.0,
+        metavar="SECONDS",
+        help="falsification search time: per N with --robots, in total for the table (default 30)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="random seed of the search (default 0)")
+    p.add_argument("--json", action="store_true", help="print one JSON object per N")
+    p.add_argument(
+        "--out", metavar="DIR", help="write reports, certificates and counterexample scenarios"
+    )
+    p.set_defaults(func=run)
+
+
+def _f(x: Any, digits: int = 4) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, float):
+        if not math.isfinite(x):
+            return "-"
+        return f"{x:.{digits}g}"
+    return str(x)
+
+
+def format_report(report: Any) -> str:
+    """Human-readable report for one N."""
+    fal = report.falsification
+    lines = [f"N = {report.robots}, n = {report.dim}"]
+    lines.append("  lemmas:")
+    for lem in report.lemmas:
+        lines.append(f"    {lem.name:<18} {lem.status:<14} {lem.detail}")
+    lines.append(f"  paper: sigma = {_f(fal.sigma, 6)}")
+    for name, v in fal.readings.items():
+        cx = v.counterexample
+        extra = ""
+        if cx is not None:
+            extra = (
+                f"  ({cx.kind}, {cx.start} start: {_f(cx.value, 6)} > {_f(cx.limit, 6)}, "
+                f"ratio {_f(cx.ratio, 4)})"
+            )
+        lines.append(f"    {name:<11} {v.status}{extra}")
+    cert = report.certificate
+    lines.append(
+        f"  corrected: bound = {_f(report.bound, 6)}  status = {report.status}"
+        f"  theorem: {report.theorem or '-'}"
+    )
+    lines.append(
+        f"    farthest-robot R* = {_f(cert.bound, 6)} [{cert.status}; "
+        f"{len(cert.cells)} cell{'' if len(cert.cells) == 1 else 's'}; "
+        f"check_certificate {'ok' if report.certificate_checked else 'no'}; sympy re-check "
+        f"{report.recheck.status} ({report.recheck.inequalities} inequalities)]"
+    )
+    if cert.status != "proved":
+        lines.append(f"    reason: {cert.reason}")
+    vb = report.vbound
+    if vb.bound_sum_sq is not None:
+        lines.append(
+            f"    V-based: V' < 0 whenever sum|e|^2 > {_f(float(vb.bound_sum_sq), 6)} "
+            f"(RMS radius {_f(vb.bound_rms, 4)})"
+        )
+    obs = fal.observed
+    conv = sum(1 for o in fal.observations if o.converged)
+    lines.append(
+        f"  observed ({conv}/{len(fal.observations)} runs converged): max radius "
+        f"{_f(obs['max_radius'], 5)}, sum_sq {_f(obs['sum_sq'], 6)}, diameter "
+        f"{_f(obs['diameter'], 5)}"
+    )
+    lines.append(f"  tightness R*/observed = {_f(report.tightness, 4)}")
+    if not report.consistent:
+        lines.append("  WARNING: a converged run ended outside the certified bound")
+    return "\n".join(lines)
+
+
+def _table(reports: list[Any]) -> str:
+    head = (
+        f"{'N':>5} {'sigma':>9} {'sum_sq':>13} {'max_radius':>13} {'diameter':>13} "
+        f"{'R*':>9} {'status':>10} {'observed':>9} {'R*/obs':>7}"
+    )
+    rows = [head]
+    for r in reports:
+        rd = r.falsification.readings
+        rows.append(
+            f"{r.robots:>5} {_f(r.sigma, 5):>9} {rd['sum_sq'].status:>13} "
+            f"{rd['max_radius'].status:>13} {rd['diameter'].status:>13} "
+            f"{_f(r.bound, 5):>9} {r.status:>10} "
+            f"{_f(r.falsification.observed['max_radius'], 5):>9} {_f(r.tightness, 3):>7}"
+        )
+    return "\n".join(rows)
+
+
+def _write_outputs(out: Path, rules: Path, report: Any) -> list[Path]:
+    import yaml
+
+    from fuzzynsb.io.atomic import write_json, write_text
+    from fuzzynsb.theory.falsify import counterexample_scenario
+
+    folder = out / f"N{report.robots}"
+    written: list[Path] = []
+    try:
+        rel = os.path.relpath(rules.resolve(), folder.resolve())
+    except ValueError:  # pragma: no cover - another drive on Windows
+        rel = str(rules.resolve())
+    for name, v in report.falsification.readings.items():
+        cx = v.counterexample
+        if cx is None:
+            continue
+        scen = counterexample_scenario(cx, rules=rel)
+        header = (
+            f"# Counterexample to the paper's sigma = {cx.sigma:.6g} (reading {name}, "
+            f"N = {cx.robots}, n = {cx.dim}).\n"
+            f"# kind {cx.kind}, start {cx.start}: {name} = {cx.value:.6g} > {cx.limit:.6g}"
+            + (f", V' = {cx.vdot:.6g} >= 0 at the start" if cx.kind == "vdot" else "")
+            + f".\n# Replay: fuzzynsb simulate {folder.name}/counterexample_{name}.yaml\n"
+        )
+        path = folder / f"counterexample_{name}.yaml"
+        write_text(path, header + yaml.safe_dump(scen, sort_keys=False))
+        written.append(path)
+    cert = dict(report.certificate.to_dict())
+    cert["check_certificate"] = report.certificate_checked
+    cert["sympy_recheck"] = {
+        "status": report.recheck.status,
+        "inequalities": report.recheck.inequalities,
+        "failures": list(report.recheck.failures),
+        "latex": list(report.recheck.latex),
+    }
+    written.append(write_json(folder / "certificate.json", cert))
+    written.append(write_json(folder / "report.json", report.to_dict()))
+    return written
+
+
+def run(args: argparse.Namespace) -> int:
+    """Execute ``fuzzynsb verify``."""
+    from fuzzynsb.errors import InputError
+    from fuzzynsb.fuzzy.design import load_design
+    from fuzzynsb.theory.verify import DEFAULT_ROBOTS, verify_design
+
+    rules = Path(args.rules)
+    design = load_design(rules)
+    if args.dim not in (1, 2, 3):
+        raise InputError(f"--dim must be 1, 2 or 3, got {args.dim}", key="--dim")
+    if not (math.isfinite(args.budget) and args.budget > 0):
+        raise InputError(f"--budget must be positive, got {args.budget}", key="--budget")
+    sizes = tuple(args.robots) if args.robots else DEFAULT_ROBOTS
+    for n in sizes:
+        if n < 2:
+            raise InputError(f"--robots must be >= 2, got {n}", key="--robots")
+    table = not args.robots
+    weights = [math.sqrt(n) for n in sizes]
+    remaining = float(args.budget) * (1 if table else len(sizes))
+    reports = []
+    for k, n in enumerate(sizes):
+        share = remaining * weights[k] / sum(weights[k:]) if table else float(args.budget)
+        t0 = time.perf_counter()
+        rep = verify_design(design, n, args.dim, budget=share, seed=args.seed)
+        remaining = max(remaining - (time.perf_counter() - t0), 0.0)
+        reports.append(rep)
+        if args.json:
+            print(json.dumps(rep.to_dict()), flush=True)
+        else:
+            print(format_report(rep), flush=True)
+        if args.out:
+            _write_outputs(Path(args.out), rules, rep)
+    if table and not args.json:
+        print()
+        print(_table(reports))
+    return 0 if all(r.status == "proved" for r in reports) else 1

@@ -1,1 +1,0 @@
-"""One module per CLI subcommand; see :mod:`fuzzynsb.cli`."""

@@ -1,0 +1,328 @@
+r"""The paper's design constants (eqs. 5-7) and the shape conditions of eq. (4).
+
+With peaks :math:`u_1 < \dots < u_{2N_f+1}` (:math:`u_{N_f+1} = 0`) and centres :math:`a_k`,
+the segment slopes are
+
+.. math::
+
+    m_k = \frac{a_{k+1} - a_k}{u_{k+1} - u_k}, \qquad k = 1, \dots, 2N_f,
+
+and, with the corrected index ranges of the theory notes,
+:math:`G_{r\min}, G_{r\max}` are the min/max of :math:`m_k` over the repulsion segments
+:math:`k = 1..N_f` and :math:`G_{a\min}, G_{a\max}` over the attraction segments
+:math:`k = N_f+1..2N_f`. :math:`A_{\min}, A_{\max}` are the true minimum and maximum of
+:math:`F` (which equal :math:`a_1, a_{2N_f+1}` for a monotone partition design; both are
+reported). The paper's :math:`\alpha = \min(G_{a\min}, |A_{\min}|)` and
+:math:`\beta = |A_{\min}|\, d`.
+
+When the design has an exact description (:attr:`fuzzynsb.fuzzy.design.Design.pieces`), every
+constant
+and every condition is computed in exact rational arithmetic; otherwise numerically on a dense
+grid, and :attr:`DesignConstants.exact` is ``None``.
+
+Examples
+--------
+>>> from fuzzynsb.fuzzy.design import build_design
+>>> from fuzzynsb.fuzzy.rules import partition_spec
+>>> c = derive_constants(build_design(partition_spec(
+...     [-10, -6, -3, 0, 10, 25, 50], [-1, -0.6, -0.3, 0, 0.2, 0.5, 1], distance=10)))
+>>> str(c.exact.G_amin), str(c.exact.alpha), str(c.exact.beta), c.conditions.eq4
+('1/50', '1/50', '10', True)
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import asdict, dataclass
+from fractions import Fraction
+from typing import Any, Literal
+
+import numpy as np
+
+from fuzzynsb.fuzzy.design import Design, membership, membership_exact
+
+__all__ = ["Conditions", "DesignConstants", "ExactConstants", "derive_constants", "fraction_str"]
+
+
+def fraction_str(x: Fraction) -> str:
+    """``"1/50"``-style exact string (integers without a denominator)."""
+    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
+
+
+@dataclass(frozen=True)
+class Conditions:
+    """Shape conditions of the force (eq. 4 and friends).
+
+    Attributes
+    ----------
+    zero_at_zero:
+        :math:`F(0) = 0`.
+    attraction_positive:
+        :math:`F(u) > 0` on :math:`(0, \\beta_b]`.
+    repulsion_negative:
+        :math:`F(u) < 0` on :math:`(-d, 0)`.
+    monotone:
+        :math:`F` is non-decreasing on the input universe.
+    partition_of_unity:
+        The input memberships sum to one everywhere on the universe.
+    covered:
+        Some rule fires everywhere on the universe (checked at load time, so always true for a
+        loaded design).
+    """
+
+    zero_at_zero: bool
+    attraction_positive: bool
+    repulsion_negative: bool
+    monotone: bool
+    partition_of_unity: bool
+    covered: bool
+
+    @property
+    def eq4(self) -> bool:
+        """The paper's eq. (4): zero at zero, attraction positive, repulsion negative."""
+        return self.zero_at_zero and self.attraction_positive and self.repulsion_negative
+
+    def failed(self) -> tuple[str, ...]:
+        """Names of the conditions that do not hold."""
+        return tuple(k for k, v in asdict(self).items() if not v)
+
+
+@dataclass(frozen=True)
+class ExactConstants:
+    """The constants as exact rationals (see :class:`DesignConstants`)."""
+
+    distance: Fraction
+    peaks: tuple[Fraction, ...]
+    centers: tuple[Fraction, ...]
+    slopes: tuple[Fraction, ...]
+    A_min: Fraction
+    A_max: Fraction
+    a_first: Fraction
+    a_last: Fraction
+    G_amin: Fraction
+    G_amax: Fraction
+    G_rmin: Fraction
+    G_rmax: Fraction
+    alpha: Fraction
+    beta: Fraction
+
+    def to_dict(self) -> dict[str, Any]:
+        """Exact strings such as ``"1/50"``; lists for the tuples."""
+        out: dict[str, Any] = {}
+        for k, v in asdict(self).items():
+            out[k] = [fraction_str(x) for x in v] if isinstance(v, tuple) else fraction_str(v)
+        return out
+
+
+@dataclass(frozen=True)
+class DesignConstants:
+    """Derived constants of a design, with the method used to get them.
+
+    ``status`` is ``"exact"`` when computed in rational arithmetic from the file's numbers,
+    ``"numeric"`` otherwise (then :attr:`exact` is ``None`` and later stages do not certify).
+    """
+
+    status: Literal["exact", "numeric"]
+    nf: int
+    distance: float
+    defuzzify: str
+    peaks: tuple[float, ...]
+    centers: tuple[float, ...]
+    slopes: tuple[float, ...]
+    A_min: float
+    A_max: float
+    a_first: float
+    a_last: float
+    G_amin: float
+    G_amax: float
+    G_rmin: float
+    G_rmax: float
+    alpha: float
+    beta: float
+    conditions: Conditions
+    exact: ExactConstants | None
+    warnings: tuple[str, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready mapping (the keys of ``fuzzynsb design --json``)."""
+        return {
+            "status": self.status,
+            "nf": self.nf,
+            "distance": self.distance,
+            "defuzzify": self.defuzzify,
+            "peaks": list(self.peaks),
+            "centers": list(self.centers),
+            "slopes": list(self.slopes),
+            "A_min": self.A_min,
+            "A_max": self.A_max,
+            "a_first": self.a_first,
+            "a_last": self.a_last,
+            "G_amin": self.G_amin,
+            "G_amax": self.G_amax,
+            "G_rmin": self.G_rmin,
+            "G_rmax": self.G_rmax,
+            "alpha": self.alpha,
+            "beta": self.beta,
+            "exact": False if self.exact is None else self.exact.to_dict(),
+            "conditions": asdict(self.conditions),
+            "eq4": self.conditions.eq4,
+            "warnings": list(self.warnings),
+        }
+
+
+def _slope_constants(
+    peaks: tuple[Fraction, ...], centers: tuple[Fraction, ...], nf: int
+) -> tuple[tuple[Fraction, ...], Fraction, Fraction, Fraction, Fraction]:
+    slopes = tuple((centers[k + 1] - centers[k]) / (peaks[k + 1] - peaks[k]) for k in range(2 * nf))
+    rep, att = slopes[:nf], slopes[nf:]
+    return slopes, min(att), max(att), min(rep), max(rep)
+
+
+def _exact(design: Design) -> tuple[ExactConstants, Conditions]:
+    pieces = design.pieces
+    if pieces is None:  # pragma: no cover - guarded by the caller
+        raise ValueError("design has no exact pieces")
+    spec = design.spec
+    d = spec.distance_exact
+    lo, hi = pieces[0].lo, pieces[-1].hi
+    knots = sorted({pc.lo for pc in pieces} | {hi} | {Fraction(0), -d})
+    mids = [(x0 + x1) / 2 for x0, x1 in itertools.pairwise(knots)]
+    pts = sorted(set(knots) | set(mids))
+    val = {x: design.force_exact(x) for x in pts}
+    # Each piece is linear-fractional with a positive denominator: monotone (or constant) on
+    # it, so extrema sit at knots and sign conditions follow from knots and midpoints.
+    a_min = min(val[x] for x in knots)
+    a_max = max(val[x] for x in knots)
+    zero = val[Fraction(0)] == 0
+    # F is continuous, so F(0) < 0 would make F negative just right of 0
+    attraction = val[Fraction(0)] >= 0 and all(val[x] > 0 for x in pts if 0 < x <= hi)
+    repulsion = (
+        all(val[x] < 0 for x in pts if -d < x < 0) and val[-d] <= 0 and val[Fraction(0)] <= 0
+    )
+    monotone = all(val[x0] <= val[x1] for x0, x1 in itertools.pairwise(knots))
+    pou = all(pc.r == 0 and pc.s == 1 for pc in pieces)
+    # pieces are normalised per interval; check the membership sum directly at the knots too
+    if pou:
+        pou = all(
+            sum((membership_exact(t, x) for t in spec.input.terms), Fraction(0)) == 1 for x in pts
+        )
+    peaks, centers = spec.peaks_exact, spec.centers_exact
+    slopes, gamin, gamax, grmin, grmax = _slope_constants(peaks, centers, spec.nf)
+    alpha = min(gamin, abs(a_min))
+    exact = ExactConstants(
+        distance=d,
+        peaks=peaks,
+        centers=centers,
+        slopes=slopes,
+        A_min=a_min,
+        A_max=a_max,
+        a_first=centers[0],
+        a_last=centers[-1],
+        G_amin=gamin,
+        G_amax=gamax,
+        G_rmin=grmin,
+        G_rmax=grmax,
+        alpha=alpha,
+        beta=abs(a_min) * d,
+    )
+    del lo
+    return exact, Conditions(zero, attraction, repulsion, monotone, pou, True)
+
+
+def _numeric(design: Design) -> tuple[dict[str, float], Conditions]:
+    spec = design.spec
+    d = spec.distance
+    lo, hi = design.universe
+    extra = [0.0, -d, *design.peaks, lo, hi]
+    grid = np.unique(np.concatenate([np.linspace(lo, hi, 20001), np.array(extra)]))
+    f = design.force(grid)
+    scale = max(float(np.max(np.abs(f))), 1e-300)
+    tol = 1e-9 * scale
+    f0 = float(design.force(0.0))
+    a_min, a_max = float(np.min(f)), float(np.max(f))
+    zero = abs(f0) <= tol
+    pos = grid[(grid > 0)]
+    attraction = bool(np.all(design.force(pos) > tol)) if pos.size else False
+    neg = grid[(grid > -d) & (grid < 0)]
+    repulsion = bool(np.all(design.force(neg) < -tol)) if neg.size else False
+    monotone = bool(np.all(np.diff(f) >= -tol))
+    total = np.zeros_like(grid)
+    for t in spec.input.terms:
+        total += membership(t, grid)
+    pou = bool(np.all(np.abs(total - 1.0) <= 1e-12))
+    return {"A_min": a_min, "A_max": a_max}, Conditions(
+        zero, attraction, repulsion, monotone, pou, bool(np.all(total > 0))
+    )
+
+
+def derive_constants(design: Design) -> DesignConstants:
+    """Compute the constants of eqs. (5)-(7) and the conditions of eq. (4) for ``design``.
+
+    Exact rational arithmetic is used when ``design.pieces`` exists (piecewise-linear input
+    sets, centre-average defuzzification, continuous ``F``); otherwise a dense grid of 20,001
+    points plus the peaks, ``0`` and ``-d`` (``status == "numeric"``).
+    """
+    spec = design.spec
+    warnings = list(spec.warnings)
+    if design.pieces is not None:
+        ex, cond = _exact(design)
+        floats = {
+            k: float(getattr(ex, k))
+            for k in (
+                "A_min",
+                "A_max",
+                "a_first",
+                "a_last",
+                "G_amin",
+                "G_amax",
+                "G_rmin",
+                "G_rmax",
+                "alpha",
+                "beta",
+            )
+        }
+        slopes = tuple(float(s) for s in ex.slopes)
+        status: Literal["exact", "numeric"] = "exact"
+        exact: ExactConstants | None = ex
+    else:
+        warnings.append(f"constants computed numerically: {design.pieces_reason}")
+        nums, cond = _numeric(design)
+        peaks, centers = spec.peaks_exact, spec.centers_exact
+        sl, gamin, gamax, grmin, grmax = _slope_constants(peaks, centers, spec.nf)
+        slopes = tuple(float(s) for s in sl)
+        a_min = nums["A_min"]
+        floats = {
+            "A_min": a_min,
+            "A_max": nums["A_max"],
+            "a_first": float(centers[0]),
+            "a_last": float(centers[-1]),
+            "G_amin": float(gamin),
+            "G_amax": float(gamax),
+            "G_rmin": float(grmin),
+            "G_rmax": float(grmax),
+            "alpha": min(float(gamin), abs(a_min)),
+            "beta": abs(a_min) * spec.distance,
+        }
+        status = "numeric"
+        exact = None
+    if not cond.monotone:
+        warnings.append("F is not monotone (non-decreasing) on the input universe")
+    if floats["G_amin"] <= 0:
+        warnings.append("G_amin <= 0: some attraction segment does not rise")
+    if floats["A_min"] != floats["a_first"] or floats["A_max"] != floats["a_last"]:
+        warnings.append(
+            "A_min/A_max differ from a_1/a_{2Nf+1} (the paper's eq. 5 assumes equality)"
+        )
+    return DesignConstants(
+        status=status,
+        nf=spec.nf,
+        distance=spec.distance,
+        defuzzify=spec.defuzzify,
+        peaks=design.peaks,
+        centers=design.centers,
+        slopes=slopes,
+        conditions=cond,
+        exact=exact,
+        warnings=tuple(warnings),
+        **floats,
+    )

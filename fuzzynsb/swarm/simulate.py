@@ -1,0 +1,294 @@
+"""The simulation engine: run a :class:`~fuzzynsb.swarm.scenario.Scenario` step by step.
+
+Each step evaluates the NSB velocity of every robot at once
+(:func:`fuzzynsb.swarm.nsb.nsb_velocity`;
+with neither obstacles nor goal this is exactly eq. (8)) and applies the explicit Euler update
+
+.. math::
+
+    p_i[k+1] = p_i[k] + v_i[k]\\,\\Delta t
+
+(the paper's Step 4 as intended; the printed version integrates twice, defect 6 of the notes).
+The run stops when every robot is slower than ``time.tol * d`` (converged) or after
+``time.steps`` steps. It stops with :class:`~fuzzynsb.errors.SimulationError`, naming the step
+and suggesting a smaller ``dt``, if the state becomes non-finite or one step would move a robot
+farther than ``time.max_travel`` (default ``d``).
+
+No I/O happens here; :mod:`fuzzynsb.cli.simulate` writes the outputs.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzynsb.errors import SimulationError
+from fuzzynsb.swarm.dynamics import swarm_shape
+from fuzzynsb.swarm.nsb import DEFAULT_RCOND, nsb_velocity
+from fuzzynsb.swarm.scenario import Scenario
+
+__all__ = ["SimulationResult", "obstacle_clearance", "simulate"]
+
+
+def obstacle_clearance(
+    positions: NDArray[np.float64],
+    centers: NDArray[np.float64],
+    safe_distances: NDArray[np.float64],
+) -> float:
+    """Smallest :math:`\\lVert p_i - p_{o,m} \\rVert - \\sigma^*_{o,m}` (``inf`` without obstacles).
+
+    Negative means some robot is inside an obstacle's safe distance.
+
+    >>> import numpy as np
+    >>> obstacle_clearance(np.array([[0.0, 3.0]]), np.array([[0.0, 0.0]]), np.array([5.0]))
+    -2.0
+    """
+    if centers.size == 0 or positions.size == 0:
+        return math.inf
+    diff = positions[:, None, :] - centers[None, :, :]
+    dist = np.sqrt(np.einsum("imk,imk->im", diff, diff))
+    return float((dist - safe_distances[None, :]).min())
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """A finished run.
+
+    Attributes
+    ----------
+    scenario:
+        The scenario that was run.
+    frames:
+        Saved positions, shape ``(F, N, n)``: step 0, every ``time.save_every`` steps, and the
+        final step.
+    frame_steps:
+        Step index of each frame, shape ``(F,)``.
+    frame_times:
+        ``frame_steps * dt``.
+    times:
+        Time of every step ``0..steps``, shape ``(steps + 1,)``.
+    max_radius, rms_radius, lyapunov:
+        Farthest-robot distance to the centroid, RMS distance, and
+        :math:`V = \\frac12\\sum_i\\lVert e_i\\rVert^2` at every step.
+    min_pair:
+        Smallest robot-robot distance at every step.
+    min_clearance:
+        Smallest obstacle clearance at every step (``inf`` without obstacles).
+    steps:
+        Steps taken.
+    converged:
+        Whether the largest speed fell below ``time.tol * d``.
+    status:
+        ``"converged"`` or ``"max-steps"``.
+    final_max_speed:
+        Largest speed at the final positions.
+    obstacle_switches, goal_switches:
+        How many times a robot's obstacle (per obstacle) or goal task switched on or off over
+        the run (a measure of chattering at the activation boundaries).
+    swarm_off_steps:
+        Steps at which at least one robot had its swarm task fully projected away.
+    """
+
+    scenario: Scenario = field(repr=False)
+    frames: NDArray[np.float64] = field(repr=False)
+    frame_steps: NDArray[np.int64] = field(repr=False)
+    frame_times: NDArray[np.float64] = field(repr=False)
+    times: NDArray[np.float64] = field(repr=False)
+    max_radius: NDArray[np.float64] = field(repr=False)
+    rms_radius: NDArray[np.float64] = field(repr=False)
+    lyapunov: NDArray[np.float64] = field(repr=False)
+    min_pair: NDArray[np.float64] = field(repr=False)
+    min_clearance: NDArray[np.float64] = field(repr=False)
+    steps: int
+    converged: bool
+    status: str
+    final_max_speed: float
+    obstacle_switches: int
+    goal_switches: int
+    swarm_off_steps: int
+
+    @property
+    def final_positions(self) -> NDArray[np.float64]:
+        """Positions after the last step, shape ``(N, n)``."""
+        out: NDArray[np.float64] = self.frames[-1]
+        return out
+
+    def metrics(self) -> dict[str, Any]:
+        """The run's figures as a JSON-compatible mapping (``metrics.json``).
+
+        ``inf`` values (no pairs, no obstacles) are reported as ``None``.
+        """
+        sc = self.scenario
+        p = self.final_positions
+        shape = swarm_shape(p)
+
+        def fin(x: float) -> float | None:
+            return float(x) if math.isfinite(x) else None
+
+        reached: float | None = None
+        if sc.goal is not None:
+            dist = np.linalg.norm(p - np.array(sc.goal.at), axis=1)
+            reached = float(np.mean(dist <= sc.goal.tolerance))
+        return {
+            "status": self.status,
+            "converged": self.converged,
+            "steps": self.steps,
+            "time": self.steps * sc.time.dt,
+            "robots": sc.robots.count,
+            "dim": sc.dim,
+            "obstacles": len(sc.obstacles),
+            "final_max_radius": shape.max_radius,
+            "final_nearest_radius": shape.nearest_radius,
+            "final_rms_radius": shape.rms_radius,
+            "sum_sq": shape.sum_sq,
+            "final_lyapunov": shape.lyapunov,
+            "final_centroid": list(shape.centroid),
+            "final_max_speed": self.final_max_speed,
+            "min_pair_distance": fin(float(self.min_pair.min())),
+            "min_obstacle_clearance": fin(float(self.min_clearance.min())),
+            "reached_goal": reached,
+            "obstacle_switches": self.obstacle_switches,
+            "goal_switches": self.goal_switches,
+            "swarm_off_steps": self.swarm_off_steps,
+        }
+
+
+def simulate(
+    scenario: Scenario,
+    *,
+    progress: Callable[[int], None] | None = None,
+    chunk: int | None = None,
+    rcond: float = DEFAULT_RCOND,
+    workers: int | None = None,
+) -> SimulationResult:
+    """Run ``scenario`` with explicit Euler steps of the NSB (or pure eq. 8) dynamics.
+
+    Parameters
+    ----------
+    scenario:
+        A validated scenario (:func:`fuzzynsb.swarm.scenario.load_scenario`).
+    progress:
+        Called with ``1`` after every step (e.g. ``Progress.advance``).
+    chunk, workers:
+        Pair block size (memory bound) and threads, see :func:`fuzzynsb.swarm.dynamics.pair_field`.
+    rcond:
+        Singular-value cut-off of the pseudo-inverses (:mod:`fuzzynsb.swarm.nsb`).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    SimulationError
+        Non-finite state, or a step moving a robot farther than ``time.max_travel``.
+    """
+    sc = scenario
+    design = sc.design
+    d = design.distance
+    grid = sc.time
+    dt = grid.dt
+    p = sc.initial_positions()
+    centers = sc.obstacle_centers
+    safe = sc.safe_distances
+    goal = None if sc.goal is None else np.array(sc.goal.at, dtype=np.float64)
+    tol_goal = 0.0 if sc.goal is None else sc.goal.tolerance
+    threshold = grid.tol * d
+
+    frames: list[NDArray[np.float64]] = [p.copy()]
+    frame_steps: list[int] = [0]
+    max_r: list[float] = []
+    rms_r: list[float] = []
+    lyap: list[float] = []
+    min_pair: list[float] = []
+    min_clear: list[float] = []
+    obstacle_switches = 0
+    goal_switches = 0
+    swarm_off = 0
+    prev_obs: NDArray[np.bool_] | None = None
+    prev_goal: NDArray[np.bool_] | None = None
+    converged = False
+    speed = 0.0
+    k = 0
+    while True:
+        shape = swarm_shape(p)
+        max_r.append(shape.max_radius)
+        rms_r.append(shape.rms_radius)
+        lyap.append(shape.lyapunov)
+        min_clear.append(obstacle_clearance(p, centers, safe))
+        r = nsb_velocity(
+            p,
+            design.force,
+            d,
+            obstacles=centers,
+            safe_distances=safe,
+            goal=goal,
+            goal_tolerance=tol_goal,
+            k_vo=sc.gains.k_vo,
+            k_vg=sc.gains.k_vg,
+            chunk=chunk,
+            rcond=rcond,
+            workers=workers,
+        )
+        min_pair.append(r.min_pair_distance)
+        if prev_obs is not None and prev_goal is not None:
+            obstacle_switches += int(np.count_nonzero(prev_obs != r.obstacle_active))
+            goal_switches += int(np.count_nonzero(prev_goal != r.goal_active))
+        prev_obs, prev_goal = r.obstacle_active, r.goal_active
+        swarm_off += r.status == "swarm-off"
+        v = r.velocity
+        speeds = np.sqrt(np.einsum("ij,ij->i", v, v))
+        speed = float(speeds.max()) if speeds.size else 0.0
+        if not math.isfinite(speed):
+            raise SimulationError(f"velocity is not finite; try a smaller dt (now {dt:g})", step=k)
+        if threshold > 0 and speed < threshold:
+            converged = True
+            break
+        if k >= grid.steps:
+            break
+        if speed * dt > grid.max_travel:
+            i = int(np.argmax(speeds))
+            raise SimulationError(
+                f"robot {i} would move {speed * dt:.4g} in one step, more than time.max_travel "
+                f"= {grid.max_travel:.4g}; try a smaller dt (now {dt:g})",
+                step=k,
+            )
+        p = p + v * dt
+        k += 1
+        if not np.all(np.isfinite(p)):
+            raise SimulationError(
+                f"positions became non-finite; try a smaller dt (now {dt:g})", step=k
+            )
+        if k % grid.save_every == 0:
+            frames.append(p.copy())
+            frame_steps.append(k)
+        if progress is not None:
+            progress(1)
+    if frame_steps[-1] != k:
+        frames.append(p.copy())
+        frame_steps.append(k)
+    fs = np.array(frame_steps, dtype=np.int64)
+    return SimulationResult(
+        scenario=sc,
+        frames=np.stack(frames),
+        frame_steps=fs,
+        frame_times=fs.astype(np.float64) * dt,
+        times=np.arange(k + 1, dtype=np.float64) * dt,
+        max_radius=np.array(max_r),
+        rms_radius=np.array(rms_r),
+        lyapunov=np.array(lyap),
+        min_pair=np.array(min_pair),
+        min_clearance=np.array(min_clear),
+        steps=k,
+        converged=converged,
+        status="converged" if converged else "max-steps",
+        final_max_speed=speed,
+        obstacle_switches=obstacle_switches,
+        goal_switches=goal_switches,
+        swarm_off_steps=swarm_off,
+    )

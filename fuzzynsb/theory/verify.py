@@ -1,0 +1,263 @@
+"""Orchestration of ``fuzzynsb verify``: lemmas, the paper's verdicts, the certified bound.
+
+For one swarm size :func:`verify_design` runs, in order,
+
+1. the proof obligations of :mod:`fuzzynsb.theory.lemmas` (symbolic identities once, the rest per
+   N);
+2. the falsification engine (:func:`fuzzynsb.theory.falsify.falsify_paper`) against the paper's
+   :math:`\\sigma` under the three readings, within the budget;
+3. :func:`fuzzynsb.bounds.farthest.certify_radius` +
+   :func:`~fuzzynsb.bounds.farthest.check_certificate` +
+   the independent sympy re-check (:func:`fuzzynsb.theory.symbolic.recheck_certificate`);
+4. the V-based statement (:func:`fuzzynsb.theory.symbolic.vdot_sum_sq_bound`);
+
+and reports the worst radius observed in converged simulations and the tightness
+:math:`R^*/\\text{observed}`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+from fuzzynsb.errors import InputError
+from fuzzynsb.theory.lemmas import LemmaContext, LemmaResult, run_lemmas
+
+__all__ = ["DEFAULT_ROBOTS", "VerifyReport", "split_budget", "verify_design"]
+
+#: The table of ``fuzzynsb verify`` without ``--robots``.
+DEFAULT_ROBOTS: tuple[int, ...] = (2, 5, 10, 20, 30, 50, 100)
+
+
+@dataclass(frozen=True)
+class VerifyReport:
+    """Everything ``fuzzynsb verify`` found for one ``N``.
+
+    Attributes
+    ----------
+    robots, dim:
+        ``N`` and ``n``.
+    status:
+        ``"proved"`` if the corrected bound is proved (and re-checked), else ``"not-proved"``.
+    lemmas:
+        Results of the proof obligations.
+    falsification:
+        The falsification engine's result (paper's :math:`\\sigma`, readings, simulations).
+    certificate:
+        The :class:`fuzzynsb.bounds.farthest.RadiusCertificate`.
+    certificate_checked:
+        :func:`fuzzynsb.bounds.farthest.check_certificate`'s verdict.
+    recheck:
+        The sympy re-check (:class:`fuzzynsb.theory.symbolic.CertificateRecheck`).
+    vbound:
+        The V-based statement (:class:`fuzzynsb.theory.symbolic.VdotBound`).
+    bound, theorem:
+        The smallest *certified* radius bound and the theorem it comes from (``None``/``""``
+        if nothing is proved).
+    tightness:
+        ``bound / observed max radius`` (``None`` without a bound or a converged run).
+    consistent:
+        ``False`` if some converged run ended outside the certified bound by more than
+        :math:`10^{-4} d` (converged means speed below :math:`10^{-6} d`, not exactly at rest;
+        a larger excess would mean a bug somewhere).
+    elapsed:
+        Seconds.
+    """
+
+    robots: int
+    dim: int
+    status: str
+    lemmas: tuple[LemmaResult, ...]
+    falsification: Any
+    certificate: Any
+    certificate_checked: bool
+    recheck: Any
+    vbound: Any
+    bound: float | None
+    theorem: str
+    tightness: float | None
+    consistent: bool
+    elapsed: float
+
+    @property
+    def sigma(self) -> float:
+        """The paper's :math:`\\sigma` for this ``N``."""
+        return float(self.falsification.sigma)
+
+    @property
+    def observed(self) -> dict[str, float]:
+        """Largest final ``max_radius``, ``sum_sq``, ``diameter`` over converged runs."""
+        return dict(self.falsification.observed)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The issue's JSON keys (plus a few extra ones).
+
+        ``robots, dim, lemmas, paper: {sigma, readings: {sum_sq, max_radius, diameter}:
+        {status, counterexample}}, corrected: {bound, status, theorem, certificate},
+        observed: {max_radius, sum_sq, diameter}, tightness``.
+        """
+        fal = self.falsification
+        cert = self.certificate
+        cert_dict = dict(cert.to_dict())
+        cert_dict["check_certificate"] = self.certificate_checked
+        cert_dict["sympy_recheck"] = {
+            "status": self.recheck.status,
+            "inequalities": self.recheck.inequalities,
+            "failures": list(self.recheck.failures),
+        }
+        vb = self.vbound
+        return {
+            "robots": self.robots,
+            "dim": self.dim,
+            "lemmas": [r.to_dict() for r in self.lemmas],
+            "paper": {
+                "sigma": fal.sigma,
+                "readings": {name: v.to_dict() for name, v in fal.readings.items()},
+                "vdot_search": {
+                    "status": fal.vdot_search.status,
+                    "best_vdot": _finite(fal.vdot_search.best_vdot),
+                    "evaluations": fal.vdot_search.evaluations,
+                },
+                "simulations": len(fal.observations),
+                "converged": sum(1 for o in fal.observations if o.converged),
+            },
+            "corrected": {
+                "bound": self.bound,
+                "status": self.status,
+                "theorem": self.theorem,
+                "certificate": cert_dict,
+                "farthest_robot_bound": cert.bound if cert.status == "proved" else None,
+                "vdot_sum_sq_bound": (None if vb.bound_sum_sq is None else float(vb.bound_sum_sq)),
+                "vdot_sum_sq_bound_exact": (
+                    None if vb.bound_sum_sq is None else str(vb.bound_sum_sq)
+                ),
+            },
+            "observed": {k: _finite(v) for k, v in fal.observed.items()},
+            "tightness": self.tightness,
+            "consistent": self.consistent,
+            "elapsed": self.elapsed,
+        }
+
+
+def _sqrt_up(x: Fraction) -> float:
+    """The smallest float whose square is at least ``x`` (exact outward rounding).
+
+    >>> _sqrt_up(Fraction(2)) ** 2 >= 2, _sqrt_up(Fraction(9, 4))
+    (True, 1.5)
+    """
+    r = math.sqrt(float(x))
+    while Fraction(r) ** 2 < x:
+        r = math.nextafter(r, math.inf)
+    while r > 0 and Fraction(math.nextafter(r, 0.0)) ** 2 >= x:
+        r = math.nextafter(r, 0.0)
+    return r
+
+
+def _finite(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def split_budget(total: float, robots: tuple[int, ...]) -> list[float]:
+    """Share ``total`` seconds over swarm sizes, proportional to :math:`\\sqrt N`.
+
+    >>> [round(b, 2) for b in split_budget(10.0, (4, 16))]
+    [3.33, 6.67]
+    """
+    w = [math.sqrt(n) for n in robots]
+    s = sum(w)
+    return [total * x / s for x in w]
+
+
+def verify_design(
+    design: Any,
+    robots: int,
+    dim: int = 2,
+    *,
+    budget: float = 30.0,
+    seed: int = 0,
+) -> VerifyReport:
+    """Verify the paper's theorem and certify the corrected bound for one ``N``.
+
+    Parameters
+    ----------
+    design:
+        A :class:`fuzzynsb.fuzzy.design.Design`.
+    robots:
+        ``N >= 2``.
+    dim:
+        ``n`` in 1..3.
+    budget:
+        Seconds for the falsification search (the certificate and lemmas are extra, and
+        fast).
+    seed:
+        Random seed of the search.
+
+    Returns
+    -------
+    VerifyReport
+    """
+    if isinstance(robots, bool) or not isinstance(robots, int) or robots < 2:
+        raise InputError(f"robots must be an integer >= 2, got {robots!r}", key="robots")
+    if dim not in (1, 2, 3):
+        raise InputError(f"dim must be 1, 2 or 3, got {dim!r}", key="dim")
+    if not (math.isfinite(budget) and budget > 0):
+        raise InputError(f"budget must be a positive number of seconds, got {budget!r}")
+    from fuzzynsb.bounds.farthest import certify_radius, check_certificate
+    from fuzzynsb.theory.falsify import falsify_paper
+    from fuzzynsb.theory.symbolic import recheck_certificate, vdot_sum_sq_bound
+
+    t0 = time.perf_counter()
+    cert = certify_radius(design, robots=robots, dim=dim)
+    checked = bool(check_certificate(cert, design)) if cert.status == "proved" else False
+    recheck = recheck_certificate(cert, design)
+    fal = falsify_paper(design, robots, dim, budget=budget, seed=seed)
+    vb = vdot_sum_sq_bound(design, robots)
+    ctx = LemmaContext(
+        design=design,
+        robots=robots,
+        dim=dim,
+        budget=budget,
+        seed=seed,
+        falsification=fal,
+        certificate=cert,
+    )
+    lemmas = run_lemmas(ctx)
+    candidates: list[tuple[float, str]] = []
+    if cert.status == "proved" and checked and recheck.status == "holds" and cert.bound is not None:
+        candidates.append((float(cert.bound), str(cert.theorem)))
+    if vb.status == "proved" and vb.bound_sum_sq is not None:
+        # max_i |e_i|^2 <= sum |e_i|^2 and sum |e_i|^2 <= B eventually (docs/paper.rst), so
+        # sqrt(B), rounded up exactly, is also an eventual radius bound
+        candidates.append(
+            (
+                _sqrt_up(Fraction(vb.bound_sum_sq)),
+                "V-based: V' < 0 outside sum|e|^2 <= B(N), so eventually max|e_i| <= sqrt(B)"
+                " (docs/paper.rst)",
+            )
+        )
+    bound, theorem = min(candidates) if candidates else (None, "")
+    worst = fal.observed["max_radius"]
+    tight = bound / worst if bound is not None and math.isfinite(worst) and worst > 0 else None
+    # a run "converged" when its largest speed fell below 1e-6 d, so it may still sit a
+    # hair outside an equilibrium: allow that slack before calling it a contradiction
+    slack = 1e-4 * float(design.distance)
+    consistent = bound is None or not math.isfinite(worst) or worst <= bound + slack
+    return VerifyReport(
+        robots=robots,
+        dim=dim,
+        status="proved" if bound is not None else "not-proved",
+        lemmas=lemmas,
+        falsification=fal,
+        certificate=cert,
+        certificate_checked=checked,
+        recheck=recheck,
+        vbound=vb,
+        bound=bound,
+        theorem=theorem,
+        tightness=tight,
+        consistent=consistent,
+        elapsed=time.perf_counter() - t0,
+    )

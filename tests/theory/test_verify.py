@@ -1,0 +1,114 @@
+"""Tests of fuzzynsb.theory.verify and the ``fuzzynsb verify`` command (in-process)."""
+
+from __future__ import annotations
+
+import json
+import math
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+import yaml
+
+from fuzzynsb.cli import main
+from fuzzynsb.fuzzy.design import load_design
+from fuzzynsb.theory.verify import split_budget, verify_design
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+KEYS = {"robots", "dim", "lemmas", "paper", "corrected", "observed", "tightness"}
+
+
+def test_split_budget_sums() -> None:
+    parts = split_budget(30.0, (2, 5, 10))
+    assert sum(parts) == pytest.approx(30.0)
+    assert parts[0] < parts[1] < parts[2]
+
+
+def test_report_keys_and_consistency() -> None:
+    design = load_design(EXAMPLES / "paper.yaml")
+    rep = verify_design(design, 10, 2, budget=2.0, seed=0)
+    d = rep.to_dict()
+    assert set(d) >= KEYS
+    assert set(d["paper"]["readings"]) == {"sum_sq", "max_radius", "diameter"}
+    for v in d["paper"]["readings"].values():
+        assert {"status", "counterexample"} <= set(v)
+    assert {"bound", "status", "theorem", "certificate"} <= set(d["corrected"])
+    assert set(d["observed"]) == {"max_radius", "sum_sq", "diameter"}
+    assert rep.status == "proved" and rep.consistent
+    # tightness is the ratio of two independently reported numbers
+    assert d["tightness"] == pytest.approx(d["corrected"]["bound"] / d["observed"]["max_radius"])
+    json.dumps(d)  # JSON-ready
+
+
+def test_cli_json_and_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    rules = tmp_path / "paper.yaml"
+    rules.write_text((EXAMPLES / "paper.yaml").read_text())
+    out = tmp_path / "out"
+    code = main(
+        ["verify", str(rules), "--robots", "30", "--budget", "3", "--json", "--out", str(out)]
+    )
+    assert code == 0
+    obj = json.loads(capsys.readouterr().out.strip())
+    assert set(obj) >= KEYS
+    assert obj["paper"]["readings"]["max_radius"]["status"] == "falsified"
+    assert (out / "N30" / "certificate.json").exists()
+    scen = yaml.safe_load((out / "N30" / "counterexample_max_radius.yaml").read_text())
+    assert (out / "N30" / scen["rules"]).resolve() == rules.resolve()
+    assert main(["simulate", str(out / "N30" / "counterexample_max_radius.yaml")]) == 0
+
+
+def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(["verify", str(EXAMPLES / "strong.yaml"), "--robots", "5", "--budget", "1"])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "farthest_robot" in text and "tightness" in text
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["verify", "does-not-exist.yaml"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--robots", "1"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--dim", "4"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--budget", "0"],
+    ],
+)
+def test_cli_bad_input(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(argv) == 2
+    assert "error" in capsys.readouterr().err
+
+
+def test_not_proved_exit_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # a centroid-defuzzified gaussian design has no exact pieces: certification must refuse
+    path = EXAMPLES / "gaussian.yaml"
+    code = main(["verify", str(path), "--robots", "3", "--budget", "1", "--json"])
+    obj = json.loads(capsys.readouterr().out.strip())
+    assert obj["corrected"]["certificate"]["status"] == "not-proved"
+    # no exact pieces: neither the farthest-robot nor the V-based statement can be proved
+    assert obj["corrected"]["status"] == "not-proved" and obj["corrected"]["bound"] is None
+    assert code == 1
+
+
+def test_weak_attraction_falls_back_to_v_bound(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # N F(beta_b) <= (N - 2) |F(-d)|: no supporting line can have a positive margin
+    rules = tmp_path / "weak.yaml"
+    rules.write_text(
+        "distance: 10\npartition:\n  u: [-10, -6, -3, 0, 10, 25, 50]\n"
+        "  a: [-1, -0.6, -0.3, 0, 0.02, 0.05, 0.1]\n"
+    )
+    code = main(["verify", str(rules), "--robots", "10", "--budget", "1", "--json"])
+    obj = json.loads(capsys.readouterr().out.strip())
+    cert = obj["corrected"]["certificate"]
+    assert cert["status"] == "not-proved" and "attraction too weak" in cert["reason"]
+    lemmas = {x["name"]: x for x in obj["lemmas"]}
+    assert lemmas["farthest_robot"]["status"] == "not-proved"
+    # the V-based statement still proves a (much larger) radius: sqrt(B) >= max_i |e_i|
+    assert lemmas["vdot_sum_squares"]["status"] == "holds"
+    b = Fraction(obj["corrected"]["vdot_sum_sq_bound_exact"])
+    bound = obj["corrected"]["bound"]
+    assert obj["corrected"]["theorem"].startswith("V-based")
+    assert Fraction(bound) ** 2 >= b and bound == pytest.approx(math.sqrt(b), rel=1e-12)
+    assert code == 0
