@@ -28,9 +28,13 @@ def integer(
     value: object, *, key: str, minimum: int | None = None, maximum: int | None = None
 ) -> int:
     """``value`` if it is an ``int`` (not a ``bool``) within ``[minimum, maximum]``."""
-    if isinstance(value, int) and not isinstance(value, bool):
-        if (minimum is None or value >= minimum) and (maximum is None or value <= maximum):
-            return value
+    if (
+        isinstance(value, int)
+        and not isinstance(value, bool)
+        and (minimum is None or value >= minimum)
+        and (maximum is None or value <= maximum)
+    ):
+        return value
     if minimum is not None and maximum is not None:
         want = f"an integer from {minimum} to {maximum}"
     elif minimum is not None:
