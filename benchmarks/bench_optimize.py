@@ -17,7 +17,8 @@ from pathlib import Path
 
 from fuzzynsb.bounds.farthest import certify_radius, check_certificate
 from fuzzynsb.fuzzy.design import Design, load_design
-from fuzzynsb.optimize.search import OptimizeOptions, optimize_design
+from fuzzynsb.optimize.options import OptimizeOptions
+from fuzzynsb.optimize.search import optimize_design
 
 __all__ = ["main"]
 

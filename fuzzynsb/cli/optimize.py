@@ -292,7 +292,8 @@ def run(args: argparse.Namespace) -> int:
     from fuzzynsb.errors import OptimizationError
     from fuzzynsb.fuzzy.design import load_design
     from fuzzynsb.io.atomic import write_text
-    from fuzzynsb.optimize.search import OptimizeOptions, optimize_design, options_from_spec
+    from fuzzynsb.optimize.options import OptimizeOptions, options_from_spec
+    from fuzzynsb.optimize.search import optimize_design
 
     design = load_design(args.rules)
     values = options_from_spec(design.spec)

@@ -24,13 +24,8 @@ from fuzzynsb.errors import OptimizationError, RuleFileError
 from fuzzynsb.fuzzy.design import Design, build_design, load_design
 from fuzzynsb.fuzzy.rules import load_rules, partition_spec
 from fuzzynsb.fuzzy.strategies import designs
-from fuzzynsb.optimize.search import (
-    OptimizeOptions,
-    force_weights,
-    optimize_design,
-    options_from_spec,
-    with_centers,
-)
+from fuzzynsb.optimize.options import OptimizeOptions, options_from_spec
+from fuzzynsb.optimize.search import force_weights, optimize_design, with_centers
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
