@@ -1,7 +1,7 @@
-# The design of the theory notes §3 (Table 1 of the paper: d = 10, Nf = 3, G_amin = 0.02).
+# The reference design (Table 1 of the paper: d = 10, Nf = 3, G_amin = 0.02).
 # Triangular input sets forming a partition of unity with peaks
 # u = (-10, -6, -3, 0, 10, 25, 50); output centres a = (-1, -0.6, -0.3, 0, 0.2, 0.5, 1).
-description: Paper design (notes §3), d = 10, Nf = 3
+description: Paper design (Table 1), d = 10, Nf = 3
 distance: 10.0
 defuzzify: center-average
 input:

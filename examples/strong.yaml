@@ -1,5 +1,5 @@
-# The notes' second design: twice the attraction of paper.yaml, written in the shorthand.
-description: Strong attraction (notes §5), d = 10, Nf = 3
+# Twice the attraction of paper.yaml (same repulsion), written in the shorthand.
+description: Strong attraction, d = 10, Nf = 3
 distance: 10
 partition:
   u: [-10, -6, -3, 0, 10, 25, 50]

@@ -48,5 +48,5 @@ def gaussian_center_average() -> RuleSpec:
 
 @pytest.fixture(scope="session")
 def paper() -> Design:
-    """The bundled design ``examples/paper.yaml`` (the notes' §3 design)."""
+    """The bundled design ``examples/paper.yaml`` (the reference design of Table 1)."""
     return load_design(Path(__file__).resolve().parent.parent / "examples" / "paper.yaml")
