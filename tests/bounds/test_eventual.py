@@ -1,0 +1,294 @@
+"""Tests of the eventual radius (:mod:`fuzzynsb.bounds.eventual`).
+
+Independent checks: the minorant and the W-step inequality sampled densely with the design's
+own float evaluator; Phi evaluated in exact rationals inside each cell; swarms integrated with
+a plain Euler loop written here (not the package's) end inside the bound; and forged
+certificates, each breaking one condition, are rejected naming that condition.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fuzzynsb.bounds.eventual import (
+    CONDITIONS,
+    EventualCertificate,
+    SPart,
+    certify_eventual,
+    check_eventual,
+    explain_eventual,
+)
+from fuzzynsb.bounds.farthest import RadiusCertificate, certify_radius
+from fuzzynsb.fuzzy.design import Design, load_design
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+@pytest.fixture(scope="module")
+def nf2() -> Design:
+    return load_design(EXAMPLES / "nf2.yaml")
+
+
+@pytest.fixture(scope="module")
+def paper10(paper: Design) -> tuple[RadiusCertificate, EventualCertificate]:
+    start = certify_radius(paper, robots=10)
+    return start, certify_eventual(paper, start)
+
+
+@pytest.fixture(scope="module")
+def nf2_10(nf2: Design) -> tuple[RadiusCertificate, EventualCertificate]:
+    start = certify_radius(nf2, robots=10)
+    return start, certify_eventual(nf2, start)
+
+
+def _euler(design: Design, p: np.ndarray, *, dt: float, steps: int) -> tuple[np.ndarray, bool]:
+    """Eq. (8) on all ordered pairs at once and explicit Euler (independent of the package's
+    integrator); returns the final positions and whether the largest speed fell below 1e-7 d."""
+    d = float(design.distance)
+    p = p.astype(float).copy()
+    for _ in range(steps):
+        diff = p[None, :, :] - p[:, None, :]  # p_j - p_i
+        s = np.linalg.norm(diff, axis=2)
+        np.fill_diagonal(s, 1.0)
+        f = np.asarray(design.force(s - d), dtype=float)
+        np.fill_diagonal(f, 0.0)
+        v = np.einsum("ij,ijk->ik", f / s, diff)
+        p += dt * v
+        if np.max(np.linalg.norm(v, axis=1)) < 1e-7 * d:
+            return p, True
+    return p, False
+
+
+def _radius(p: np.ndarray) -> float:
+    return float(np.max(np.linalg.norm(p - p.mean(axis=0), axis=1)))
+
+
+# --------------------------------------------------------------------------- results
+
+
+def test_paper_is_proved_below_the_all_time_bound(
+    paper10: tuple[RadiusCertificate, EventualCertificate], paper: Design
+) -> None:
+    start, cert = paper10
+    assert start.status == "proved" and start.bound_exact is not None
+    assert cert.status == "proved" and cert.bound is not None
+    assert cert.bound < start.bound_exact
+    assert check_eventual(cert, paper, start)
+    assert explain_eventual(cert, paper, start) == ()
+    d = cert.to_dict()
+    assert d["status"] == "proved" and d["bound"] == float(cert.bound)
+    assert d["assumptions"] and isinstance(d["theorem"], str)
+
+
+def test_not_proved_without_a_start(paper: Design) -> None:
+    start = certify_radius(paper, robots=10)
+    broken = dataclasses.replace(start, status="not-proved", bound_exact=None, bound=None)
+    cert = certify_eventual(paper, broken)
+    assert cert.status == "not-proved" and cert.bound is None and "R*" in cert.reason
+
+
+def test_minorant_and_w_step_hold_on_dense_samples(
+    paper10: tuple[RadiusCertificate, EventualCertificate], paper: Design
+) -> None:
+    _, cert = paper10
+    d = float(paper.distance)
+    rng = np.random.default_rng(0)
+    for st in cert.stages:
+        s = np.linspace(0.0, float(st.w.span), 20001)
+        lhs = s * np.asarray(paper.force(s - d), dtype=float)
+        assert np.all(lhs >= float(st.w.a) * s * s - float(st.w.b) - 1e-9)
+        for cell in st.cells:
+            rb = float(cell.r_hi)
+            s = rng.uniform(1e-9, 2 * rb, 20000)
+            t = s * s / (2 * rb) + rng.uniform(0, 1, s.size) * (s - s * s / (2 * rb))
+            h = t * np.asarray(paper.force(s - d), dtype=float) / s
+            al, ka, la, c = (float(x) for x in (cell.alpha, cell.kappa, cell.lam, cell.c))
+            assert np.all(h >= al + ka * t - la * (c - t) ** 2 - 1e-9)
+            # Phi > 0 inside the cell, in exact rationals
+            for k in range(11):
+                r = cell.r_lo + (cell.r_hi - cell.r_lo) * Fraction(k, 10)
+                assert cell.phi(cert.robots, st.w.w_bound, r) > 0
+
+
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_converged_swarms_end_inside_the_bound(
+    paper10: tuple[RadiusCertificate, EventualCertificate], paper: Design, dim: int
+) -> None:
+    _, cert = paper10
+    assert cert.bound is not None
+    rng = np.random.default_rng(dim)
+    n = cert.robots
+    starts = [rng.uniform(-60, 60, (n, dim))]
+    line = np.zeros((n, dim))
+    line[:, 0] = np.linspace(-40, 40, n)
+    starts.append(line)
+    two = np.zeros((n, dim))
+    two[: n // 2, 0] = -25 + rng.normal(0, 0.5, n // 2)
+    two[n // 2 :, 0] = 25 + rng.normal(0, 0.5, n - n // 2)
+    starts.append(two)
+    for p0 in starts:
+        p, converged = _euler(paper, p0, dt=0.5, steps=20000)
+        assert converged
+        assert _radius(p) <= float(cert.bound)
+
+
+# --------------------------------------------------------------------------- forged certificates
+
+
+def _replace_cell(cert: EventualCertificate, k: int, j: int, **kw: object) -> EventualCertificate:
+    stages = list(cert.stages)
+    cells = list(stages[k].cells)
+    cells[j] = dataclasses.replace(cells[j], **kw)  # type: ignore[arg-type]
+    stages[k] = dataclasses.replace(stages[k], cells=tuple(cells))
+    return dataclasses.replace(cert, stages=tuple(stages))
+
+
+def _replace_w(cert: EventualCertificate, k: int, **kw: object) -> EventualCertificate:
+    stages = list(cert.stages)
+    stages[k] = dataclasses.replace(stages[k], w=dataclasses.replace(stages[k].w, **kw))  # type: ignore[arg-type]
+    return dataclasses.replace(cert, stages=tuple(stages))
+
+
+def _forgeries(
+    cert: EventualCertificate, start: RadiusCertificate, design: Design
+) -> dict[str, tuple[EventualCertificate, RadiusCertificate, bool]]:
+    """For each condition: a forged certificate, its start, and whether that condition is
+    the *only* one it breaks (then the checker without it would accept the forgery)."""
+    st0 = cert.stages[0]
+    w = st0.w
+    cell = st0.cells[len(st0.cells) // 2]
+    j = st0.cells.index(cell)
+    out: dict[str, tuple[EventualCertificate, RadiusCertificate, bool]] = {}
+    assert start.bound_exact is not None
+    out["start"] = (cert, dataclasses.replace(start, bound_exact=start.bound_exact + 1), True)
+    out["w-span"] = (_replace_w(cert, 0, span=w.span / 2), start, True)
+    out["w-sign"] = (_replace_w(cert, 0, a=Fraction(0)), start, True)
+    out["w-bound"] = (_replace_w(cert, 0, w_bound=w.w_bound - 1), start, True)
+    half = w.b / 2
+    out["w-poly"] = (
+        _replace_w(cert, 0, b=half, w_bound=half * (cert.robots - 1) / (2 * w.a)),
+        start,
+        True,
+    )
+    cells = list(st0.cells)
+    del cells[j]
+    stages = (dataclasses.replace(st0, cells=tuple(cells)), *cert.stages[1:])
+    out["cell-cover"] = (dataclasses.replace(cert, stages=stages), start, True)
+    out["cell-shape"] = (_replace_cell(cert, 0, j, lam=-cell.lam - 1), start, True)
+    # lowering alpha keeps the minorant true and lowers Phi at both ends of the cell
+    lo = cell.phi(cert.robots, w.w_bound, cell.r_lo)
+    hi = cell.phi(cert.robots, w.w_bound, cell.r_hi)
+    n1 = cert.robots - 1
+    small, big = ("phi-lo", "phi-hi") if lo < hi else ("phi-hi", "phi-lo")
+    between = (min(lo, hi) + max(lo, hi)) / 2
+    out[small] = (_replace_cell(cert, 0, j, alpha=cell.alpha - between / n1), start, True)
+    out[big] = (
+        _replace_cell(cert, 0, j, alpha=cell.alpha - 2 * max(lo, hi) / n1),
+        start,
+        False,
+    )
+    parts = list(cell.parts)
+    mid = len(parts) // 2
+    out["part-cover"] = (
+        _replace_cell(cert, 0, j, parts=tuple(parts[:mid] + parts[mid + 1 :])),
+        start,
+        True,
+    )
+    # one part across a breakpoint of F
+    seg_breaks = {pc.hi + design.distance_exact for pc in design.pieces or ()}
+    k = next(i for i in range(len(parts) - 1) if parts[i].hi in seg_breaks)
+    merged = SPart(parts[k].lo, parts[k + 1].hi, parts[k].kind)
+    out["part-segment"] = (
+        _replace_cell(cert, 0, j, parts=(*parts[:k], merged, *parts[k + 2 :])),
+        start,
+        True,
+    )
+    # a part relabelled with a case that does not hold there: only the case check fails
+    relabel = None
+    for i, part in enumerate(parts):
+        for kind in ("left", "right", "vertex"):
+            if kind == part.kind:
+                continue
+            forged = _replace_cell(
+                cert,
+                0,
+                j,
+                parts=(*parts[:i], SPart(part.lo, part.hi, kind), *parts[i + 1 :]),  # type: ignore[arg-type]
+            )
+            if explain_eventual(forged, design, start) == ("kind",):
+                relabel = forged
+                break
+        if relabel is not None:
+            break
+    assert relabel is not None
+    out["kind"] = (relabel, start, True)
+    # raising alpha breaks the tightest of the end conditions first
+    for name, shift in (("right-end", Fraction(1, 10**6)), ("left-end", Fraction(1))):
+        forged = cert
+        bump = shift
+        while True:
+            forged = _replace_cell(cert, 0, j, alpha=cell.alpha + bump)
+            got = explain_eventual(forged, design, start)
+            if name in got or bump > 100:
+                break
+            bump *= 2
+        out[name] = (forged, start, False)
+    bound = cert.bound
+    assert bound is not None
+    out["final-bound"] = (dataclasses.replace(cert, bound=bound / 2), start, True)
+    if len(cert.stages) > 1:
+        s1 = cert.stages[1]
+        out["stage-chain"] = (
+            dataclasses.replace(
+                cert,
+                stages=(cert.stages[0], dataclasses.replace(s1, r_from=s1.r_from + 1)),
+            ),
+            start,
+            False,
+        )
+    return out
+
+
+@pytest.fixture(scope="module")
+def forgeries(
+    nf2_10: tuple[RadiusCertificate, EventualCertificate], nf2: Design
+) -> dict[str, tuple[EventualCertificate, RadiusCertificate, bool]]:
+    start, cert = nf2_10
+    assert cert.status == "proved" and len(cert.stages) > 1
+    return _forgeries(cert, start, nf2)
+
+
+@pytest.mark.parametrize("condition", CONDITIONS)
+def test_each_condition_rejects_a_forgery(
+    forgeries: dict[str, tuple[EventualCertificate, RadiusCertificate, bool]],
+    nf2: Design,
+    condition: str,
+) -> None:
+    """Disabling any one condition of the checker makes this test fail for it."""
+    forged, start, only = forgeries[condition]
+    got = explain_eventual(forged, nf2, start)
+    assert condition in got
+    assert not check_eventual(forged, nf2, start)
+    if only:
+        assert got == (condition,)
+
+
+def test_forged_parts_are_really_false(
+    forgeries: dict[str, tuple[EventualCertificate, RadiusCertificate, bool]], nf2: Design
+) -> None:
+    """A forgery that breaks the minorant has a sampled point where the minorant fails."""
+    forged, _, _ = forgeries["right-end"]
+    d = float(nf2.distance)
+    bad = False
+    for cell in forged.stages[0].cells:
+        rb = float(cell.r_hi)
+        s = np.linspace(1e-6, 2 * rb, 20001)
+        h = np.asarray(nf2.force(s - d), dtype=float)  # t = s: h = F(s - d)
+        al, ka, la, c = (float(x) for x in (cell.alpha, cell.kappa, cell.lam, cell.c))
+        bad |= bool(np.any(h < al + ka * s - la * (c - s) ** 2))
+    assert bad
