@@ -29,17 +29,8 @@ Every inequality is a polynomial positivity statement on an interval, decided ex
 Bernstein subdivision while searching, Sturm sequences in :func:`check_eventual`, which
 re-derives everything from the certificate's numbers.
 
-Examples
---------
->>> from fuzzynsb.fuzzy.design import load_design
->>> from fuzzynsb.bounds.farthest import certify_radius
->>> design = load_design("examples/nf2.yaml")
->>> start = certify_radius(design, robots=10)
->>> cert = certify_eventual(design, start)
->>> cert.status, cert.bound is not None and cert.bound < start.bound_exact
-('proved', True)
->>> check_eventual(cert, design, start)
-True
+The search lives in :mod:`fuzzynsb.bounds.eventual_search`; this module holds the
+certificate and its checker, which knows nothing of how the numbers were found.
 """
 
 from __future__ import annotations
@@ -50,9 +41,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Literal
-
-import numpy as np
-from numpy.typing import NDArray
 
 from fuzzynsb.bounds.farthest import ExactForce, PieceLike, RadiusCertificate
 from fuzzynsb.bounds.polynomial import (
@@ -69,17 +57,23 @@ __all__ = [
     "ASSUMPTIONS",
     "CONDITIONS",
     "THEOREM",
+    "BernsteinDecider",
     "EventualCertificate",
     "RCell",
     "SPart",
+    "Segment",
     "Stage",
+    "SturmDecider",
     "WStep",
-    "certify_eventual",
     "check_eventual",
+    "clip_segments",
     "explain_eventual",
+    "part_failures",
+    "segments_in_s",
+    "sqrt_up",
+    "w_poly",
 ]
 
-FloatArray = NDArray[np.float64]
 Kind = Literal["left", "right", "vertex"]
 
 THEOREM = "eventual radius: sum-of-squares / farthest-robot bootstrap (docs/eventual.rst)"
@@ -211,7 +205,7 @@ class EventualCertificate:
 
 
 @dataclass(frozen=True)
-class _Seg:
+class Segment:
     """``F(s - d) = num(s)/den(s)``, ``den > 0``, on ``[lo, hi]`` (``hi`` None: unbounded)."""
 
     lo: Fraction
@@ -220,24 +214,26 @@ class _Seg:
     den: Poly
 
 
-def _segments(pieces: Sequence[PieceLike], d: Fraction) -> tuple[_Seg, ...]:
+def segments_in_s(pieces: Sequence[PieceLike], d: Fraction) -> tuple[Segment, ...]:
     first, last = pieces[0], pieces[-1]
-    segs: list[_Seg] = []
+    segs: list[Segment] = []
     if first.lo + d > 0:
         v = (first.p * first.lo + first.q) / (first.r * first.lo + first.s)
-        segs.append(_Seg(_Q(0), first.lo + d, (v,), (_Q(1),)))
+        segs.append(Segment(_Q(0), first.lo + d, (v,), (_Q(1),)))
     for pc in pieces:
         a, b = max(pc.lo + d, _Q(0)), pc.hi + d
         if b > a:
             num = poly_trim((pc.q - pc.p * d, pc.p))
             den = poly_trim((pc.s - pc.r * d, pc.r))
-            segs.append(_Seg(a, b, num, den))
+            segs.append(Segment(a, b, num, den))
     v = (last.p * last.hi + last.q) / (last.r * last.hi + last.s)
-    segs.append(_Seg(max(last.hi + d, _Q(0)), None, (v,), (_Q(1),)))
+    segs.append(Segment(max(last.hi + d, _Q(0)), None, (v,), (_Q(1),)))
     return tuple(segs)
 
 
-def _clip(segs: Sequence[_Seg], top: Fraction) -> list[tuple[Fraction, Fraction, _Seg]]:
+def clip_segments(
+    segs: Sequence[Segment], top: Fraction
+) -> list[tuple[Fraction, Fraction, Segment]]:
     out = []
     for sg in segs:
         hi = top if sg.hi is None else min(sg.hi, top)
@@ -246,7 +242,7 @@ def _clip(segs: Sequence[_Seg], top: Fraction) -> list[tuple[Fraction, Fraction,
     return out
 
 
-def _seg_of(segs: Sequence[_Seg], lo: Fraction, hi: Fraction) -> _Seg | None:
+def _seg_of(segs: Sequence[Segment], lo: Fraction, hi: Fraction) -> Segment | None:
     """The segment that contains ``[lo, hi]`` (``None`` if it straddles a breakpoint)."""
     for sg in segs:
         if sg.lo <= lo and (sg.hi is None or hi <= sg.hi):
@@ -257,12 +253,12 @@ def _seg_of(segs: Sequence[_Seg], lo: Fraction, hi: Fraction) -> _Seg | None:
 _S: Poly = (_Q(0), _Q(1))  # the polynomial s
 
 
-def _w_poly(sg: _Seg, a: Fraction, b: Fraction) -> Poly:
+def w_poly(sg: Segment, a: Fraction, b: Fraction) -> Poly:
     """``(b - a s^2) den + s num``: positive iff ``s F(s-d) > a s^2 - b`` (``den > 0``)."""
     return poly_add(poly_mul((b, _Q(0), -a), sg.den), poly_mul(_S, sg.num))
 
 
-def _cell_polys(sg: _Seg, cell: RCell, kind: Kind) -> tuple[Poly, Poly, Poly]:
+def _cell_polys(sg: Segment, cell: RCell, kind: Kind) -> tuple[Poly, Poly, Poly]:
     r"""The three polynomials that must be positive on a part of ``sg`` for ``kind``.
 
     With :math:`k = \kappa + 2\lambda c`, :math:`\rho = 2R_b`, :math:`F = num/den`:
@@ -296,20 +292,24 @@ def _cell_polys(sg: _Seg, cell: RCell, kind: Kind) -> tuple[Poly, Poly, Poly]:
     return right_end, left_end, cond
 
 
-class _Bern:
+class BernsteinDecider:
+    """Sufficient exact positivity (Bernstein subdivision): used by the search."""
+
     @staticmethod
     def positive(p: Poly, lo: Fraction, hi: Fraction) -> bool:
         return bernstein_positive(p, lo, hi, max_depth=24)
 
 
-class _Sturm:
+class SturmDecider:
+    """Complete exact positivity (Sturm sequences): used by the checker."""
+
     @staticmethod
     def positive(p: Poly, lo: Fraction, hi: Fraction) -> bool:
         return sturm_positive(p, lo, hi)
 
 
-def _part_failures(
-    sg: _Seg, cell: RCell, part: SPart, decide: type[_Bern] | type[_Sturm]
+def part_failures(
+    sg: Segment, cell: RCell, part: SPart, decide: type[BernsteinDecider] | type[SturmDecider]
 ) -> list[str]:
     """Names of the conditions of one part that fail (empty: the minorant holds on it)."""
     right_end, left_end, cond = _cell_polys(sg, cell, part.kind)
@@ -380,7 +380,7 @@ def explain_eventual(
     fails: set[str] = set()
     if start is not None and (start.status != "proved" or start.bound_exact != cert.start):
         fails.add("start")
-    segs = _segments(pieces, _Q(force.distance_exact))
+    segs = segments_in_s(pieces, _Q(force.distance_exact))
     n = cert.robots
     r_prev = cert.start
     for st in cert.stages:
@@ -395,7 +395,7 @@ def explain_eventual(
     return tuple(c for c in CONDITIONS if c in fails)
 
 
-def _w_failures(w: WStep, segs: Sequence[_Seg], robots: int, r_from: Fraction) -> set[str]:
+def _w_failures(w: WStep, segs: Sequence[Segment], robots: int, r_from: Fraction) -> set[str]:
     fails = set()
     if w.span != 2 * r_from:
         fails.add("w-span")
@@ -405,13 +405,14 @@ def _w_failures(w: WStep, segs: Sequence[_Seg], robots: int, r_from: Fraction) -
     if w.w_bound != w.b * (robots - 1) / (2 * w.a):
         fails.add("w-bound")
     if not all(
-        _Sturm.positive(_w_poly(sg, w.a, w.b), lo, hi) for lo, hi, sg in _clip(segs, w.span)
+        SturmDecider.positive(w_poly(sg, w.a, w.b), lo, hi)
+        for lo, hi, sg in clip_segments(segs, w.span)
     ):
         fails.add("w-poly")
     return fails
 
 
-def _cell_failures(st: Stage, segs: Sequence[_Seg], robots: int) -> set[str]:
+def _cell_failures(st: Stage, segs: Sequence[Segment], robots: int) -> set[str]:
     cells = sorted(st.cells, key=lambda c: c.r_lo)
     fails = set()
     if not cells:
@@ -433,7 +434,7 @@ def _cell_failures(st: Stage, segs: Sequence[_Seg], robots: int) -> set[str]:
     return fails
 
 
-def _parts_failures(cell: RCell, segs: Sequence[_Seg]) -> set[str]:
+def _parts_failures(cell: RCell, segs: Sequence[Segment]) -> set[str]:
     parts = sorted(cell.parts, key=lambda p: p.lo)
     fails = set()
     if not parts or parts[0].lo != 0 or parts[-1].hi != 2 * cell.r_hi:
@@ -448,262 +449,13 @@ def _parts_failures(cell: RCell, segs: Sequence[_Seg]) -> set[str]:
         if sg is None:
             fails.add("part-segment")
             continue
-        fails.update(_part_failures(sg, cell, part, _Sturm))
+        fails.update(part_failures(sg, cell, part, SturmDecider))
     return fails
 
 
-def _sqrt_up(x: Fraction) -> Fraction:
-    """A rational ``>= sqrt(x)`` (exact comparison, about 12 digits)."""
-    r = _rat_up(math.sqrt(float(x)) * (1 + 1e-12))
+def sqrt_up(x: Fraction) -> Fraction:
+    """A rational ``r >= sqrt(x)``, about 12 significant digits (exact check: ``r * r >= x``)."""
+    r = Fraction(math.sqrt(float(x)) * (1 + 1e-12)).limit_denominator(10**12)
     while r * r < x:
-        r = r * (1 + _Q(1, 10**9))
+        r = r * (1 + Fraction(1, 10**9))
     return r
-
-
-# --------------------------------------------------------------------------- the search
-
-
-def _rat_up(x: float, digits: int = 10) -> Fraction:
-    if x == 0:
-        return _Q(0)
-    if x < 0:
-        return -_rat_down(-x, digits)
-    m = digits - 1 - math.floor(math.log10(x))
-    scale = _Q(10) ** m
-    return _Q(math.ceil(_Q(x) * scale)) / scale
-
-
-def _rat_down(x: float, digits: int = 10) -> Fraction:
-    if x == 0:
-        return _Q(0)
-    if x < 0:
-        return -_rat_up(-x, digits)
-    m = digits - 1 - math.floor(math.log10(x))
-    scale = _Q(10) ** m
-    return _Q(math.floor(_Q(x) * scale)) / scale
-
-
-class _Model:
-    """Float evaluation of ``F(s - d)`` on grids, for the search only (never for proofs)."""
-
-    def __init__(self, segs: Sequence[_Seg]) -> None:
-        self.segs = segs
-
-    def force(self, s: FloatArray) -> FloatArray:
-        out = np.empty_like(s)
-        for sg in self.segs:
-            hi = math.inf if sg.hi is None else float(sg.hi)
-            m = (s >= float(sg.lo)) & (s <= hi)
-            num = np.polyval([float(c) for c in reversed(sg.num)], s[m])
-            den = np.polyval([float(c) for c in reversed(sg.den)], s[m])
-            out[m] = num / den
-        return out
-
-    def grid(self, top: float, per: int) -> FloatArray:
-        pts = [np.array([0.0, top])]
-        for sg in self.segs:
-            hi = top if sg.hi is None else min(top, float(sg.hi))
-            if float(sg.lo) < hi:
-                pts.append(np.linspace(float(sg.lo), hi, per))
-        return np.unique(np.concatenate(pts))
-
-
-def _w_step(model: _Model, segs: Sequence[_Seg], robots: int, r_from: Fraction) -> WStep | None:
-    span = 2 * r_from
-    s = model.grid(float(span), 400)
-    phi = s * model.force(s)
-    best: tuple[float, float] | None = None
-    for a in np.geomspace(1e-7, 1e2, 600):
-        bound = float(np.max(a * s * s - phi)) * (robots - 1) / (2 * a)
-        if best is None or bound < best[0]:
-            best = (bound, float(a))
-    if best is None:
-        return None
-    a = _rat_down(best[1], 8)
-    if a <= 0:
-        return None
-    b_float = float(np.max(float(a) * s * s - phi))
-    for slack in (1e-9, 1e-6, 1e-4, 1e-2, 1e-1):
-        b = _rat_up(max(b_float, 0.0) * (1 + slack) + slack * max(1.0, abs(b_float)), 10)
-        if b <= 0:
-            continue
-        if all(_Bern.positive(_w_poly(sg, a, b), lo, hi) for lo, hi, sg in _clip(segs, span)):
-            return WStep(span, a, b, b * (robots - 1) / (2 * a))
-    return None
-
-
-def _lp_cell(
-    model: _Model, robots: int, w_bound: float, r_lo: float, r_hi: float
-) -> tuple[float, float, float, float, float] | None:
-    """Float LP: maximise ``min(Phi(r_lo), Phi(r_hi))`` over the minorant (alpha, kappa, lam)."""
-    from scipy.optimize import linprog
-
-    c = r_hi
-    s = model.grid(2 * r_hi, 50)[1:]
-    tau = np.linspace(0.0, 1.0, 25)
-    ss = np.repeat(s, tau.size)
-    lo = ss * ss / (2 * r_hi)
-    tt = lo + np.tile(tau, s.size) * (ss - lo)
-    h = tt * model.force(ss) / ss
-    n = robots
-    # variables (alpha, kappa, lam, z); minimise -z
-    rows = np.stack([np.ones_like(tt), tt, -((c - tt) ** 2), np.zeros_like(tt)], axis=1)
-    phi_rows = [[-(n - 1), -n * r, w_bound - c * c + n * (c - r) ** 2, 1.0] for r in (r_lo, r_hi)]
-    a_ub = np.vstack([rows, phi_rows])
-    b_ub = np.concatenate([h, [0.0, 0.0]])
-    scale = float(np.max(np.abs(h))) + 1.0
-    res = linprog(
-        [0.0, 0.0, 0.0, -1.0],
-        A_ub=a_ub,
-        b_ub=b_ub,
-        bounds=[
-            (-10 * scale, 10 * scale),
-            (-10 * scale, 10 * scale),
-            (0, 10 * scale),
-            (None, None),
-        ],
-        method="highs",
-    )
-    if res.status != 0 or res.x[3] <= 0:
-        return None
-    al, ka, la, z = (float(v) for v in res.x)
-    return al, ka, la, z, scale
-
-
-def _cover_parts(
-    sg_list: list[tuple[Fraction, Fraction, _Seg]], cell: RCell
-) -> tuple[SPart, ...] | None:
-    parts: list[SPart] = []
-    kinds: tuple[Kind, ...] = ("right", "left", "vertex") if cell.lam > 0 else ("right",)
-    for lo, hi, sg in sg_list:
-        stack = [(lo, hi, 0)]
-        found: list[SPart] = []
-        while stack:
-            a, b, depth = stack.pop()
-            for kind in kinds:
-                part = SPart(a, b, kind)
-                if not _part_failures(sg, cell, part, _Bern):
-                    found.append(part)
-                    break
-            else:
-                if depth >= 10:
-                    return None
-                m = (a + b) / 2
-                stack.append((m, b, depth + 1))
-                stack.append((a, m, depth + 1))
-        parts.extend(sorted(found, key=lambda p: p.lo))
-    return tuple(parts)
-
-
-def _try_cell(
-    model: _Model,
-    segs: Sequence[_Seg],
-    robots: int,
-    w_bound: Fraction,
-    r_lo: Fraction,
-    r_hi: Fraction,
-) -> RCell | None:
-    lp = _lp_cell(model, robots, float(w_bound), float(r_lo), float(r_hi))
-    if lp is None:
-        return None
-    al, ka, la, z, _ = lp
-    pieces = _clip(segs, 2 * r_hi)
-    for back in (0.3, 0.6, 0.9):
-        cell = RCell(
-            r_lo,
-            r_hi,
-            _rat_down(al - back * z / (robots - 1), 9),
-            _rat_down(ka, 9),
-            _rat_up(la, 9) if la > 0 else _Q(0),
-            r_hi,
-            (),
-        )
-        if cell.phi(robots, w_bound, r_lo) <= 0 or cell.phi(robots, w_bound, r_hi) <= 0:
-            continue
-        parts = _cover_parts(pieces, cell)
-        if parts is not None:
-            return RCell(cell.r_lo, cell.r_hi, cell.alpha, cell.kappa, cell.lam, cell.c, parts)
-    return None
-
-
-def _r_step(
-    model: _Model, segs: Sequence[_Seg], robots: int, w: WStep, r_from: Fraction
-) -> tuple[tuple[RCell, ...], Fraction]:
-    """Cells from ``r_from`` downwards while they certify; returns them and the lowest end."""
-    cells: list[RCell] = []
-    top = r_from
-    width = r_from / 32
-    floor = r_from / 2048
-    while top > floor:
-        lo = top - width
-        if lo <= 0:
-            break
-        cell = _try_cell(model, segs, robots, w.w_bound, lo, top)
-        if cell is not None:
-            cells.append(cell)
-            top = lo
-            width = min(width * 2, r_from / 16)
-        elif width > floor:
-            width = width / 2
-        else:
-            break
-    return tuple(cells), top
-
-
-def certify_eventual(
-    force: ExactForce, start: RadiusCertificate, *, max_stages: int = 4
-) -> EventualCertificate:
-    """Search and certify an eventual radius for ``start.robots`` robots.
-
-    Parameters
-    ----------
-    force:
-        The design: exact ``pieces`` and ``distance_exact``.
-    start:
-        A proved all-time certificate (:func:`fuzzynsb.bounds.farthest.certify_radius`).
-    max_stages:
-        Rounds of the bootstrap at most.
-
-    Returns
-    -------
-    EventualCertificate
-        ``status == "proved"`` only after :func:`check_eventual` accepted it.
-    """
-    n = start.robots
-    if start.status != "proved" or start.bound_exact is None:
-        return EventualCertificate(
-            "not-proved", n, None, None, reason="the all-time bound R* is not proved"
-        )
-    pieces = force.pieces
-    if pieces is None:
-        return EventualCertificate(
-            "not-proved", n, start.bound_exact, None, reason="no exact description of F"
-        )
-    segs = _segments(pieces, _Q(force.distance_exact))
-    model = _Model(segs)
-    stages: list[Stage] = []
-    r = start.bound_exact
-    for _ in range(max_stages):
-        w = _w_step(model, segs, n, r)
-        if w is None:
-            break
-        cells, low = _r_step(model, segs, n, w, r)
-        if not cells and stages:
-            break
-        stages.append(Stage(r, w, cells, low))
-        if low > r * _Q(995, 1000):
-            break
-        r = low
-    if not stages:
-        return EventualCertificate(
-            "not-proved", n, start.bound_exact, None, reason="no sum-of-squares step certified"
-        )
-    last = stages[-1]
-    bound = min(last.r_to, _sqrt_up(last.w.w_bound))
-    usable = tuple(stages)
-    cert = EventualCertificate("proved", n, start.bound_exact, bound, usable)
-    if not check_eventual(cert, force, start):
-        return EventualCertificate(
-            "not-proved", n, start.bound_exact, None, reason="the exact re-check failed"
-        )
-    return cert

@@ -19,10 +19,10 @@ from fuzzynsb.bounds.eventual import (
     CONDITIONS,
     EventualCertificate,
     SPart,
-    certify_eventual,
     check_eventual,
     explain_eventual,
 )
+from fuzzynsb.bounds.eventual_search import certify_eventual
 from fuzzynsb.bounds.farthest import RadiusCertificate, certify_radius
 from fuzzynsb.fuzzy.design import Design, load_design
 
