@@ -80,8 +80,7 @@ THEOREM = "eventual radius: sum-of-squares / farthest-robot bootstrap (docs/even
 
 #: What the eventual theorem assumes of a solution, in words (reported with every bound).
 ASSUMPTIONS: tuple[str, ...] = (
-    "the solution exists for all t >= 0 (robots that coincide are separated along any "
-    "direction that is antisymmetric in the pair, as the simulator does)",
+    "the solution exists for all t >= 0 with pairwise distinct positions",
     "the all-time bound R* of the same design and N is proved (the start of the bootstrap)",
 )
 
