@@ -14,7 +14,8 @@ import pytest
 from hypothesis import HealthCheck, settings
 
 from fuzzynsb.fuzzy.design import Design, load_design
-from fuzzynsb.fuzzy.rules import RuleSpec, parse_rules
+from fuzzynsb.fuzzy.rules import parse_rules
+from fuzzynsb.fuzzy.spec import RuleSpec
 
 matplotlib.use("Agg")
 

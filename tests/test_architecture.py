@@ -35,7 +35,6 @@ OVERSIZE: frozenset[str] = frozenset(
     {
         "fuzzynsb/bounds/farthest.py",
         "fuzzynsb/experiments/reproduce.py",
-        "fuzzynsb/fuzzy/rules.py",
         "fuzzynsb/optimize/search.py",
         "fuzzynsb/swarm/scenario.py",
         "fuzzynsb/theory/falsify.py",
@@ -43,9 +42,7 @@ OVERSIZE: frozenset[str] = frozenset(
     }
 )
 #: Known module import cycles while they are being removed (must only shrink).
-CYCLES: frozenset[frozenset[str]] = frozenset(
-    {frozenset({"fuzzynsb.fuzzy.membership", "fuzzynsb.fuzzy.rules"})}
-)
+CYCLES: frozenset[frozenset[str]] = frozenset()
 
 
 def _modules() -> list[Path]:

@@ -69,7 +69,8 @@ from numpy.typing import NDArray
 
 from fuzzynsb.errors import InputError, ScenarioError
 from fuzzynsb.fuzzy.design import Design, build_design
-from fuzzynsb.fuzzy.rules import RuleSpec, Variable, parse_rules, partition_spec
+from fuzzynsb.fuzzy.rules import parse_rules, partition_spec
+from fuzzynsb.fuzzy.spec import RuleSpec, Variable
 from fuzzynsb.swarm.dynamics import swarm_shape
 from fuzzynsb.swarm.scenario import Gains, Goal, Obstacle, Robots, Scenario, TimeGrid
 from fuzzynsb.swarm.simulate import SimulationResult, obstacle_clearance, simulate

@@ -1,6 +1,6 @@
 r"""The fuzzy inference system: scikit-fuzzy objects and a compiled evaluator ``F(u)``.
 
-A :class:`Design` wraps a validated :class:`~fuzzynsb.fuzzy.rules.RuleSpec` and evaluates the force
+A :class:`Design` wraps a validated :class:`~fuzzynsb.fuzzy.spec.RuleSpec` and evaluates the force
 :math:`F(u)` on numpy arrays of any shape, without a Python loop over elements.
 
 ``defuzzify: center-average`` is the paper's eq. (3):
@@ -47,7 +47,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from fuzzynsb.errors import RuleFileError
 from fuzzynsb.fuzzy.membership import membership, membership_exact
-from fuzzynsb.fuzzy.rules import RuleSpec, input_knots, load_rules
+from fuzzynsb.fuzzy.rules import load_rules
+from fuzzynsb.fuzzy.spec import RuleSpec, input_knots
 
 __all__ = [
     "Design",

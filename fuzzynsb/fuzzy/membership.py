@@ -1,4 +1,4 @@
-"""Membership functions of fuzzy sets, in floats (any array shape) and in exact rationals.
+"""Fuzzy sets (:class:`Term`) and their membership functions, in floats and exact rationals.
 
 The float versions match :func:`skfuzzy.trimf`, :func:`skfuzzy.trapmf` and
 :func:`skfuzzy.gaussmf` exactly, including degenerate shoulders (``a == b``); the exact
@@ -6,7 +6,6 @@ version follows the same edge conventions at rational points. Both the parser (c
 checks) and the inference system use this one module.
 
 >>> from fractions import Fraction
->>> from fuzzynsb.fuzzy.rules import Term
 >>> t = Term("t", "trimf", (0.0, 1.0, 3.0), (Fraction(0), Fraction(1), Fraction(3)))
 >>> membership(t, [0.5, 1.0, 2.0]).tolist(), membership_exact(t, Fraction(2))
 ([0.5, 1.0, 0.5], Fraction(1, 2))
@@ -14,18 +13,66 @@ checks) and the inference system use this one module.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-if TYPE_CHECKING:
-    from fuzzynsb.fuzzy.rules import Term
-
-__all__ = ["membership", "membership_exact"]
+__all__ = ["SHAPES", "Term", "membership", "membership_exact"]
 
 FloatArray = NDArray[np.float64]
+
+#: Membership shapes and their parameter names (scikit-fuzzy's meaning).
+SHAPES: dict[str, tuple[str, ...]] = {
+    "trimf": ("a", "b", "c"),
+    "trapmf": ("a", "b", "c", "d"),
+    "gaussmf": ("mean", "sigma"),
+}
+
+
+@dataclass(frozen=True)
+class Term:
+    """One fuzzy set.
+
+    Attributes
+    ----------
+    name:
+        Label used by the rules.
+    shape:
+        ``trimf``, ``trapmf`` or ``gaussmf``.
+    params:
+        Parameters as floats, in scikit-fuzzy's order.
+    exact:
+        The same parameters as exact rationals, read from the file's text.
+    line:
+        Line of the definition in the file, if known.
+    """
+
+    name: str
+    shape: str
+    params: tuple[float, ...]
+    exact: tuple[Fraction, ...]
+    line: int | None = field(default=None, compare=False)
+
+    @property
+    def peak_exact(self) -> Fraction:
+        """Peak (trimf), middle of the plateau (trapmf) or mean (gaussmf), exactly."""
+        if self.shape == "trimf":
+            return self.exact[1]
+        if self.shape == "trapmf":
+            return (self.exact[1] + self.exact[2]) / 2
+        return self.exact[0]
+
+    @property
+    def peak(self) -> float:
+        """:attr:`peak_exact` as a float."""
+        return float(self.peak_exact)
+
+    @property
+    def piecewise_linear(self) -> bool:
+        """Whether the membership function is piecewise linear."""
+        return self.shape in ("trimf", "trapmf")
 
 
 def membership(term: Term, x: ArrayLike) -> FloatArray:

@@ -23,7 +23,8 @@ from hypothesis import strategies as st
 from numpy.typing import NDArray
 
 from fuzzynsb.fuzzy.design import Design, build_design
-from fuzzynsb.fuzzy.rules import RuleSpec, partition_spec
+from fuzzynsb.fuzzy.rules import partition_spec
+from fuzzynsb.fuzzy.spec import RuleSpec
 
 __all__ = ["configurations", "designs", "partition_points", "partition_specs"]
 
@@ -80,7 +81,7 @@ def partition_specs(
     nf: st.SearchStrategy[int] | None = None,
     distance: st.SearchStrategy[Fraction] | None = None,
 ) -> RuleSpec:
-    """Draw a validated partition-of-unity :class:`~fuzzynsb.fuzzy.rules.RuleSpec`."""
+    """Draw a validated partition-of-unity :class:`~fuzzynsb.fuzzy.spec.RuleSpec`."""
     u, a, d = draw(partition_points(nf=nf, distance=distance))
     return partition_spec(u, a, distance=d)
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 from fuzzynsb.errors import RuleFileError
-from fuzzynsb.fuzzy.rules import RuleSpec
+from fuzzynsb.fuzzy.spec import RuleSpec
 from fuzzynsb.io.yamldoc import KeyPath, format_key
 
 __all__ = [

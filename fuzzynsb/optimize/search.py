@@ -69,7 +69,8 @@ from fuzzynsb.bounds.farthest import RadiusCertificate, certify_radius, check_ce
 from fuzzynsb.errors import OptimizationError, RuleFileError
 from fuzzynsb.fuzzy.constants import derive_constants, fraction_str
 from fuzzynsb.fuzzy.design import Design, build_design, membership, membership_exact
-from fuzzynsb.fuzzy.rules import RuleSpec, input_knots, parse_rules, spec_to_dict, spec_to_yaml
+from fuzzynsb.fuzzy.rules import parse_rules
+from fuzzynsb.fuzzy.spec import RuleSpec, input_knots, spec_to_dict, spec_to_yaml
 from fuzzynsb.io.yamldoc import parse_yaml_text
 from fuzzynsb.optimize.options import (
     CONSTRAINT_NAMES,

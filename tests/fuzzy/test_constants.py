@@ -12,7 +12,8 @@ from hypothesis import strategies as st
 
 from fuzzynsb.fuzzy.constants import derive_constants
 from fuzzynsb.fuzzy.design import Design, build_design, load_design
-from fuzzynsb.fuzzy.rules import RuleSpec, partition_spec
+from fuzzynsb.fuzzy.rules import partition_spec
+from fuzzynsb.fuzzy.spec import RuleSpec
 from fuzzynsb.fuzzy.strategies import designs, partition_points
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

@@ -13,7 +13,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from fuzzynsb.fuzzy.design import Design, build_design, load_design, membership
-from fuzzynsb.fuzzy.rules import RuleSpec, Term, load_rules, parse_rules, spec_to_dict
+from fuzzynsb.fuzzy.membership import Term
+from fuzzynsb.fuzzy.rules import load_rules, parse_rules
+from fuzzynsb.fuzzy.spec import RuleSpec, spec_to_dict
 from fuzzynsb.fuzzy.strategies import designs
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

@@ -11,7 +11,8 @@ import pytest
 import yaml
 
 from fuzzynsb.errors import FuzzyNSBError, RuleFileError
-from fuzzynsb.fuzzy.rules import load_rules, parse_rules, partition_spec, spec_to_yaml
+from fuzzynsb.fuzzy.rules import load_rules, parse_rules, partition_spec
+from fuzzynsb.fuzzy.spec import spec_to_yaml
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
