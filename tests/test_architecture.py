@@ -36,7 +36,6 @@ OVERSIZE: frozenset[str] = frozenset(
         "fuzzynsb/bounds/farthest.py",
         "fuzzynsb/experiments/reproduce.py",
         "fuzzynsb/optimize/search.py",
-        "fuzzynsb/swarm/scenario.py",
         "fuzzynsb/theory/falsify.py",
         "fuzzynsb/theory/symbolic.py",
     }

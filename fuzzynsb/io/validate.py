@@ -297,10 +297,12 @@ class Reader:
         magnitude:
             Largest absolute value accepted.
         expected:
-            The expectation named in errors (default: ``a finite number > 0`` and the like).
+            The expectation named in errors (default: ``a finite number > 0`` for a value that
+            is no number, ``a number > 0`` for one out of bounds, and the like).
         """
-        want = expected or _number_expectation(above, at_least, below)
-        x = self._fraction(path, value, want)
+        bounds = _bounds_text(above, at_least, below)
+        x = self._fraction(path, value, expected or "a finite number" + bounds)
+        want = expected or ("a number" + bounds if bounds else "a finite number")
         if magnitude is not None and abs(x) > magnitude:
             raise self.fail(path, f"got {value!r}, beyond +-{magnitude:g}", want)
         if (
@@ -442,7 +444,7 @@ def _is_number(value: object) -> bool:
     return isinstance(value, (int, float, Fraction)) and not isinstance(value, bool)
 
 
-def _number_expectation(above: float | None, at_least: float | None, below: float | None) -> str:
+def _bounds_text(above: float | None, at_least: float | None, below: float | None) -> str:
     parts = []
     if above is not None:
         parts.append(f"> {above:g}")
@@ -450,4 +452,4 @@ def _number_expectation(above: float | None, at_least: float | None, below: floa
         parts.append(f">= {at_least:g}")
     if below is not None:
         parts.append(f"< {below:g}")
-    return " ".join(["a finite number", " and ".join(parts)]) if parts else "a finite number"
+    return " " + " and ".join(parts) if parts else ""

@@ -15,38 +15,38 @@ goal, the NSB gains and the time grid. Every key is documented in ``docs/scenari
     gains: {k_vo: -1.0, k_vg: 0.02}
     time: {dt: 0.05, steps: 5000}
 
-``--set KEY=VALUE`` overrides (dotted keys, ``[i]`` for list items, values read as YAML) are
-applied to the parsed document before validation, so they are validated exactly like the file.
-Every problem raises :class:`~fuzzynsb.errors.ScenarioError` naming the file, the line (for
-values from the file), the key path and what was expected; problems in the rules file raise the
+``--set KEY=VALUE`` overrides (:mod:`fuzzynsb.swarm.overrides`) are applied to the parsed
+document before validation, so they are validated exactly like the file. Every value is read by
+:class:`fuzzynsb.io.validate.Reader`; every problem raises
+:class:`~fuzzynsb.errors.ScenarioError` naming the file, the line (for values from the file),
+the key path and what was expected; problems in the rules file raise the
 :class:`~fuzzynsb.errors.RuleFileError` of :func:`fuzzynsb.fuzzy.design.load_design` unchanged.
 
 Examples
 --------
->>> data, touched = apply_overrides({"gains": {"k_vo": -1}}, ["gains.k_vg=0.05", "robots.count=4"])
->>> data
-{'gains': {'k_vo': -1, 'k_vg': 0.05}, 'robots': {'count': 4}}
->>> sorted(touched)
-[('gains', 'k_vg'), ('robots', 'count')]
+>>> from pathlib import Path
+>>> import fuzzynsb
+>>> examples = Path(fuzzynsb.__file__).resolve().parents[1] / "examples"
+>>> sc = load_scenario(examples / "aggregation.yaml", overrides=["robots.count=4"])
+>>> sc.robots.count, sc.initial_positions().shape
+(4, (4, 2))
 """
 
 from __future__ import annotations
 
-import copy
-import math
-import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 from numpy.typing import NDArray
 
-from fuzzynsb.errors import RuleFileError, ScenarioError
+from fuzzynsb.errors import ScenarioError
 from fuzzynsb.fuzzy.design import Design, load_design
-from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, format_key, load_yaml
+from fuzzynsb.io.validate import Reader
+from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, load_yaml
+from fuzzynsb.swarm.overrides import apply_overrides
 
 __all__ = [
     "DEFAULT_BOX_SIZE",
@@ -58,9 +58,7 @@ __all__ = [
     "Robots",
     "Scenario",
     "TimeGrid",
-    "apply_overrides",
     "load_scenario",
-    "parse_override",
 ]
 
 #: Side of the default initial box ``[0, 100]^n``.
@@ -209,171 +207,7 @@ def _initial_positions(robots: Robots) -> NDArray[np.float64]:
     return lo + (hi - lo) * rng.random((robots.count, robots.dim))
 
 
-# --------------------------------------------------------------------------- overrides
-
-_KEY_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\[\d+\])*(\.[A-Za-z_][A-Za-z0-9_]*(\[\d+\])*)*$")
-
-
-def _yaml_problem(exc: yaml.YAMLError) -> str:
-    """One line for a YAML error in an override value: the problem and its column."""
-    if isinstance(exc, yaml.MarkedYAMLError) and exc.problem:
-        mark = exc.problem_mark
-        return exc.problem + ("" if mark is None else f" at column {mark.column + 1} of the value")
-    return " ".join(str(exc).split())
-
-
-def _short(text: str, limit: int = 80) -> str:
-    """``repr`` of an override, shortened in the middle when long."""
-    if len(text) <= limit:
-        return repr(text)
-    return repr(text[: limit // 2] + " ... " + text[-limit // 4 :])
-
-
-def parse_override(text: str) -> tuple[KeyPath, Any]:
-    """Split ``KEY=VALUE`` into a key path and a YAML-typed value.
-
-    >>> parse_override("obstacles[1].at=[3, 4]")
-    (('obstacles', 1, 'at'), [3, 4])
-    >>> parse_override("goal=null")
-    (('goal',), None)
-    """
-    key, sep, value = text.partition("=")
-    key = key.strip()
-    if not sep or not _KEY_RE.match(key):
-        raise ScenarioError(
-            f"bad override {_short(text)}",
-            key="--set",
-            expected="KEY=VALUE with a dotted key such as gains.k_vg=0.05 or obstacles[0].at=[1,2]",
-        )
-    path: list[str | int] = []
-    for part in key.split("."):
-        name, *idx = part.split("[")
-        path.append(name)
-        path.extend(int(i.rstrip("]")) for i in idx)
-    try:
-        parsed = yaml.safe_load(value) if value.strip() else None
-    except (yaml.YAMLError, RecursionError) as exc:
-        reason = "nested too deeply" if isinstance(exc, RecursionError) else _yaml_problem(exc)
-        raise ScenarioError(
-            f"bad value in override {_short(text)}: {reason}",
-            key=key,
-            expected="a YAML value (number, list, mapping, null)",
-        ) from None
-    return tuple(path), parsed
-
-
-def apply_overrides(data: Any, overrides: Iterable[str]) -> tuple[dict[str, Any], set[KeyPath]]:
-    """Apply ``KEY=VALUE`` overrides to a copy of ``data``; return it and the paths set.
-
-    Missing mappings along the path are created; list indices must exist.
-    """
-    root: Any = {} if data is None else copy.deepcopy(data)
-    if not isinstance(root, dict):
-        raise ScenarioError("the scenario must be a mapping", expected="a YAML mapping")
-    touched: set[KeyPath] = set()
-    for text in overrides:
-        path, value = parse_override(text)
-        node: Any = root
-        for depth, part in enumerate(path[:-1]):
-            nxt = path[depth + 1]
-            here = format_key(path[: depth + 1])
-            if isinstance(part, int):
-                if not isinstance(node, list) or not 0 <= part < len(node):
-                    raise ScenarioError(
-                        f"override {_short(text)}: no list item {here}",
-                        key=here,
-                        expected="an index of an existing list item",
-                    )
-                node = node[part]
-                continue
-            if not isinstance(node, dict):
-                raise ScenarioError(
-                    f"override {_short(text)}: {here} is inside a non-mapping", key=here
-                )
-            if node.get(part) is None:
-                if isinstance(nxt, int):
-                    raise ScenarioError(
-                        f"override {_short(text)}: no list at {here}",
-                        key=here,
-                        expected="an index of an existing list item",
-                    )
-                node[part] = {}
-            node = node[part]
-        last = path[-1]
-        if isinstance(last, int):
-            if not isinstance(node, list) or not 0 <= last < len(node):
-                raise ScenarioError(
-                    f"override {_short(text)}: no list item {format_key(path)}",
-                    key=format_key(path),
-                    expected="an index of an existing list item",
-                )
-            node[last] = value
-        else:
-            if not isinstance(node, dict):
-                raise ScenarioError(
-                    f"override {_short(text)}: {format_key(path[:-1])} is not a mapping",
-                    key=format_key(path),
-                )
-            node[last] = value
-        touched.add(path)
-    return root, touched
-
-
 # --------------------------------------------------------------------------- validation
-
-
-class _Ctx:
-    def __init__(self, doc: YamlDocument | None, source: Path | None, touched: set[KeyPath]):
-        self.doc = doc
-        self.source = source
-        self.touched = touched
-
-    def overridden(self, path: KeyPath) -> bool:
-        return any(path[: len(t)] == t for t in self.touched)
-
-    def error(self, path: KeyPath, message: str, expected: str | None = None) -> ScenarioError:
-        if self.overridden(path):
-            line = None
-            message += " (from --set)"
-        else:
-            line = None if self.doc is None else self.doc.line(path)
-            inner = sorted(format_key(t) for t in self.touched if t[: len(path)] == path)
-            if inner:
-                # e.g. --set robots.init.positions=... next to the file's robots.init.box
-                message += " (after --set " + ", ".join(inner) + ")"
-        return ScenarioError(
-            message, file=self.source, line=line, key=format_key(path) or None, expected=expected
-        )
-
-
-def _tname(value: object) -> str:
-    if value is None:
-        return "null"
-    return {dict: "mapping", list: "list", str: "string", bool: "boolean"}.get(
-        type(value), type(value).__name__
-    )
-
-
-def _key_text(key: object) -> str:
-    """A mapping key as YAML writes it (``null``, ``true``, ``3``, ``name``)."""
-    if isinstance(key, str):
-        return key
-    if key is None:
-        return "null"
-    if isinstance(key, bool):
-        return "true" if key else "false"
-    return str(key)
-
-
-def _mapping(ctx: _Ctx, path: KeyPath, value: object, keys: Sequence[str]) -> Mapping[str, Any]:
-    if not isinstance(value, dict):
-        raise ctx.error(path, f"got {_tname(value)}", "a mapping with keys " + ", ".join(keys))
-    for k in value:
-        if k not in keys:
-            name = _key_text(k)
-            shown = repr(k) if isinstance(k, str) else name
-            raise ctx.error((*path, name), f"unknown key {shown}", "one of " + ", ".join(keys))
-    return value
 
 
 #: Largest robot count accepted (pair work is chunked, but time grows like N**2).
@@ -381,93 +215,80 @@ MAX_ROBOTS = 1_000_000
 #: Largest magnitude of any number in a scenario (squares must stay finite).
 MAX_MAGNITUDE = 1e100
 
-#: YAML 1.2 floats that PyYAML (YAML 1.1) reads as strings, such as ``1e-3``.
-_SCI_RE = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+$")
+
+def _number(
+    reader: Reader,
+    path: KeyPath,
+    value: object,
+    *,
+    above: float | None = None,
+    at_least: float | None = None,
+    expected: str | None = None,
+) -> float:
+    return reader.number(
+        path, value, above=above, at_least=at_least, magnitude=MAX_MAGNITUDE, expected=expected
+    )
 
 
-def _number(ctx: _Ctx, path: KeyPath, value: object, what: str = "a finite number") -> float:
-    if isinstance(value, str) and _SCI_RE.match(value.strip()):
-        value = float(value)
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ctx.error(path, f"got {_tname(value)} {value!r}", what)
-    x = float(value)
-    if not math.isfinite(x):
-        raise ctx.error(path, f"got {value!r}", what)
-    if abs(x) > MAX_MAGNITUDE:
-        # squares of such numbers overflow: distances would become inf
-        raise ctx.error(path, f"got {value!r}, beyond +-{MAX_MAGNITUDE:g}", what)
-    return x
-
-
-def _integer(ctx: _Ctx, path: KeyPath, value: object, minimum: int, what: str) -> int:
-    if isinstance(value, float) and value.is_integer():
-        value = int(value)
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise ctx.error(path, f"got {_tname(value)} {value!r}", what)
-    if value < minimum:
-        raise ctx.error(path, f"got {value}", what)
-    return value
-
-
-def _point(ctx: _Ctx, path: KeyPath, value: object, dim: int) -> tuple[float, ...]:
+def _point(reader: Reader, path: KeyPath, value: object, dim: int) -> tuple[float, ...]:
+    """A point of ``dim`` coordinates (in 1-D a bare number is one)."""
     what = f"a list of {dim} finite number{'s' if dim > 1 else ''} (robots.dim = {dim})"
-    if dim == 1 and not isinstance(value, list | bool) and isinstance(value, int | float):
-        value = [value]
-    if not isinstance(value, list):
-        raise ctx.error(path, f"got {_tname(value)}", what)
-    if len(value) != dim:
-        raise ctx.error(path, f"a point with {len(value)} coordinates", what)
-    return tuple(_number(ctx, (*path, i), v, what) for i, v in enumerate(value))
+    coords = reader.numbers(
+        path,
+        value,
+        length=dim,
+        noun="coordinates",
+        scalar=dim == 1,
+        magnitude=MAX_MAGNITUDE,
+        expected=what,
+    )
+    return tuple(float(x) for x in coords)
 
 
-def _robots(ctx: _Ctx, raw: object) -> tuple[Robots, dict[str, Any]]:
+def _robots(reader: Reader, raw: object) -> tuple[Robots, dict[str, Any]]:
     path: KeyPath = ("robots",)
-    m = _mapping(ctx, path, {} if raw is None else raw, _ROBOT_KEYS)
-    dim = _integer(ctx, (*path, "dim"), m.get("dim", 2), 1, "1, 2 or 3")
-    if dim > 3:
-        raise ctx.error((*path, "dim"), f"got {dim}", "1, 2 or 3")
-    seed = _integer(ctx, (*path, "seed"), m.get("seed", 0), 0, "an integer >= 0")
+    m = reader.mapping(path, {} if raw is None else raw, keys=_ROBOT_KEYS)
+    dim = reader.integer(
+        (*path, "dim"), m.get("dim", 2), minimum=1, maximum=3, expected="1, 2 or 3"
+    )
+    seed = reader.integer((*path, "seed"), m.get("seed", 0), minimum=0)
     init_path: KeyPath = (*path, "init")
     init = m.get("init")
     if init is None:
         init = {"box": [[0.0] * dim, [DEFAULT_BOX_SIZE] * dim]}
-    im = _mapping(ctx, init_path, init, _INIT_KEYS)
+    im = reader.mapping(init_path, init, keys=_INIT_KEYS)
     if ("box" in im) == ("positions" in im):
-        raise ctx.error(init_path, "give exactly one of box and positions", "box or positions")
+        raise reader.fail(init_path, "give exactly one of box and positions", "box or positions")
     box: tuple[tuple[float, ...], tuple[float, ...]] | None = None
     positions: tuple[tuple[float, ...], ...] | None = None
     if "box" in im:
         bpath: KeyPath = (*init_path, "box")
-        b = im["box"]
-        if not isinstance(b, list) or len(b) != 2:
-            raise ctx.error(bpath, f"got {_tname(b)}", "[[low...], [high...]], two corners")
-        lo = _point(ctx, (*bpath, 0), b[0], dim)
-        hi = _point(ctx, (*bpath, 1), b[1], dim)
+        corners = reader.sequence(bpath, im["box"], expected="[[low...], [high...]], two corners")
+        if len(corners) != 2:
+            raise reader.fail(
+                bpath, f"got {len(corners)} corners", "[[low...], [high...]], two corners"
+            )
+        lo = _point(reader, (*bpath, 0), corners[0], dim)
+        hi = _point(reader, (*bpath, 1), corners[1], dim)
         if not all(a < c for a, c in zip(lo, hi, strict=True)):
-            raise ctx.error(
+            raise reader.fail(
                 bpath,
                 f"low corner {list(lo)} not below high corner {list(hi)}",
                 "low < high in every coordinate",
             )
         box = (lo, hi)
-        count = _integer(
-            ctx, (*path, "count"), m.get("count", 20), 1, f"an integer from 1 to {MAX_ROBOTS:,}"
-        )
-        if count > MAX_ROBOTS:
-            raise ctx.error(
-                (*path, "count"), f"got {count:,}", f"an integer from 1 to {MAX_ROBOTS:,}"
-            )
+        count = reader.integer((*path, "count"), m.get("count", 20), minimum=1, maximum=MAX_ROBOTS)
     else:
         ppath: KeyPath = (*init_path, "positions")
-        pts = im["positions"]
-        if not isinstance(pts, list) or not pts:
-            raise ctx.error(ppath, f"got {_tname(pts)}", "a non-empty list of points")
-        positions = tuple(_point(ctx, (*ppath, i), q, dim) for i, q in enumerate(pts))
+        pts = reader.sequence(ppath, im["positions"], expected="a non-empty list of points")
+        if not pts:
+            raise reader.fail(ppath, "got an empty list", "a non-empty list of points")
+        positions = tuple(_point(reader, (*ppath, i), q, dim) for i, q in enumerate(pts))
         count = len(positions)
         if "count" in m:
-            given = _integer(ctx, (*path, "count"), m["count"], 1, "an integer >= 1")
+            given = reader.integer((*path, "count"), m["count"], minimum=1)
             if given != count:
-                raise ctx.error(
+                raise reader.fail(
                     (*path, "count"),
                     f"count {given} but {count} positions are given",
                     "the number of robots.init.positions (or omit count)",
@@ -481,77 +302,74 @@ def _robots(ctx: _Ctx, raw: object) -> tuple[Robots, dict[str, Any]]:
     return robots, resolved
 
 
-def _obstacles(ctx: _Ctx, raw: object, dim: int) -> tuple[Obstacle, ...]:
+def _obstacles(reader: Reader, raw: object, dim: int) -> tuple[Obstacle, ...]:
     path: KeyPath = ("obstacles",)
     if raw is None:
         return ()
-    if not isinstance(raw, list):
-        raise ctx.error(path, f"got {_tname(raw)}", "a list of {at: [...], safe_distance: ...}")
+    items = reader.sequence(path, raw, expected="a list of {at: [...], safe_distance: ...}")
     out = []
-    for i, item in enumerate(raw):
+    for i, item in enumerate(items):
         ipath: KeyPath = (*path, i)
-        m = _mapping(ctx, ipath, item, _OBSTACLE_KEYS)
+        m = reader.mapping(ipath, item, keys=_OBSTACLE_KEYS)
         for k in _OBSTACLE_KEYS:
             if k not in m:
-                raise ctx.error((*ipath, k), "missing", "at and safe_distance")
-        at = _point(ctx, (*ipath, "at"), m["at"], dim)
-        sd = _number(ctx, (*ipath, "safe_distance"), m["safe_distance"], "a number > 0")
-        if sd <= 0:
-            raise ctx.error((*ipath, "safe_distance"), f"got {sd:g}", "a number > 0")
+                raise reader.missing((*ipath, k), "at and safe_distance")
+        at = _point(reader, (*ipath, "at"), m["at"], dim)
+        sd = _number(reader, (*ipath, "safe_distance"), m["safe_distance"], above=0)
         out.append(Obstacle(at=at, safe_distance=sd))
     return tuple(out)
 
 
-def _goal(ctx: _Ctx, raw: object, dim: int) -> Goal | None:
+def _goal(reader: Reader, raw: object, dim: int) -> Goal | None:
     path: KeyPath = ("goal",)
     if raw is None:
         return None
-    m = _mapping(ctx, path, raw, _GOAL_KEYS)
+    m = reader.mapping(path, raw, keys=_GOAL_KEYS)
     if "at" not in m:
-        raise ctx.error((*path, "at"), "missing", "the goal point")
-    at = _point(ctx, (*path, "at"), m["at"], dim)
-    tol = _number(ctx, (*path, "tolerance"), m.get("tolerance", 0.0), "a number >= 0")
-    if tol < 0:
-        raise ctx.error((*path, "tolerance"), f"got {tol:g}", "a number >= 0")
+        raise reader.missing((*path, "at"), "the goal point")
+    at = _point(reader, (*path, "at"), m["at"], dim)
+    tol = _number(reader, (*path, "tolerance"), m.get("tolerance", 0.0), at_least=0)
     return Goal(at=at, tolerance=tol)
 
 
-def _gains(ctx: _Ctx, raw: object) -> Gains:
+def _gains(reader: Reader, raw: object) -> Gains:
     path: KeyPath = ("gains",)
-    m = _mapping(ctx, path, {} if raw is None else raw, _GAIN_KEYS)
-    k_vo = _number(ctx, (*path, "k_vo"), m.get("k_vo", -1.0))
-    if k_vo >= 0:
-        raise ctx.error(
-            (*path, "k_vo"),
-            f"got {k_vo:g}",
-            "a negative number (negative k_vo pushes robots away from obstacles; docs/nsb.rst)",
-        )
-    k_vg = _number(ctx, (*path, "k_vg"), m.get("k_vg", 0.02), "a number >= 0")
-    if k_vg < 0:
-        raise ctx.error((*path, "k_vg"), f"got {k_vg:g}", "a number >= 0 (positive attracts)")
+    m = reader.mapping(path, {} if raw is None else raw, keys=_GAIN_KEYS)
+    k_vo = reader.number(
+        (*path, "k_vo"),
+        m.get("k_vo", -1.0),
+        below=0,
+        magnitude=MAX_MAGNITUDE,
+        expected=(
+            "a negative number (negative k_vo pushes robots away from obstacles; docs/nsb.rst)"
+        ),
+    )
+    k_vg = _number(
+        reader,
+        (*path, "k_vg"),
+        m.get("k_vg", 0.02),
+        at_least=0,
+        expected="a finite number >= 0 (positive attracts)",
+    )
     return Gains(k_vo=k_vo, k_vg=k_vg)
 
 
-def _time(ctx: _Ctx, raw: object, distance: float) -> TimeGrid:
+def _time(reader: Reader, raw: object, distance: float) -> TimeGrid:
     path: KeyPath = ("time",)
-    m = _mapping(ctx, path, {} if raw is None else raw, _TIME_KEYS)
-    dt = _number(ctx, (*path, "dt"), m.get("dt", 0.05), "a number > 0")
-    if dt <= 0:
-        raise ctx.error((*path, "dt"), f"got {dt:g}", "a number > 0")
-    steps = _integer(ctx, (*path, "steps"), m.get("steps", 5000), 0, "an integer >= 0")
-    save_every = _integer(
-        ctx,
-        (*path, "save_every"),
-        m.get("save_every", max(1, steps // _DEFAULT_FRAMES)),
-        1,
-        "an integer >= 1",
+    m = reader.mapping(path, {} if raw is None else raw, keys=_TIME_KEYS)
+    dt = _number(reader, (*path, "dt"), m.get("dt", 0.05), above=0)
+    steps = reader.integer((*path, "steps"), m.get("steps", 5000), minimum=0)
+    save_every = reader.integer(
+        (*path, "save_every"), m.get("save_every", max(1, steps // _DEFAULT_FRAMES)), minimum=1
     )
-    tol = _number(ctx, (*path, "tol"), m.get("tol", 1e-6), "a number >= 0")
-    if tol < 0:
-        raise ctx.error((*path, "tol"), f"got {tol:g}", "a number >= 0 (0: never stop early)")
-    max_travel = _number(ctx, (*path, "max_travel"), m.get("max_travel", distance), "a number > 0")
-    if max_travel <= 0:
-        raise ctx.error((*path, "max_travel"), f"got {max_travel:g}", "a number > 0")
+    tol = _number(
+        reader,
+        (*path, "tol"),
+        m.get("tol", 1e-6),
+        at_least=0,
+        expected="a finite number >= 0 (0: never stop early)",
+    )
+    max_travel = _number(reader, (*path, "max_travel"), m.get("max_travel", distance), above=0)
     return TimeGrid(dt=dt, steps=steps, save_every=save_every, tol=tol, max_travel=max_travel)
 
 
@@ -560,7 +378,7 @@ def _fmt_point(x: Iterable[float]) -> str:
 
 
 def _check_geometry(
-    ctx: _Ctx, robots: Robots, obstacles: tuple[Obstacle, ...], goal: Goal | None
+    reader: Reader, robots: Robots, obstacles: tuple[Obstacle, ...], goal: Goal | None
 ) -> None:
     if not obstacles:
         return
@@ -571,7 +389,7 @@ def _check_geometry(
         inside = np.flatnonzero(dist < safe)
         if inside.size:
             m = int(inside[0])
-            raise ctx.error(
+            raise reader.fail(
                 ("goal", "at"),
                 f"goal {_fmt_point(goal.at)} is {dist[m]:.6g} from obstacles[{m}] at "
                 f"{_fmt_point(obstacles[m].at)}, inside its safe distance {safe[m]:g}",
@@ -590,7 +408,7 @@ def _check_geometry(
                 where = ("robots", "init", "box")
                 hint = f"robots are drawn uniformly in the box with seed {robots.seed}; move the "
                 hint += "box or the obstacle, or change the seed"
-            raise ctx.error(
+            raise reader.fail(
                 where,
                 f"robot {i} starts at {_fmt_point(p[i])}, {dist[i]:.6g} from obstacles[{m}] at "
                 f"{_fmt_point(obstacles[m].at)}, inside its safe distance {safe[m]:g} "
@@ -599,15 +417,15 @@ def _check_geometry(
             )
 
 
-def _stability(ctx: _Ctx, gains: Gains, grid: TimeGrid) -> None:
+def _stability(reader: Reader, gains: Gains, grid: TimeGrid) -> None:
     if gains.k_vo * grid.dt <= -2.0:
-        raise ctx.error(
+        raise reader.fail(
             ("gains", "k_vo"),
             f"k_vo * dt = {gains.k_vo * grid.dt:g}: the obstacle task overshoots and diverges",
             "k_vo * dt > -2 (> -1 for no overshoot); use a smaller dt or |k_vo|",
         )
     if gains.k_vg * grid.dt >= 2.0:
-        raise ctx.error(
+        raise reader.fail(
             ("gains", "k_vg"),
             f"k_vg * dt = {gains.k_vg * grid.dt:g}: the goal task overshoots and diverges",
             "k_vg * dt < 2 (< 1 for no overshoot); use a smaller dt or k_vg",
@@ -633,42 +451,28 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
         :func:`fuzzynsb.fuzzy.design.load_design`).
     """
     source = Path(path)
-    try:
-        doc = load_yaml(source, error=ScenarioError)
-    except RecursionError:
-        raise ScenarioError(
-            "the YAML is nested too deeply", file=source, expected="a scenario mapping"
-        ) from None
-    except ValueError as exc:  # e.g. a path with a NUL byte
-        raise ScenarioError(
-            f"cannot read file: {exc}", file=source, expected="a readable YAML file"
-        ) from None
+    doc = load_yaml(source, error=ScenarioError)
     data, touched = _apply(doc, source, overrides)
-    ctx = _Ctx(doc, source, touched)
-    top = _mapping(ctx, (), data, _TOP_KEYS)
+    reader = Reader.of(doc, source=source, error=ScenarioError, overridden=touched)
+    top = reader.mapping((), data, keys=_TOP_KEYS)
     if "rules" not in top:
-        raise ctx.error(("rules",), "missing", "the path of a rules file (relative to this file)")
-    rules_value = top["rules"]
-    if not isinstance(rules_value, str) or not rules_value.strip():
-        raise ctx.error(("rules",), f"got {_tname(rules_value)}", "a path to a rules file")
+        raise reader.missing(("rules",), "the path of a rules file (relative to this file)")
+    rules_value = reader.string(
+        ("rules",), top["rules"], nonempty=True, expected="a path to a rules file"
+    )
     if "\0" in rules_value:
-        raise ctx.error(("rules",), "the path contains a NUL character", "a path to a rules file")
+        raise reader.fail(("rules",), "the path contains a NUL character", "a path to a rules file")
     rules_path = Path(rules_value)
     if not rules_path.is_absolute():
         rules_path = source.parent / rules_path
-    try:
-        design = load_design(rules_path)
-    except RecursionError:
-        raise RuleFileError(
-            "the YAML is nested too deeply", file=rules_path, expected="a rules mapping"
-        ) from None
-    robots, robots_resolved = _robots(ctx, top.get("robots"))
-    obstacles = _obstacles(ctx, top.get("obstacles"), robots.dim)
-    goal = _goal(ctx, top.get("goal"), robots.dim)
-    gains = _gains(ctx, top.get("gains"))
-    grid = _time(ctx, top.get("time"), design.distance)
-    _check_geometry(ctx, robots, obstacles, goal)
-    _stability(ctx, gains, grid)
+    design = load_design(rules_path)
+    robots, robots_resolved = _robots(reader, top.get("robots"))
+    obstacles = _obstacles(reader, top.get("obstacles"), robots.dim)
+    goal = _goal(reader, top.get("goal"), robots.dim)
+    gains = _gains(reader, top.get("gains"))
+    grid = _time(reader, top.get("time"), design.distance)
+    _check_geometry(reader, robots, obstacles, goal)
+    _stability(reader, gains, grid)
     resolved: dict[str, Any] = {
         "rules": rules_value,
         "robots": robots_resolved,

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from fuzzynsb.errors import RuleFileError, ScenarioError
-from fuzzynsb.swarm.scenario import apply_overrides, load_scenario, parse_override
+from fuzzynsb.swarm.overrides import apply_overrides, parse_override
+from fuzzynsb.swarm.scenario import load_scenario
 
 RULES = "distance: 10\npartition: {u: [-10, -6, -3, 0, 10, 25, 50], a: [-1, -0.6, -0.3, 0, 0.2, 0.5, 1]}\n"
 
