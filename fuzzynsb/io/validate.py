@@ -430,7 +430,7 @@ class Reader:
             text = value.strip()
             exponent = _EXPONENT.search(text)
             if exponent is not None and len(exponent.group(1).lstrip("0")) > 3:
-                raise self.fail(path, f"got {_short(value)}, beyond the range of floats", want)
+                raise self.fail(path, f"got {_short(value)}, an exponent out of range", want)
             try:
                 return Fraction(text)
             except (ValueError, ZeroDivisionError):

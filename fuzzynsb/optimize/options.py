@@ -4,13 +4,13 @@ section of a rules file.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any, Literal
 
 from fuzzynsb.errors import RuleFileError
 from fuzzynsb.fuzzy.spec import RuleSpec
-from fuzzynsb.io.yamldoc import KeyPath, format_key
+from fuzzynsb.io.validate import Reader
+from fuzzynsb.io.yamldoc import KeyPath
 
 __all__ = [
     "CONSTRAINT_NAMES",
@@ -50,9 +50,20 @@ OPTION_KEYS: dict[str, str] = {
     "solver": "the name of an installed cvxpy LP solver (SCIPY, HIGHS, CLARABEL, ...)",
 }
 
-_INT_KEYS = {"robots": 2, "dim": 1, "samples": 2, "digits": 4}
-_NUM_KEYS = {"max_force": "pos", "min_repulsion": "nonneg", "min_slope": "nonneg"}
-_NUM_KEYS["sign_margin"] = "pos"
+#: Integer options: their smallest (and largest) accepted value.
+_INTEGER_RANGES: dict[str, tuple[int, int | None]] = {
+    "robots": (2, None),
+    "dim": (1, None),
+    "samples": (2, None),
+    "digits": (4, 15),
+}
+#: Number options: strictly positive (``True``) or non-negative (``False``).
+_POSITIVE: dict[str, bool] = {
+    "max_force": True,
+    "min_repulsion": False,
+    "min_slope": False,
+    "sign_margin": True,
+}
 
 
 # --------------------------------------------------------------------------- options
@@ -103,17 +114,6 @@ class OptimizeOptions:
     rel_tol: float = 1e-6
 
 
-def _option_error(spec: RuleSpec, key: str, message: str) -> RuleFileError:
-    path: KeyPath = ("optimize", key)
-    return RuleFileError(
-        message,
-        file=spec.source,
-        line=spec.lines.get(path, spec.lines.get(("optimize",))),
-        key=format_key(path),
-        expected=OPTION_KEYS.get(key, "one of " + ", ".join(OPTION_KEYS)),
-    )
-
-
 def options_from_spec(spec: RuleSpec) -> dict[str, Any]:
     """Validate the ``optimize:`` section of ``spec`` into keyword values for the options.
 
@@ -125,7 +125,9 @@ def options_from_spec(spec: RuleSpec) -> dict[str, Any]:
     Returns
     -------
     dict
-        Keys among :data:`OPTION_KEYS`, values validated (numbers as floats).
+        Keys among :data:`OPTION_KEYS`, values validated by :class:`fuzzynsb.io.validate.Reader`
+        like every value of a rules file (numbers as floats; ``1e-3`` and ``"1/1000"`` are
+        numbers too).
 
     Raises
     ------
@@ -143,30 +145,27 @@ def options_from_spec(spec: RuleSpec) -> dict[str, Any]:
     raw = spec.optimize
     if raw is None:
         return {}
+    path: KeyPath = ("optimize",)
+    reader = Reader(source=spec.source, lines=spec.lines, error=RuleFileError)
+    section = reader.mapping(path, raw, keys=OPTION_KEYS)
     out: dict[str, Any] = {}
-    for key, value in raw.items():
-        if not isinstance(key, str) or key not in OPTION_KEYS:
-            raise _option_error(spec, str(key), f"unknown option {key!r}")
-        if key in _INT_KEYS:
-            if isinstance(value, bool) or not isinstance(value, int) or value < _INT_KEYS[key]:
-                raise _option_error(spec, key, f"got {value!r}")
-            if key == "digits" and value > 15:
-                raise _option_error(spec, key, f"got {value!r}")
-            out[key] = value
-        elif key in _NUM_KEYS:
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise _option_error(spec, key, f"got {value!r}")
-            x = float(value)
-            ok = math.isfinite(x) and (x > 0 if _NUM_KEYS[key] == "pos" else x >= 0)
-            if not ok:
-                raise _option_error(spec, key, f"got {value!r}")
-            out[key] = x
+    for key, value in section.items():
+        at: KeyPath = (*path, key)
+        want = OPTION_KEYS[key]
+        if key in _INTEGER_RANGES:
+            low, high = _INTEGER_RANGES[key]
+            out[key] = reader.integer(at, value, minimum=low, maximum=high, expected=want)
+        elif key in _POSITIVE:
+            strict = _POSITIVE[key]
+            out[key] = reader.number(
+                at,
+                value,
+                above=0 if strict else None,
+                at_least=None if strict else 0,
+                expected=want,
+            )
         elif key == "objective":
-            if value not in OBJECTIVES:
-                raise _option_error(spec, key, f"got {value!r}")
-            out[key] = value
+            out[key] = reader.choice(at, value, OBJECTIVES, expected=want)
         else:  # solver
-            if not isinstance(value, str) or not value:
-                raise _option_error(spec, key, f"got {value!r}")
-            out[key] = value.upper()
+            out[key] = reader.string(at, value, nonempty=True, expected=want).upper()
     return out
