@@ -1,30 +1,68 @@
-"""Exceptions raised by fuzzynsb.
+"""Exceptions raised by fuzzynsb, and the exit codes of the command line.
 
 Every error the toolkit raises on purpose is a :class:`FuzzyNSBError`. Concrete errors also
 subclass the builtin that fits (``ValueError`` for bad input, ``RuntimeError`` for a run that
 cannot go on) and carry structured fields, so callers can react without parsing messages.
+
+Exit codes are defined here once, and :func:`exit_code` is the one place that maps an exception
+to one (the command line's ``main`` uses nothing else):
+
+* ``0`` -- success;
+* :data:`EXIT_NEGATIVE` (1) -- a valid input whose result is negative (a design violating
+  eq. (4), a bound not proved, an infeasible optimisation). That is a *result*, returned by a
+  command, never raised;
+* :data:`EXIT_ERROR` (2) -- every :class:`FuzzyNSBError` (its :attr:`~FuzzyNSBError.exit_code`):
+  invalid input (:class:`InputError`, :class:`RuleFileError`, :class:`ScenarioError`, and
+  argparse's usage errors), a simulation that cannot go on (:class:`SimulationError`) or a
+  solver failure (:class:`OptimizationError`);
+* :data:`EXIT_INTERRUPTED` (130) -- interrupted with Ctrl-C.
+
+>>> exit_code(ScenarioError("bad")), exit_code(OptimizationError("solver failed"))
+(2, 2)
+>>> exit_code(KeyboardInterrupt())
+130
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import ClassVar, Final
 
 __all__ = [
+    "EXIT_ERROR",
+    "EXIT_INTERRUPTED",
+    "EXIT_NEGATIVE",
     "FuzzyNSBError",
     "InputError",
     "OptimizationError",
     "RuleFileError",
     "ScenarioError",
     "SimulationError",
+    "exit_code",
 ]
+
+#: A valid input with a negative result (returned by a command, not raised).
+EXIT_NEGATIVE: Final = 1
+#: An error: invalid input, a run that cannot go on, a solver failure.
+EXIT_ERROR: Final = 2
+#: Interrupted (Ctrl-C): 128 + SIGINT, as shells report it.
+EXIT_INTERRUPTED: Final = 130
 
 
 class FuzzyNSBError(Exception):
-    """Base class of every error raised by fuzzynsb."""
+    """Base class of every error raised by fuzzynsb.
+
+    Attributes
+    ----------
+    exit_code:
+        Exit code of the command line when this error stops a command.
+    """
+
+    exit_code: ClassVar[int] = EXIT_ERROR
 
 
 class InputError(FuzzyNSBError, ValueError):
-    """A problem with a user-supplied file or value.
+    """A problem with a user-supplied file or value (exit code :data:`EXIT_ERROR`).
 
     Parameters
     ----------
@@ -81,6 +119,8 @@ class ScenarioError(InputError):
 class SimulationError(FuzzyNSBError, RuntimeError):
     """A simulation that cannot go on (non-finite state, a step that moves too far).
 
+    Exit code :data:`EXIT_ERROR`: the scenario asked for a run that cannot be done as given.
+
     Parameters
     ----------
     message:
@@ -96,4 +136,31 @@ class SimulationError(FuzzyNSBError, RuntimeError):
 
 
 class OptimizationError(FuzzyNSBError, RuntimeError):
-    """A solver failure (not an infeasible problem, which is a result, not an error)."""
+    """A solver failure (not an infeasible problem, which is a result, not an error).
+
+    Exit code :data:`EXIT_ERROR`, as for invalid input: there is no result to report.
+    """
+
+
+def exit_code(exc: BaseException) -> int:
+    """The command line's exit code for ``exc``.
+
+    Parameters
+    ----------
+    exc:
+        A :class:`FuzzyNSBError` (its :attr:`~FuzzyNSBError.exit_code`), a
+        :class:`KeyboardInterrupt` (:data:`EXIT_INTERRUPTED`) or a :class:`BrokenPipeError`
+        (the reader of the output went away: :data:`EXIT_NEGATIVE`, the output is incomplete).
+
+    Raises
+    ------
+    TypeError
+        For any other exception: it is a bug, and must surface as a traceback.
+    """
+    if isinstance(exc, FuzzyNSBError):
+        return exc.exit_code
+    if isinstance(exc, KeyboardInterrupt):
+        return EXIT_INTERRUPTED
+    if isinstance(exc, BrokenPipeError):
+        return EXIT_NEGATIVE
+    raise TypeError(f"no exit code for {type(exc).__name__}")

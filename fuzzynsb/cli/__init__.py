@@ -3,32 +3,32 @@
 Each subcommand lives in its own module under :mod:`fuzzynsb.cli` and exposes
 ``register(subparsers)``, which adds its parser and sets ``func`` (a callable taking the parsed
 namespace and returning an exit code). The CLI may import every other subpackage; nothing
-imports it. Exit codes are shared by every command:
+imports it. Exit codes are shared by every command and defined in :mod:`fuzzynsb.errors`
+(:func:`fuzzynsb.errors.exit_code`):
 
 * 0 -- success;
 * 1 -- a valid input whose result is negative (a design violating eq. (4), a bound not proved,
   an infeasible optimisation);
-* 2 -- invalid input (the message names the file, line, key and what was expected).
+* 2 -- invalid input (the message names the file, line, key and what was expected), a run that
+  cannot go on, or a solver failure: one error line, no traceback;
+* 130 -- interrupted.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
 from fuzzynsb import __version__
-from fuzzynsb.errors import FuzzyNSBError
+from fuzzynsb.errors import EXIT_ERROR, FuzzyNSBError, exit_code
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMANDS: tuple[str, ...] = ("design", "simulate", "verify", "reproduce", "optimize")
-
-EXIT_OK = 0
-EXIT_NEGATIVE = 1
-EXIT_INPUT = 2
 
 
 class _Parser(argparse.ArgumentParser):
@@ -56,21 +56,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = parser.parse_args(None if argv is None else list(argv))
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
-        return int(exc.code) if isinstance(exc.code, int) else EXIT_INPUT
+        return int(exc.code) if isinstance(exc.code, int) else EXIT_ERROR
     try:
         code: int = args.func(args)
     except FuzzyNSBError as exc:
         print(f"fuzzynsb {args.command}: error: {exc}", file=sys.stderr)
-        return int(getattr(exc, "exit_code", EXIT_INPUT))
-    except BrokenPipeError:  # e.g. `fuzzynsb design x.yaml --json | head -c 100`
-        import os
-
+        return exit_code(exc)
+    except BrokenPipeError as exc:  # e.g. `fuzzynsb design x.yaml --json | head -c 100`
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
-        return EXIT_NEGATIVE
-    except KeyboardInterrupt:
+        return exit_code(exc)
+    except KeyboardInterrupt as exc:
         print("fuzzynsb: interrupted", file=sys.stderr)
-        return 130
+        return exit_code(exc)
     return code
 
 
