@@ -95,7 +95,7 @@ def _term(reader: Reader, path: KeyPath, name: str, value: object) -> Term:
             f"{shape} takes {len(names)} parameters, got {len(params)}",
             f"[{shape}, {', '.join(names)}]",
         )
-    exact = tuple(reader.exact((*path, i + 1), v) for i, v in enumerate(params))
+    exact = tuple(reader.number((*path, i + 1), v) for i, v in enumerate(params))
     floats = tuple(float(x) for x in exact)
     if shape in ("trimf", "trapmf"):
         if any(exact[i] > exact[i + 1] for i in range(len(exact) - 1)):
@@ -307,7 +307,7 @@ def parse_rules(
         required=("distance",),
         expected="a mapping with 'distance' and 'partition' or 'input'/'output'/'rules'",
     )
-    distance_x = reader.exact(("distance",), root["distance"], above=0)
+    distance_x = reader.number(("distance",), root["distance"], above=0)
     defuzzify = cast(
         Defuzzify,
         reader.choice(

@@ -25,8 +25,8 @@ fuzzynsb.errors.InputError: robots: robots must be an integer >= 2, got 1
 >>> dimension(3)
 3
 >>> r = Reader()
->>> r.exact(("x",), "1e-3"), r.number(("x",), "1/4", above=0)
-(Fraction(1, 1000), 0.25)
+>>> r.number(("x",), "1e-3"), r.number(("x",), 0.1, above=0)
+(Fraction(1, 1000), Fraction(1, 10))
 >>> r.integer(("steps",), -1, minimum=0)
 Traceback (most recent call last):
 ...
@@ -45,7 +45,7 @@ from pathlib import Path
 from typing import Any
 
 from fuzzynsb.errors import InputError
-from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, format_key
+from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, format_key, line_of
 
 __all__ = [
     "Reader",
@@ -168,6 +168,8 @@ class Reader:
     overridden:
         Key paths whose values were replaced after the document was read (``--set``): values
         at or below them have no line and no literal text, and their errors say so.
+    magnitude:
+        Largest absolute value of any number of the document, if limited.
     """
 
     source: Path | None = None
@@ -175,6 +177,7 @@ class Reader:
     raw: Mapping[KeyPath, str] = field(default_factory=dict, repr=False)
     error: type[InputError] = InputError
     overridden: Collection[KeyPath] = ()
+    magnitude: float | None = None
 
     @classmethod
     def of(
@@ -184,12 +187,18 @@ class Reader:
         source: str | Path | None = None,
         error: type[InputError] = InputError,
         overridden: Collection[KeyPath] = (),
+        magnitude: float | None = None,
     ) -> Reader:
         """A reader of ``doc`` (``None``: a plain mapping, without lines or literal text)."""
         src = Path(source) if source is not None else (None if doc is None else doc.path)
-        if doc is None:
-            return cls(source=src, error=error, overridden=overridden)
-        return cls(source=src, lines=doc.lines, raw=doc.raw, error=error, overridden=overridden)
+        return cls(
+            source=src,
+            lines={} if doc is None else doc.lines,
+            raw={} if doc is None else doc.raw,
+            error=error,
+            overridden=overridden,
+            magnitude=magnitude,
+        )
 
     # ----------------------------------------------------------------- locations and errors
 
@@ -199,15 +208,7 @@ class Reader:
 
     def line(self, path: KeyPath) -> int | None:
         """Line of ``path``, or of its nearest ancestor that has one (``None`` if overridden)."""
-        if self.is_overridden(path):
-            return None
-        p = tuple(path)
-        while True:
-            if p in self.lines:
-                return self.lines[p]
-            if not p:
-                return None
-            p = p[:-1]
+        return None if self.is_overridden(path) else line_of(self.lines, path)
 
     def text(self, path: KeyPath) -> str | None:
         """Literal source text of the scalar at ``path``, if known and not overridden."""
@@ -277,42 +278,6 @@ class Reader:
 
     # ----------------------------------------------------------------- scalars
 
-    def exact(
-        self,
-        path: KeyPath,
-        value: object,
-        *,
-        above: float | None = None,
-        at_least: float | None = None,
-        below: float | None = None,
-        magnitude: float | None = None,
-        expected: str | None = None,
-    ) -> Fraction:
-        """A finite number, exactly as written, within the given bounds.
-
-        Parameters
-        ----------
-        above, at_least, below:
-            Bounds: the value must be ``> above``, ``>= at_least`` and ``< below``.
-        magnitude:
-            Largest absolute value accepted.
-        expected:
-            The expectation named in errors (default: ``a finite number > 0`` for a value that
-            is no number, ``a number > 0`` for one out of bounds, and the like).
-        """
-        bounds = _bounds_text(above, at_least, below)
-        x = self._fraction(path, value, expected or "a finite number" + bounds)
-        want = expected or ("a number" + bounds if bounds else "a finite number")
-        if magnitude is not None and abs(x) > magnitude:
-            raise self.fail(path, f"got {value!r}, beyond +-{magnitude:g}", want)
-        if (
-            (above is not None and not x > above)
-            or (at_least is not None and not x >= at_least)
-            or (below is not None and not x < below)
-        ):
-            raise self.fail(path, f"got {float(x):g}", want)
-        return x
-
     def number(
         self,
         path: KeyPath,
@@ -321,21 +286,30 @@ class Reader:
         above: float | None = None,
         at_least: float | None = None,
         below: float | None = None,
-        magnitude: float | None = None,
         expected: str | None = None,
-    ) -> float:
-        """:meth:`exact` as a float."""
-        return float(
-            self.exact(
-                path,
-                value,
-                above=above,
-                at_least=at_least,
-                below=below,
-                magnitude=magnitude,
-                expected=expected,
-            )
-        )
+    ) -> Fraction:
+        """A finite number, exactly as written, within the given bounds.
+
+        Parameters
+        ----------
+        above, at_least, below:
+            Bounds: the value must be ``> above``, ``>= at_least`` and ``< below``.
+        expected:
+            The expectation named in errors (default: ``a finite number > 0`` for a value that
+            is no number, ``a number > 0`` for one out of bounds, and the like).
+        """
+        bounds = _bounds_text(above, at_least, below)
+        x = self._fraction(path, value, expected or "a finite number" + bounds)
+        want = expected or ("a number" + bounds if bounds else "a finite number")
+        if self.magnitude is not None and abs(x) > self.magnitude:
+            raise self.fail(path, f"got {value!r}, beyond +-{self.magnitude:g}", want)
+        if (
+            (above is not None and not x > above)
+            or (at_least is not None and not x >= at_least)
+            or (below is not None and not x < below)
+        ):
+            raise self.fail(path, f"got {float(x):g}", want)
+        return x
 
     def numbers(
         self,
@@ -345,7 +319,6 @@ class Reader:
         length: int | None = None,
         noun: str = "numbers",
         scalar: bool = False,
-        magnitude: float | None = None,
         expected: str | None = None,
     ) -> tuple[Fraction, ...]:
         """A list of finite numbers (of ``length`` items if given), exactly as written.
@@ -357,13 +330,11 @@ class Reader:
         else:
             want = expected or f"a list of {length} finite number{'s' if length != 1 else ''}"
         if scalar and _is_number(value):
-            return (self.exact(path, value, magnitude=magnitude, expected=want),)
+            return (self.number(path, value, expected=want),)
         seq = self.sequence(path, value, expected=want)
         if length is not None and len(seq) != length:
             raise self.fail(path, f"got {len(seq)} {noun}", want)
-        return tuple(
-            self.exact((*path, i), v, magnitude=magnitude, expected=want) for i, v in enumerate(seq)
-        )
+        return tuple(self.number((*path, i), v, expected=want) for i, v in enumerate(seq))
 
     def integer(
         self,

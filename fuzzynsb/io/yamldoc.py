@@ -17,7 +17,14 @@ import yaml
 
 from fuzzynsb.errors import InputError
 
-__all__ = ["KeyPath", "YamlDocument", "format_key", "load_yaml", "parse_yaml_text"]
+__all__ = [
+    "KeyPath",
+    "YamlDocument",
+    "format_key",
+    "line_of",
+    "load_yaml",
+    "parse_yaml_text",
+]
 
 KeyPath = tuple[str | int, ...]
 
@@ -56,13 +63,17 @@ class YamlDocument:
 
     def line(self, path: KeyPath) -> int | None:
         """Line of ``path``, or of its nearest ancestor that has one."""
-        p = tuple(path)
-        while True:
-            if p in self.lines:
-                return self.lines[p]
-            if not p:
-                return None
-            p = p[:-1]
+        return line_of(self.lines, path)
+
+
+def line_of(lines: Mapping[KeyPath, int], path: KeyPath) -> int | None:
+    """The line of ``path`` in ``lines``, or of its nearest ancestor that has one."""
+    p = tuple(path)
+    while p not in lines:
+        if not p:
+            return None
+        p = p[:-1]
+    return lines[p]
 
 
 def _walk(

@@ -157,13 +157,8 @@ def options_from_spec(spec: RuleSpec) -> dict[str, Any]:
             out[key] = reader.integer(at, value, minimum=low, maximum=high, expected=want)
         elif key in _POSITIVE:
             strict = _POSITIVE[key]
-            out[key] = reader.number(
-                at,
-                value,
-                above=0 if strict else None,
-                at_least=None if strict else 0,
-                expected=want,
-            )
+            limits = {"above": 0} if strict else {"at_least": 0}
+            out[key] = float(reader.number(at, value, expected=want, **limits))
         elif key == "objective":
             out[key] = reader.choice(at, value, OBJECTIVES, expected=want)
         else:  # solver

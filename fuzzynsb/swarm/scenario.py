@@ -216,18 +216,9 @@ MAX_ROBOTS = 1_000_000
 MAX_MAGNITUDE = 1e100
 
 
-def _number(
-    reader: Reader,
-    path: KeyPath,
-    value: object,
-    *,
-    above: float | None = None,
-    at_least: float | None = None,
-    expected: str | None = None,
-) -> float:
-    return reader.number(
-        path, value, above=above, at_least=at_least, magnitude=MAX_MAGNITUDE, expected=expected
-    )
+def _number(reader: Reader, path: KeyPath, value: object, **bounds: Any) -> float:
+    """:meth:`Reader.number <fuzzynsb.io.validate.Reader.number>` as a float."""
+    return float(reader.number(path, value, **bounds))
 
 
 def _point(reader: Reader, path: KeyPath, value: object, dim: int) -> tuple[float, ...]:
@@ -239,7 +230,6 @@ def _point(reader: Reader, path: KeyPath, value: object, dim: int) -> tuple[floa
         length=dim,
         noun="coordinates",
         scalar=dim == 1,
-        magnitude=MAX_MAGNITUDE,
         expected=what,
     )
     return tuple(float(x) for x in coords)
@@ -335,11 +325,11 @@ def _goal(reader: Reader, raw: object, dim: int) -> Goal | None:
 def _gains(reader: Reader, raw: object) -> Gains:
     path: KeyPath = ("gains",)
     m = reader.mapping(path, {} if raw is None else raw, keys=_GAIN_KEYS)
-    k_vo = reader.number(
+    k_vo = _number(
+        reader,
         (*path, "k_vo"),
         m.get("k_vo", -1.0),
         below=0,
-        magnitude=MAX_MAGNITUDE,
         expected=(
             "a negative number (negative k_vo pushes robots away from obstacles; docs/nsb.rst)"
         ),
@@ -453,7 +443,9 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
     source = Path(path)
     doc = load_yaml(source, error=ScenarioError)
     data, touched = _apply(doc, source, overrides)
-    reader = Reader.of(doc, source=source, error=ScenarioError, overridden=touched)
+    reader = Reader.of(
+        doc, source=source, error=ScenarioError, overridden=touched, magnitude=MAX_MAGNITUDE
+    )
     top = reader.mapping((), data, keys=_TOP_KEYS)
     if "rules" not in top:
         raise reader.missing(("rules",), "the path of a rules file (relative to this file)")

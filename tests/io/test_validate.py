@@ -55,25 +55,25 @@ def test_api_checks_keep_their_messages() -> None:
 def test_numbers_are_exact_as_written(text: str, expected: Fraction) -> None:
     reader, data = _reader(f"x: {text}\n")
     assert isinstance(data, dict)
-    assert reader.exact(("x",), data["x"]) == expected
-    assert reader.number(("x",), data["x"]) == float(expected)
+    assert reader.number(("x",), data["x"]) == expected
+    assert float(reader.number(("x",), data["x"])) == float(expected)
 
 
 def test_without_literal_text_a_float_is_its_shortest_repr() -> None:
-    assert Reader().exact(("x",), 0.1) == Fraction(1, 10)
-    assert Reader().exact(("x",), Fraction(2, 7)) == Fraction(2, 7)
+    assert Reader().number(("x",), 0.1) == Fraction(1, 10)
+    assert Reader().number(("x",), Fraction(2, 7)) == Fraction(2, 7)
 
 
 def test_text_that_does_not_denote_the_float_is_ignored() -> None:
     # a reader whose literal text disagrees with the value (e.g. a replaced value): the value wins
     reader = Reader(raw={("x",): "0.5"})
-    assert reader.exact(("x",), 0.25) == Fraction(1, 4)
+    assert reader.number(("x",), 0.25) == Fraction(1, 4)
 
 
 @given(st.fractions(max_denominator=10**6))
 def test_rational_strings_round_trip(x: Fraction) -> None:
     text = f"{x.numerator}/{x.denominator}"
-    assert Reader().exact(("x",), text) == x
+    assert Reader().number(("x",), text) == x
 
 
 @pytest.mark.parametrize(
@@ -104,7 +104,7 @@ def test_not_numbers(text: str, fragment: str) -> None:
 
 def test_bounds_and_their_expectations() -> None:
     r = Reader()
-    assert r.number(("x",), 0, at_least=0) == 0.0
+    assert r.number(("x",), 0, at_least=0) == 0
     for kwargs, bad, want in [
         ({"above": 0}, 0, "a number > 0"),
         ({"at_least": 0}, -1, "a number >= 0"),
@@ -118,7 +118,7 @@ def test_bounds_and_their_expectations() -> None:
         r.number(("x",), "abc", above=0)
     assert info.value.expected == "a finite number > 0"
     with pytest.raises(InputError, match="beyond"):
-        r.number(("x",), -1e101, magnitude=1e100)
+        Reader(magnitude=1e100).number(("x",), -1e101)
 
 
 # --------------------------------------------------------------------------- integers, lists
