@@ -123,6 +123,19 @@ def _copy_mathjax(app: Any, exc: BaseException | None) -> None:
             shutil.copy2(src, dst)
 
 
+def _skip_reexports(
+    app: Any, what: str, name: str, obj: Any, skip: bool, options: Any
+) -> bool | None:
+    """A package's re-exports (``fuzzynsb.fuzzy.Design``) are documented where they are defined."""
+    documenting = app.env.temp_data.get("autodoc:module")
+    package = sys.modules.get(documenting or "")
+    home = getattr(obj, "__module__", None)
+    if package is not None and hasattr(package, "__path__") and home not in (None, documenting):
+        return True
+    return None
+
+
 def setup(app: Any) -> dict[str, Any]:
     app.connect("build-finished", _copy_mathjax)
+    app.connect("autodoc-skip-member", _skip_reexports)
     return {"parallel_read_safe": True}

@@ -9,7 +9,8 @@ description (:mod:`~fuzzynsb.fuzzy.design`), the replica of scikit-fuzzy's centr
 (:mod:`~fuzzynsb.fuzzy.constants`) and hypothesis strategies that build valid designs
 (:mod:`~fuzzynsb.fuzzy.strategies`, not imported here: it needs hypothesis).
 
-The names most programs need are re-exported here:
+The names most programs need are re-exported here (the membership functions are not: their
+name is the module's):
 
 >>> from fuzzynsb.fuzzy import build_design, derive_constants, partition_spec
 >>> design = build_design(partition_spec([-10, 0, 10], [-1, 0, 1], distance=10))
@@ -24,7 +25,7 @@ from __future__ import annotations
 
 from fuzzynsb.fuzzy.constants import DesignConstants, derive_constants
 from fuzzynsb.fuzzy.design import Design, build_design, load_design
-from fuzzynsb.fuzzy.membership import Term, membership, membership_exact
+from fuzzynsb.fuzzy.membership import Term
 from fuzzynsb.fuzzy.rules import load_rules, parse_rules, partition_spec
 from fuzzynsb.fuzzy.spec import RuleSpec, Variable, spec_to_dict, spec_to_yaml
 
@@ -38,8 +39,6 @@ __all__ = [
     "derive_constants",
     "load_design",
     "load_rules",
-    "membership",
-    "membership_exact",
     "parse_rules",
     "partition_spec",
     "spec_to_dict",
