@@ -96,7 +96,6 @@ def read_partition(reader: Reader, value: object) -> Partition:
         value,
         keys=PARTITION_KEYS,
         required=("u", "a"),
-        expected="a mapping {u: [...], a: [...]}",
     )
     u = reader.numbers((*path, "u"), m["u"])
     a = reader.numbers((*path, "a"), m["a"])

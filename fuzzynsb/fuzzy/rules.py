@@ -117,7 +117,6 @@ def _variable(reader: Reader, path: KeyPath, value: object, is_input: bool) -> V
         value,
         keys=VARIABLE_KEYS,
         required=("terms", "universe"),
-        expected="a mapping with 'universe' and 'terms'",
     )
     universe, universe_x = _universe(reader, (*path, "universe"), m["universe"])
     terms_map = reader.mapping(
