@@ -352,7 +352,8 @@ class Reader:
             raise self.fail(path, f"got {value!r}", want)
         n = int(x)
         if (minimum is not None and n < minimum) or (maximum is not None and n > maximum):
-            raise self.fail(path, f"got {n:,}", want)
+            shown = f"{n:,}"
+            raise self.fail(path, f"got {shown if len(shown) <= 40 else f'{n:.3e}'}", want)
         return n
 
     def choice(

@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 
 from fuzzynsb.errors import RuleFileError, ScenarioError
 from fuzzynsb.fuzzy.rules import parse_rules
+from fuzzynsb.optimize.options import options_from_spec
 from fuzzynsb.swarm.scenario import load_scenario
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -72,6 +73,18 @@ def test_rules_mutations_never_crash(data: st.DataObject) -> None:
     mutated = _mutate(doc, path, data.draw(ODD_VALUES), data.draw(st.booleans()))
     with contextlib.suppress(RuleFileError):
         parse_rules(mutated)
+
+
+OPTIMIZE_KEYS = ["robots", "dim", "objective", "max_force", "sign_margin", "digits", "solver", "x"]
+
+
+@settings(max_examples=150)
+@given(st.dictionaries(st.sampled_from(OPTIMIZE_KEYS), ODD_VALUES, max_size=3))
+def test_optimize_section_mutations_never_crash(section: dict[str, Any]) -> None:
+    spec = parse_rules({**RULE_DOCS[0], "optimize": section})
+    with contextlib.suppress(RuleFileError):
+        options = options_from_spec(spec)
+        assert set(options) <= set(section)
 
 
 SCENARIO = yaml.safe_load((EXAMPLES / "obstacles.yaml").read_text())
