@@ -143,7 +143,7 @@ _EXPONENT = re.compile(r"[eE][-+]?(\d+)$")
 
 def _short(value: object, limit: int = 40) -> str:
     text = repr(value)
-    return text if len(text) <= limit else text[: limit - 5] + " ... "
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 @dataclass(frozen=True)
