@@ -130,7 +130,7 @@ def _rss_mib() -> float:
 def overlap_experiment(runs: int = 150) -> int:
     """Overlapping safe discs with the old (``1e-3``) and the default pseudo-inverse cut-off."""
     from fuzzynsb.errors import ScenarioError, SimulationError
-    from fuzzynsb.experiments.reproduce import make_scenario, paper_design
+    from fuzzynsb.experiments import make_scenario, paper_design
     from fuzzynsb.swarm.simulate import simulate
 
     design = paper_design()

@@ -34,7 +34,6 @@ MAX_LINES = 600
 OVERSIZE: frozenset[str] = frozenset(
     {
         "fuzzynsb/bounds/farthest.py",
-        "fuzzynsb/experiments/reproduce.py",
         "fuzzynsb/fuzzy/rules.py",
         "fuzzynsb/optimize/search.py",
         "fuzzynsb/swarm/scenario.py",

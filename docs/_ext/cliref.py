@@ -10,7 +10,7 @@
 ``.. reproduce-table:: PATH``
     Table 1 of ``fuzzynsb reproduce`` from its ``table1.json`` (``PATH`` relative to the
     document), with the same cells as ``table1.md``
-    (:func:`fuzzynsb.experiments.reproduce.display_table`).
+    (:func:`fuzzynsb.experiments.table1.display_table`).
 
 ``:optdoc:`target``` / ``:optdoc:`title <target>```
     A ``:doc:`` link when the document exists, plain emphasised text otherwise: for links to
@@ -164,7 +164,7 @@ class ReproduceTableDirective(SphinxDirective):
     has_content = False
 
     def run(self) -> list[nodes.Node]:
-        from fuzzynsb.experiments.reproduce import display_table
+        from fuzzynsb.experiments import display_table
 
         rel, path = self.env.relfn2path(self.arguments[0], self.env.docname)
         self.env.note_dependency(rel)

@@ -78,9 +78,10 @@ def _csv_text(rows: list[list[str]]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Run the experiments, write the files, print a summary; return the exit code."""
-    from fuzzynsb.experiments import reproduce as rp
+    import fuzzynsb.experiments as rp
     from fuzzynsb.io.atomic import write_json, write_text
     from fuzzynsb.io.progress import Progress
+    from fuzzynsb.plotting.paper import figure5, figure6, figure7
     from fuzzynsb.plotting.simulation import save_figure
 
     start = time.monotonic()
@@ -101,9 +102,9 @@ def run(args: argparse.Namespace) -> int:
     write_text(out / "table1.csv", _csv_text(rp.table1_csv_rows(result.table)))
     write_text(out / "table1.md", rp.markdown_table(table))
     write_json(out / "table1.json", table)
-    save_figure(rp.figure5(result.fig5), out / "fig5.png")
-    save_figure(rp.figure6(result.fig6), out / "fig6.png")
-    save_figure(rp.figure7(result.fig7), out / "fig7.png")
+    save_figure(figure5(result.fig5), out / "fig5.png")
+    save_figure(figure6(result.fig6), out / "fig6.png")
+    save_figure(figure7(result.fig7), out / "fig7.png")
     write_json(out / "figures.json", rp.figures_dict(result.fig5, result.fig6, result.fig7))
     elapsed = time.monotonic() - start
     files = [str(out / name) for name in OUTPUT_FILES]

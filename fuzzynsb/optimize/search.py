@@ -69,7 +69,8 @@ from fuzzynsb.bounds.farthest import RadiusCertificate, certify_radius, check_ce
 from fuzzynsb.errors import OptimizationError, RuleFileError
 from fuzzynsb.fuzzy.constants import derive_constants, fraction_str
 from fuzzynsb.fuzzy.design import Design, build_design, membership, membership_exact
-from fuzzynsb.fuzzy.rules import RuleSpec, input_knots, parse_rules, spec_to_dict, spec_to_yaml
+from fuzzynsb.fuzzy.rules import RuleSpec, input_knots, parse_rules, spec_to_yaml
+from fuzzynsb.fuzzy.transforms import with_centers
 from fuzzynsb.io.yamldoc import parse_yaml_text
 from fuzzynsb.optimize.options import (
     CONSTRAINT_NAMES,
@@ -89,7 +90,6 @@ __all__ = [
     "optimize_design",
     "resolve_constraints",
     "summarize",
-    "with_centers",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -574,62 +574,6 @@ def _paper(model: _Model, log: _SolveLog) -> FloatArray:
 
 
 # --------------------------------------------------------------------------- writing
-
-
-def with_centers(
-    spec: RuleSpec, centers: Sequence[Fraction], *, note: str | None = None
-) -> RuleSpec:
-    """The design ``spec`` with new output centres (input sets unchanged).
-
-    The partition shorthand gets the new ``a`` list. In the full form every output set is
-    *translated* so that its centre (peak, plateau middle or mean) lands on the new centre of
-    the rules that fire it; shapes and widths are kept, and the output universe is widened if
-    a centre would leave it. Rules that share an output set must get equal centres.
-
-    Raises
-    ------
-    OptimizationError
-        If two rules sharing one output set are given different centres.
-
-    Examples
-    --------
-    >>> from fractions import Fraction as Q
-    >>> from fuzzynsb.fuzzy.rules import partition_spec
-    >>> s = partition_spec([-10, 0, 10], [-1, 0, 1], distance=10)
-    >>> with_centers(s, [Q(-1, 2), Q(0), Q(2)]).centers_exact
-    (Fraction(-1, 2), Fraction(0, 1), Fraction(2, 1))
-    """
-    data = spec_to_dict(spec)
-    if note is not None:
-        data["description"] = f"{spec.description} [{note}]" if spec.description else note
-    cs = [Fraction(c) for c in centers]
-    if len(cs) != len(spec.input.terms):
-        raise OptimizationError(f"{len(cs)} centres for {len(spec.input.terms)} input sets")
-    if spec.form == "partition":
-        data["partition"]["a"] = cs
-    else:
-        target: dict[str, Fraction] = {}
-        for t, c in zip(spec.input.terms, cs, strict=True):
-            name = spec.consequent(t.name).name
-            if name in target and target[name] != c:
-                raise OptimizationError(
-                    f"rules sharing output set {name!r} were given different centres"
-                )
-            target[name] = c
-        terms: dict[str, list[Any]] = {}
-        peaks: list[Fraction] = []
-        for ot in spec.output.terms:
-            delta = target[ot.name] - ot.peak_exact if ot.name in target else Fraction(0)
-            if ot.shape == "gaussmf":
-                params = [ot.exact[0] + delta, ot.exact[1]]
-            else:
-                params = [x + delta for x in ot.exact]
-            terms[ot.name] = [ot.shape, *params]
-            peaks.append(ot.peak_exact + delta)
-        lo, hi = spec.output.universe_exact
-        data["output"]["terms"] = terms
-        data["output"]["universe"] = [min(lo, *peaks), max(hi, *peaks)]
-    return parse_rules(data, source=spec.source)
 
 
 def _round_centers(a: FloatArray, model: _Model, digits: int | None = None) -> list[Fraction]:

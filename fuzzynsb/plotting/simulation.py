@@ -132,7 +132,7 @@ def view_limits(result: SimulationResult) -> tuple[NDArray[np.float64], NDArray[
     circle fit inside, with a margin of 5 % of the largest side plus 1.
 
     >>> import numpy as np
-    >>> from fuzzynsb.experiments.reproduce import make_scenario, paper_design
+    >>> from fuzzynsb.experiments import make_scenario, paper_design
     >>> from fuzzynsb.swarm.simulate import simulate
     >>> sc = make_scenario(paper_design(), robots=2, seed=1, box=([0, 0], [5, 5]), dt=0.05,
     ...                    steps=0, goal=([100.0, 50.0], 10.0))

@@ -1,4 +1,4 @@
-"""Tests of ``fuzzynsb reproduce`` (quick run) and :mod:`fuzzynsb.experiments.reproduce`.
+"""Tests of ``fuzzynsb reproduce`` (quick run) and :mod:`fuzzynsb.experiments`.
 
 The quick run is executed once per module, in-process, through the CLI. Its outputs are checked
 against independent computations: the paper's sigma from the literal constants, the farthest
@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import doctest
+import importlib
 import itertools
 import json
 import math
@@ -22,7 +23,7 @@ import pytest
 import yaml
 from PIL import Image
 
-import fuzzynsb.experiments.reproduce as rp
+import fuzzynsb.experiments as rp
 from fuzzynsb.cli import main
 from fuzzynsb.errors import ScenarioError
 from fuzzynsb.fuzzy.design import load_design
@@ -187,22 +188,6 @@ def test_field_is_examples_obstacles_yaml() -> None:
     assert (tuple(data["goal"]["at"]), data["goal"]["tolerance"]) == rp.FIELD_GOAL
 
 
-@pytest.mark.parametrize("c", [3, 0.5])
-def test_scale_design_against_interp(c: float) -> None:
-    base = load_design(ROOT / "examples" / "paper.yaml")
-    u = np.linspace(-40 * c, 80 * c, 1501)
-    both = rp.scale_design(base, 10 * c)
-    assert both.distance == pytest.approx(10 * c)
-    assert np.allclose(both.force(u), c * np.interp(u, c * U, A), atol=1e-12)
-    inputs_only = rp.scale_design(base, 10 * c, scale_output=False)
-    assert np.allclose(inputs_only.force(u), np.interp(u, c * U, A), atol=1e-12)
-    # trapezoids / full-form designs scale too
-    trap = load_design(ROOT / "examples" / "trapezoids.yaml")
-    scaled = rp.scale_design(trap, trap.distance * c)
-    grid = np.linspace(trap.universe[0], trap.universe[1], 777)
-    assert np.allclose(scaled.force(c * grid), c * trap.force(grid), atol=1e-12)
-
-
 def test_make_scenario_validation() -> None:
     des = rp.paper_design()
     with pytest.raises(ScenarioError, match="inside an obstacle"):
@@ -230,8 +215,10 @@ def test_plan_size_counts_simulations() -> None:
     assert len(res.table.rows) == 1 and len(res.fig7.runs) == 2
 
 
-def test_module_doctests() -> None:
-    result = doctest.testmod(rp, optionflags=doctest.ELLIPSIS)
+@pytest.mark.parametrize("name", ["data", "options", "scenarios", "figures"])
+def test_module_doctests(name: str) -> None:
+    module = importlib.import_module(f"fuzzynsb.experiments.{name}")
+    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
 
 

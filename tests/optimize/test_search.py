@@ -24,8 +24,9 @@ from fuzzynsb.errors import OptimizationError, RuleFileError
 from fuzzynsb.fuzzy.design import Design, build_design, load_design
 from fuzzynsb.fuzzy.rules import load_rules, partition_spec
 from fuzzynsb.fuzzy.strategies import designs
+from fuzzynsb.fuzzy.transforms import with_centers
 from fuzzynsb.optimize.options import OptimizeOptions, options_from_spec
-from fuzzynsb.optimize.search import force_weights, optimize_design, with_centers
+from fuzzynsb.optimize.search import force_weights, optimize_design
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -290,16 +291,6 @@ def test_force_is_linear_in_the_centres(design: Design, data: st.DataObject) -> 
     u = np.linspace(lo - 3, hi + 3, 257)
     expected = force_weights(design.spec, u) @ np.array([float(c) for c in centres])
     np.testing.assert_allclose(new.force(u), expected, rtol=0, atol=1e-12)
-
-
-def test_with_centers_full_form_translates_sets() -> None:
-    spec = load_rules(EXAMPLES / "trapezoids.yaml")
-    new = with_centers(spec, [Fraction(-2), Fraction(-1), Fraction(0), Fraction(1), Fraction(3)])
-    assert new.centers_exact == (-2, -1, 0, 1, 3)
-    old_pb, new_pb = spec.output.term("PB"), new.output.term("PB")
-    shift = new_pb.peak_exact - old_pb.peak_exact
-    assert new_pb.exact == tuple(x + shift for x in old_pb.exact)
-    assert new.output.universe_exact[1] >= 3 and new.output.universe_exact[0] <= -2
 
 
 # --------------------------------------------------------------------------- options

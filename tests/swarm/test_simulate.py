@@ -249,7 +249,7 @@ def test_no_robot_enters_a_safe_distance_by_more_than_one_step(
     dim: int, robots: int, seed: int, n_obstacles: int, k_vo: float, k_vg: float
 ) -> None:
     from fuzzynsb.errors import ScenarioError
-    from fuzzynsb.experiments.reproduce import make_scenario, paper_design
+    from fuzzynsb.experiments import make_scenario, paper_design
 
     rng = np.random.default_rng(seed)
     obstacles = [
