@@ -35,7 +35,6 @@ OVERSIZE: frozenset[str] = frozenset(
     {
         "fuzzynsb/bounds/farthest.py",
         "fuzzynsb/fuzzy/rules.py",
-        "fuzzynsb/optimize/search.py",
         "fuzzynsb/swarm/scenario.py",
         "fuzzynsb/theory/falsify.py",
         "fuzzynsb/theory/symbolic.py",

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from fuzzynsb.fuzzy.design import Design
-    from fuzzynsb.optimize.search import DesignSummary, OptimizeResult
+    from fuzzynsb.optimize.results import DesignSummary, OptimizeResult
 
 __all__ = ["format_report", "plot_robots", "register", "run", "save_optimize_plot"]
 
@@ -183,17 +183,6 @@ def plot_robots(step: int = 1) -> tuple[int, ...]:
     return tuple(ns)
 
 
-def _curve(design: Design, robots: Sequence[int], dim: int) -> list[float]:
-    from fuzzynsb.bounds.farthest import certify_radius, check_certificate
-
-    out: list[float] = []
-    for n in robots:
-        cert = certify_radius(design, robots=n, dim=dim)
-        ok = cert.status == "proved" and cert.bound is not None and check_certificate(cert, design)
-        out.append(float(cert.bound) if ok and cert.bound is not None else float("nan"))
-    return out
-
-
 def save_optimize_plot(
     before: Design,
     after: Design,
@@ -205,48 +194,28 @@ def save_optimize_plot(
 ) -> dict[str, list[float]]:
     """Draw F(u) before/after and the certified R*(N) before/after; return the curves.
 
-    Every R*(N) point is certified (``certify_radius`` + ``check_certificate``); unproved
-    points are left out. The file is written atomically.
+    Every R*(N) point is certified (:func:`fuzzynsb.optimize.results.certified_bound`);
+    unproved points are left out. The figure is
+    :func:`fuzzynsb.plotting.optimize.optimize_figure`, written atomically.
     """
-    import numpy as np
-    from matplotlib.figure import Figure
-
-    from fuzzynsb.io.atomic import atomic_path
     from fuzzynsb.io.progress import Progress
+    from fuzzynsb.optimize.results import certified_bound
+    from fuzzynsb.plotting.optimize import optimize_figure
+    from fuzzynsb.plotting.output import save_figure
 
-    lo, hi = before.universe
-    pad = 0.1 * (hi - lo)
-    u = np.linspace(lo - pad, hi + pad, 1201)
-    fig = Figure(figsize=(11, 4.2), layout="constrained")
-    ax1, ax2 = fig.subplots(1, 2)
-    ax1.plot(u, before.force(u), label="before", color="tab:gray")
-    ax1.plot(u, after.force(u), label="after", color="tab:blue")
-    ax1.axhline(0, color="k", lw=0.5)
-    ax1.axvline(0, color="k", lw=0.5)
-    ax1.set_xlabel("u = s - d")
-    ax1.set_ylabel("F(u)")
-    ax1.set_title("force law")
-    ax1.legend()
     bar = Progress(2 * len(robots), label="certify R*(N)")
     curves: dict[str, list[float]] = {"robots": [float(n) for n in robots]}
-    for name, des, color in (("before", before, "tab:gray"), ("after", after, "tab:blue")):
-        vals: list[float] = []
-        for n in robots:
-            vals.extend(_curve(des, [n], dim))
-            bar.advance()
-        curves[name] = vals
-        ax2.plot(list(robots), vals, label=f"{name}: certified R*", color=color, marker=".")
-    bar.close()
-    ax2.axvline(chosen, color="tab:red", lw=0.8, ls=":", label=f"optimised for N = {chosen}")
-    ax2.set_xlabel("robots N")
-    ax2.set_ylabel("R*(N)")
-    full = len(robots) == 99
-    sub = "" if full else f" (subset: {len(robots)} of N = 2..100 certified)"
-    ax2.set_title("certified farthest-robot radius" + sub)
-    ax2.set_ylim(bottom=0)
-    ax2.legend()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110)
+    try:
+        for name, des in (("before", before), ("after", after)):
+            vals: list[float] = []
+            for n in robots:
+                bound = certified_bound(des, robots=n, dim=dim)
+                vals.append(float("nan") if bound is None else bound)
+                bar.advance()
+            curves[name] = vals
+    finally:
+        bar.close()
+    save_figure(optimize_figure(before, after, curves, chosen=chosen), path, dpi=110)
     return curves
 
 

@@ -1,4 +1,4 @@
-"""Tests of ``fuzzynsb optimize`` (:mod:`fuzzynsb.optimize.search`, :mod:`fuzzynsb.cli.optimize`).
+"""Tests of ``fuzzynsb optimize`` (:mod:`fuzzynsb.optimize`, :mod:`fuzzynsb.cli.optimize`).
 
 Every constraint is checked on the *written file*, loaded afresh, with float evaluations of
 ``Design.force`` on dense grids and finite differences (not with the optimiser's rows); the
@@ -25,8 +25,8 @@ from fuzzynsb.fuzzy.design import Design, build_design, load_design
 from fuzzynsb.fuzzy.rules import load_rules, partition_spec
 from fuzzynsb.fuzzy.strategies import designs
 from fuzzynsb.fuzzy.transforms import with_centers
+from fuzzynsb.optimize import force_weights, optimize_design
 from fuzzynsb.optimize.options import OptimizeOptions, options_from_spec
-from fuzzynsb.optimize.search import force_weights, optimize_design
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -362,7 +362,7 @@ def test_refuses_design_without_exact_force(
 
 def _never_proved(monkeypatch: pytest.MonkeyPatch) -> None:
     """Make every certification in the optimiser fail (a radius far below any R*)."""
-    import fuzzynsb.optimize.search as opt
+    import fuzzynsb.optimize.results as opt
 
     real = opt.certify_radius
 
@@ -396,7 +396,7 @@ def test_unexpected_solver_status_is_an_error(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], status: str
 ) -> None:
     """A status other than optimal/infeasible is a failure (exit 2), never a finding."""
-    import fuzzynsb.optimize.search as opt
+    import fuzzynsb.optimize.lp as opt
 
     monkeypatch.setattr(opt, "_solve", lambda problem, log: status)
     with pytest.raises(OptimizationError, match=status):
