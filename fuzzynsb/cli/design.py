@@ -122,9 +122,10 @@ def run(args: argparse.Namespace) -> int:
     design = load_design(args.rules)
     c = derive_constants(design)
     if args.plot:
-        from fuzzynsb.plotting.design import save_design_plot
+        from fuzzynsb.plotting.design import design_figure
+        from fuzzynsb.plotting.output import save_figure
 
-        save_design_plot(design, args.plot)
+        save_figure(design_figure(design), args.plot, dpi=110)
     if args.json:
         out = {"rules": str(args.rules), **c.to_dict()}
         if args.plot:

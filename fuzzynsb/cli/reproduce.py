@@ -81,8 +81,8 @@ def run(args: argparse.Namespace) -> int:
     import fuzzynsb.experiments as rp
     from fuzzynsb.io.atomic import write_json, write_text
     from fuzzynsb.io.progress import Progress
+    from fuzzynsb.plotting.output import save_figure
     from fuzzynsb.plotting.paper import figure5, figure6, figure7
-    from fuzzynsb.plotting.simulation import save_figure
 
     start = time.monotonic()
     design = None

@@ -110,7 +110,8 @@ def run(args: argparse.Namespace) -> int:
         bar.close()
     metrics = result.metrics()
     if args.out:
-        from fuzzynsb.plotting.simulation import radius_figure, save_figure, trajectories_figure
+        from fuzzynsb.plotting.output import save_figure
+        from fuzzynsb.plotting.simulation import radius_figure, trajectories_figure
 
         out = Path(args.out)
         resolved = json.dumps(dict(scenario.data))

@@ -6,15 +6,12 @@ state is touched and no display is needed.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 from matplotlib.figure import Figure
 
 from fuzzynsb.fuzzy.design import Design, membership
-from fuzzynsb.io.atomic import atomic_path
 
-__all__ = ["design_figure", "save_design_plot"]
+__all__ = ["design_figure"]
 
 
 def design_figure(design: Design) -> Figure:
@@ -61,11 +58,3 @@ def design_figure(design: Design) -> Figure:
     title = spec.description or (spec.source.name if spec.source else "design")
     fig.suptitle(title)
     return fig
-
-
-def save_design_plot(design: Design, path: str | Path) -> Path:
-    """Draw :func:`design_figure` and write it to ``path`` atomically (format from suffix)."""
-    fig = design_figure(design)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110)
-    return Path(path)

@@ -1,7 +1,7 @@
 """Figures of a simulation run: paths (paper Figs. 5/6), radius and V over time, animation.
 
 All figures use the :class:`matplotlib.figure.Figure` object API (no ``pyplot`` state) and are
-written through :func:`fuzzynsb.io.atomic.atomic_path`, so a failed save leaves nothing behind.
+saved by :func:`fuzzynsb.plotting.output.save_figure` (atomically: a failed save leaves nothing).
 Runs in 3-D are drawn on a 3-D axis; 1-D runs are drawn as position against time.
 """
 
@@ -21,7 +21,6 @@ from fuzzynsb.swarm.simulate import SimulationResult
 __all__ = [
     "radius_figure",
     "save_animation",
-    "save_figure",
     "trajectories_figure",
     "view_limits",
 ]
@@ -116,13 +115,6 @@ def radius_figure(result: SimulationResult) -> Figure:
     ax2.set_xlabel("time")
     fig.tight_layout()
     return fig
-
-
-def save_figure(fig: Figure, path: str | Path, *, dpi: int = 120) -> Path:
-    """Save ``fig`` to ``path`` atomically (format from the extension)."""
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=dpi)
-    return Path(path)
 
 
 def view_limits(result: SimulationResult) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
