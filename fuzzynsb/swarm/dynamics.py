@@ -59,6 +59,7 @@ __all__ = [
     "aggregate",
     "aggregation_velocity",
     "default_chunk",
+    "euler",
     "min_pair_distance",
     "pair_field",
     "swarm_shape",
@@ -380,7 +381,7 @@ def swarm_shape(positions: NDArray[np.float64]) -> SwarmShape:
 
 @dataclass(frozen=True)
 class AggregationRun:
-    """Result of :func:`aggregate`.
+    """Result of :func:`aggregate` (and of :func:`euler`, the loop it runs).
 
     Attributes
     ----------
@@ -453,7 +454,7 @@ def aggregate(
     >>> run.converged, bool(abs(run.positions.mean() - p0.mean()) < 1e-9)
     (True, True)
     """
-    p = _as_positions(positions).copy()
+    p = _as_positions(positions)
     d = _check_distance(distance)
     step_dt = float(dt)
     if not (math.isfinite(step_dt) and step_dt > 0):
@@ -463,41 +464,109 @@ def aggregate(
     bound = d if max_travel is None else float(max_travel)
     if not (bound > 0):
         raise InputError(f"max_travel must be positive, got {max_travel!r}", key="max_travel")
+
+    def velocity(q: NDArray[np.float64], _step: int) -> NDArray[np.float64]:
+        return aggregation_velocity(q, force, d, chunk=chunk, workers=workers)
+
+    return euler(
+        p,
+        velocity,
+        dt=step_dt,
+        max_steps=int(max_steps),
+        threshold=float(tol) * d,
+        max_travel=bound,
+        hint="or check the force law",
+    )
+
+
+def euler(
+    positions: NDArray[np.float64],
+    velocity: Callable[[NDArray[np.float64], int], NDArray[np.float64]],
+    *,
+    dt: float,
+    max_steps: int,
+    threshold: float,
+    max_travel: float,
+    travel_key: str = "max_travel",
+    hint: str = "",
+    after_step: Callable[[int, NDArray[np.float64]], None] | None = None,
+) -> AggregationRun:
+    """The explicit Euler loop :math:`p[k+1] = p[k] + v(p[k])\\,\\Delta t` of every run.
+
+    :func:`aggregate` and :func:`fuzzynsb.swarm.simulate.simulate` both step with it. At each
+    state (the initial one included) ``velocity(p, k)`` is evaluated once; the run stops when
+    the largest speed is below ``threshold`` (converged) or after ``max_steps`` steps.
+
+    Parameters
+    ----------
+    positions:
+        Initial positions ``(N, n)``; not modified.
+    velocity:
+        ``velocity(p, k)``: the velocities at state ``p`` of step ``k`` (it may record
+        per-step figures; ``p`` must not be kept, it is updated in place).
+    dt, max_steps, threshold, max_travel:
+        Step, largest number of steps, convergence speed and largest move per step (all
+        validated by the caller).
+    travel_key:
+        Name of the travel bound in the error message.
+    hint:
+        Appended to the non-finite-velocity message.
+    after_step:
+        Called as ``after_step(k, p)`` after step ``k`` (``p`` = the new positions).
+
+    Raises
+    ------
+    SimulationError
+        On non-finite positions or velocities, or a step moving a robot farther than
+        ``max_travel``; the message names the step and suggests a smaller ``dt``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> run = euler(np.array([[1.0]]), lambda p, k: -p, dt=0.5, max_steps=3, threshold=0.0,
+    ...             max_travel=1.0)
+    >>> run.positions.tolist(), run.steps, run.status
+    ([[0.125]], 3, 'max-steps')
+    """
+    p = np.array(positions, dtype=np.float64)
     if not np.all(np.isfinite(p)):
         raise SimulationError("initial positions are not finite", step=0)
-    threshold = float(tol) * d
+    more = f" {hint}" if hint else ""
     steps = 0
     speed = 0.0
     converged = False
     while True:
-        v = aggregation_velocity(p, force, d, chunk=chunk, workers=workers)
+        v = velocity(p, steps)
         speeds = np.sqrt(np.einsum("ij,ij->i", v, v))
         speed = float(speeds.max()) if speeds.size else 0.0
         if not math.isfinite(speed):
             raise SimulationError(
-                "velocity is not finite; try a smaller dt or check the force law", step=steps
+                f"velocity is not finite; try a smaller dt (now {dt:g}){more}", step=steps
             )
         if speed < threshold:
             converged = True
             break
         if steps >= max_steps:
             break
-        if speed * step_dt > bound:
+        if speed * dt > max_travel:
+            i = int(np.argmax(speeds))
             raise SimulationError(
-                f"a robot would move {speed * step_dt:.4g} in one step, more than the bound "
-                f"{bound:.4g}; try a smaller dt (now {step_dt:g})",
+                f"robot {i} would move {speed * dt:.4g} in one step, more than {travel_key} "
+                f"= {max_travel:.4g}; try a smaller dt (now {dt:g})",
                 step=steps,
             )
-        p += v * step_dt
+        p += v * dt
         steps += 1
         if not np.all(np.isfinite(p)):
             raise SimulationError(
-                f"positions became non-finite; try a smaller dt (now {step_dt:g})", step=steps
+                f"positions became non-finite; try a smaller dt (now {dt:g})", step=steps
             )
+        if after_step is not None:
+            after_step(steps, p)
     return AggregationRun(
         positions=p,
         steps=steps,
-        time=steps * step_dt,
+        time=steps * dt,
         converged=converged,
         status="converged" if converged else "max-steps",
         max_speed=speed,

@@ -8,7 +8,8 @@ with neither obstacles nor goal this is exactly eq. (8)) and applies the explici
 
     p_i[k+1] = p_i[k] + v_i[k]\\,\\Delta t
 
-(the paper's Step 4 as intended; the printed version integrates twice, defect 6 of the notes).
+(the paper's Step 4 as intended: its printed version integrates twice, see ``docs/nsb.rst``),
+with the one Euler loop of the package, :func:`fuzzynsb.swarm.dynamics.euler`.
 The run stops when every robot is slower than ``time.tol * d`` (converged) or after
 ``time.steps`` steps. It stops with :class:`~fuzzynsb.errors.SimulationError`, naming the step
 and suggesting a smaller ``dt``, if the state becomes non-finite or one step would move a robot
@@ -27,8 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzynsb.errors import SimulationError
-from fuzzynsb.swarm.dynamics import swarm_shape
+from fuzzynsb.swarm.dynamics import euler, swarm_shape
 from fuzzynsb.swarm.nsb import DEFAULT_RCOND, nsb_velocity
 from fuzzynsb.swarm.scenario import Scenario
 
@@ -198,7 +198,6 @@ def simulate(
     safe = sc.safe_distances
     goal = None if sc.goal is None else np.array(sc.goal.at, dtype=np.float64)
     tol_goal = 0.0 if sc.goal is None else sc.goal.tolerance
-    threshold = grid.tol * d
 
     frames: list[NDArray[np.float64]] = [p.copy()]
     frame_steps: list[int] = [0]
@@ -207,22 +206,17 @@ def simulate(
     lyap: list[float] = []
     min_pair: list[float] = []
     min_clear: list[float] = []
-    obstacle_switches = 0
-    goal_switches = 0
-    swarm_off = 0
-    prev_obs: NDArray[np.bool_] | None = None
-    prev_goal: NDArray[np.bool_] | None = None
-    converged = False
-    speed = 0.0
-    k = 0
-    while True:
-        shape = swarm_shape(p)
+    counts = {"obstacle": 0, "goal": 0, "swarm_off": 0}
+    previous: list[tuple[NDArray[np.bool_], NDArray[np.bool_]]] = []
+
+    def velocity(q: NDArray[np.float64], _k: int) -> NDArray[np.float64]:
+        shape = swarm_shape(q)
         max_r.append(shape.max_radius)
         rms_r.append(shape.rms_radius)
         lyap.append(shape.lyapunov)
-        min_clear.append(obstacle_clearance(p, centers, safe))
+        min_clear.append(obstacle_clearance(q, centers, safe))
         r = nsb_velocity(
-            p,
+            q,
             design.force,
             d,
             obstacles=centers,
@@ -236,39 +230,32 @@ def simulate(
             workers=workers,
         )
         min_pair.append(r.min_pair_distance)
-        if prev_obs is not None and prev_goal is not None:
-            obstacle_switches += int(np.count_nonzero(prev_obs != r.obstacle_active))
-            goal_switches += int(np.count_nonzero(prev_goal != r.goal_active))
-        prev_obs, prev_goal = r.obstacle_active, r.goal_active
-        swarm_off += r.status == "swarm-off"
-        v = r.velocity
-        speeds = np.sqrt(np.einsum("ij,ij->i", v, v))
-        speed = float(speeds.max()) if speeds.size else 0.0
-        if not math.isfinite(speed):
-            raise SimulationError(f"velocity is not finite; try a smaller dt (now {dt:g})", step=k)
-        if threshold > 0 and speed < threshold:
-            converged = True
-            break
-        if k >= grid.steps:
-            break
-        if speed * dt > grid.max_travel:
-            i = int(np.argmax(speeds))
-            raise SimulationError(
-                f"robot {i} would move {speed * dt:.4g} in one step, more than time.max_travel "
-                f"= {grid.max_travel:.4g}; try a smaller dt (now {dt:g})",
-                step=k,
-            )
-        p = p + v * dt
-        k += 1
-        if not np.all(np.isfinite(p)):
-            raise SimulationError(
-                f"positions became non-finite; try a smaller dt (now {dt:g})", step=k
-            )
+        if previous:
+            prev_obs, prev_goal = previous.pop()
+            counts["obstacle"] += int(np.count_nonzero(prev_obs != r.obstacle_active))
+            counts["goal"] += int(np.count_nonzero(prev_goal != r.goal_active))
+        previous.append((r.obstacle_active, r.goal_active))
+        counts["swarm_off"] += r.status == "swarm-off"
+        return r.velocity
+
+    def after_step(k: int, q: NDArray[np.float64]) -> None:
         if k % grid.save_every == 0:
-            frames.append(p.copy())
+            frames.append(q.copy())
             frame_steps.append(k)
         if progress is not None:
             progress(1)
+
+    run = euler(
+        p,
+        velocity,
+        dt=dt,
+        max_steps=grid.steps,
+        threshold=grid.tol * d,
+        max_travel=grid.max_travel,
+        travel_key="time.max_travel",
+        after_step=after_step,
+    )
+    p, k = run.positions, run.steps
     if frame_steps[-1] != k:
         frames.append(p.copy())
         frame_steps.append(k)
@@ -285,10 +272,10 @@ def simulate(
         min_pair=np.array(min_pair),
         min_clearance=np.array(min_clear),
         steps=k,
-        converged=converged,
-        status="converged" if converged else "max-steps",
-        final_max_speed=speed,
-        obstacle_switches=obstacle_switches,
-        goal_switches=goal_switches,
-        swarm_off_steps=swarm_off,
+        converged=run.converged,
+        status=run.status,
+        final_max_speed=run.max_speed,
+        obstacle_switches=counts["obstacle"],
+        goal_switches=counts["goal"],
+        swarm_off_steps=counts["swarm_off"],
     )
