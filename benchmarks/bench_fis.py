@@ -7,7 +7,7 @@ Per evaluated input, measured in one run on the design of ``examples/paper.yaml`
 * ``fuzzynsb.fuzzy.centroid`` (``defuzzify: centroid``, the same universes) on 10^6 inputs;
 * ``Design.force`` with ``defuzzify: center-average`` (eq. 3) on 10^6 inputs.
 
-Targets (issue 2, item 10): centroid at least 1,000x, center-average at least 10,000x faster
+Targets: centroid at least 1,000x, center-average at least 10,000x faster
 per element than the baseline. Run ``python benchmarks/bench_fis.py [--quick]`` from the
 repository root.
 """
@@ -29,8 +29,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 Arr = NDArray[np.float64]
+#: Input peaks of examples/paper.yaml (the range of the random inputs).
 PEAKS = (-10.0, -6.0, -3.0, 0.0, 10.0, 25.0, 50.0)
-CENTERS = (-1.0, -0.6, -0.3, 0.0, 0.2, 0.5, 1.0)
 
 
 @dataclasses.dataclass
@@ -42,38 +42,6 @@ class Setup:
     centroid: Callable[[Arr], Arr]
     center_average: Callable[[Arr], Arr] | None
     center_average_source: str
-
-
-def _own_setup(points_in: int, points_out: int) -> Setup:
-    """The notes' section-3 design built here (stand-in when fuzzynsb.fuzzy.design is
-    unavailable).
-    """
-    import skfuzzy as fuzz
-    from skfuzzy import control as ctrl
-
-    from fuzzynsb.fuzzy.centroid import CentroidSystem, compile_centroid
-
-    x = np.linspace(PEAKS[0], PEAKS[-1], points_in)
-    y = np.linspace(-1.0, 1.0, points_out)
-    p = (PEAKS[0], *PEAKS, PEAKS[-1])
-    a = (-1.4, *CENTERS, 1.5)
-    ins = [fuzz.trimf(x, list(p[k : k + 3])) for k in range(7)]
-    outs = [fuzz.trimf(y, list(a[k : k + 3])) for k in range(7)]
-    u = ctrl.Antecedent(x, "u")
-    f = ctrl.Consequent(y, "f")
-    for k in range(7):
-        u[f"B{k}"] = ins[k]
-        f[f"A{k}"] = outs[k]
-    system = ctrl.ControlSystem([ctrl.Rule(u[f"B{k}"], f[f"A{k}"]) for k in range(7)])
-    sim = ctrl.ControlSystemSimulation(system)
-    cen = compile_centroid(CentroidSystem(x, np.array(ins), tuple(range(7)), y, np.array(outs)))
-
-    def interp(v: Arr) -> Arr:
-        return np.interp(v, PEAKS, CENTERS)
-
-    return Setup(
-        "built in the benchmark", points_in, points_out, sim, cen, interp, "np.interp stand-in"
-    )
 
 
 def _fis_setup(points_out: int | None) -> Setup:
@@ -122,11 +90,8 @@ def _gaussian_setup() -> Setup:
 
 
 def make_setup(points_out: int | None) -> Setup:
-    try:
-        return _fis_setup(points_out)
-    except (ImportError, AttributeError, TypeError) as exc:
-        print(f"  (fuzzynsb.fuzzy.design unusable: {exc!r}; using the benchmark's own design)")
-        return _own_setup(601, points_out or 201)
+    """The benchmark's design: ``examples/paper.yaml`` (output grid ``points_out`` if given)."""
+    return _fis_setup(points_out)
 
 
 def per_element(fn: Callable[[Arr], Any], u: Arr, repeat: int) -> float:

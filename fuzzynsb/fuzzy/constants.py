@@ -7,7 +7,7 @@ the segment slopes are
 
     m_k = \frac{a_{k+1} - a_k}{u_{k+1} - u_k}, \qquad k = 1, \dots, 2N_f,
 
-and, with the corrected index ranges of the theory notes,
+and, with the index ranges corrected (``docs/theory.rst``),
 :math:`G_{r\min}, G_{r\max}` are the min/max of :math:`m_k` over the repulsion segments
 :math:`k = 1..N_f` and :math:`G_{a\min}, G_{a\max}` over the attraction segments
 :math:`k = N_f+1..2N_f`. :math:`A_{\min}, A_{\max}` are the true minimum and maximum of

@@ -26,8 +26,8 @@ in priority order obstacle avoidance (highest), goal, swarm keeping (lowest). Th
 * **swarm** -- :math:`v_s`, the right side of eq. (8) (:func:`fuzzynsb.swarm.dynamics.pair_field`);
   :math:`J_{og} = [J_o; J_g]` and :math:`N_{og} = I - J_{og}^{+} J_{og}`.
 
-Sign convention (defect 7 of the theory notes)
-----------------------------------------------
+Sign convention
+---------------
 The obstacle rows are the *true* gradient of :math:`\\sigma_o` with respect to :math:`p_i`. With
 one active obstacle, :math:`J_o v_o = k_{vo} \\tilde\\sigma_o`, so the distance error obeys
 :math:`\\dot{\\tilde\\sigma}_o = k_{vo} \\tilde\\sigma_o`: a **negative** ``k_vo`` drives the

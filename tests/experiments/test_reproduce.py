@@ -167,7 +167,7 @@ def test_printed_table_matches_paper_text() -> None:
         (p.robots, p.distance, p.alpha, p.beta, p.sigma, p.nearest_radius) for p in rp.PAPER_TABLE1
     ]
     assert parsed == ours
-    # the notes' §3: four rows follow the formula, the N = 30 rows do not
+    # four printed rows follow the printed formula, the N = 30 rows do not
     ok = [abs(p.sigma_from_formula - p.sigma) < 0.011 for p in rp.PAPER_TABLE1]
     assert ok == [True, True, True, True, False, False]
 

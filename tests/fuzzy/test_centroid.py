@@ -57,7 +57,7 @@ def _tri(x: Arr, a: float, b: float, c: float) -> Arr:
 
 
 def paper(points_in: int, points_out: int) -> Pair:
-    """The notes' section-3 design: input partition of unity, triangular outputs."""
+    """The design of ``examples/paper.yaml``: input partition of unity, triangular outputs."""
     x = np.linspace(-10, 50, points_in)
     y = np.linspace(-1, 1, points_out)
     peaks = [-10, -10, -6, -3, 0, 10, 25, 50, 50]

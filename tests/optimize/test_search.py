@@ -48,7 +48,7 @@ def _certified(design: Design, robots: int, dim: int = 2) -> float:
 def _check_written(
     design: Design, *, max_force: float, min_repulsion: float, min_slope: float | None = None
 ) -> None:
-    """Every constraint of the issue, recomputed from the force law on dense grids."""
+    """Every design constraint (``docs/optimize.rst``), recomputed from the force law on dense grids."""
     d = design.distance
     lo, hi = design.universe
     u = np.unique(np.concatenate([np.linspace(lo - 5, hi + 5, 40001), design.peaks, [0.0, -d]]))

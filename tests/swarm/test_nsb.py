@@ -33,7 +33,7 @@ def zero_force(u: np.ndarray) -> np.ndarray:
 
 
 def reference_nsb(p, obstacles, safe, goal, tol, k_vo, k_vg, rcond=DEFAULT_RCOND):
-    """Robot by robot: stack the active rows, numpy's pinv, paper's formula as in the notes."""
+    """Robot by robot: stack the active rows, numpy's pinv, the paper's formula (``docs/nsb.rst``)."""
     n_rob, dim = p.shape
     eye = np.eye(dim)
     out = np.zeros_like(p)
