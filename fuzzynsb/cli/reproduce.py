@@ -79,6 +79,7 @@ def _csv_text(rows: list[list[str]]) -> str:
 def run(args: argparse.Namespace) -> int:
     """Run the experiments, write the files, print a summary; return the exit code."""
     import fuzzynsb.experiments as rp
+    from fuzzynsb.experiments.reproduce import reproduce
     from fuzzynsb.io.atomic import write_json, write_text
     from fuzzynsb.io.progress import Progress
     from fuzzynsb.plotting.output import save_figure
@@ -93,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     options = rp.default_options(quick=bool(args.quick))
     bar = Progress(rp.plan_size(options), label="reproduce")
     try:
-        result = rp.reproduce(options=options, design=design, progress=bar.advance)
+        result = reproduce(options=options, design=design, progress=bar.advance)
     finally:
         bar.close()
     out = Path(args.out)

@@ -1,78 +1,35 @@
 """The paper's experiments re-run: Table 1 and the data behind Figures 5–7 (no I/O, no plots).
 
+The main entry points are re-exported here, except :func:`fuzzynsb.experiments.reproduce.reproduce`
+(a package attribute of that name would hide its module); the modules hold the rest:
+:mod:`~fuzzynsb.experiments.data` (the bundled design, the paper's printed values),
+:mod:`~fuzzynsb.experiments.options`, :mod:`~fuzzynsb.experiments.scenarios`,
+:mod:`~fuzzynsb.experiments.table1`, :mod:`~fuzzynsb.experiments.figures` and
+:mod:`~fuzzynsb.experiments.reproduce`.
+
 May import: everything below it (up to :mod:`fuzzynsb.optimize`), numpy.
 """
 
 from __future__ import annotations
 
-from fuzzynsb.experiments.data import (
-    FIELD_GOAL,
-    FIELD_OBSTACLES,
-    FIELD_START_BOX,
-    PAPER_BREAKPOINTS,
-    PAPER_CENTERS,
-    PAPER_DISTANCE,
-    PAPER_TABLE1,
-    READING_NAMES,
-    TABLE1_DISTANCES,
-    TABLE1_ROBOTS,
-    PrintedRow,
-    paper_design,
-    printed_row,
-)
-from fuzzynsb.experiments.figures import (
-    Fig5Data,
-    Fig6Data,
-    Fig7Data,
-    GainRun,
-    figures_dict,
-    run_fig5,
-    run_fig6,
-    run_fig7,
-    time_to_goal,
-)
+from fuzzynsb.experiments.data import FIELD_GOAL, FIELD_OBSTACLES, PAPER_TABLE1, paper_design
+from fuzzynsb.experiments.figures import Fig5Data, Fig6Data, Fig7Data, GainRun, figures_dict
 from fuzzynsb.experiments.options import ReproduceOptions, default_options, plan_size
-from fuzzynsb.experiments.reproduce import ReproduceResult, reproduce
+from fuzzynsb.experiments.reproduce import ReproduceResult
 from fuzzynsb.experiments.scenarios import make_scenario
-from fuzzynsb.experiments.table1 import (
-    TABLE1_COLUMNS,
-    RowCertificate,
-    SeedRun,
-    Stat,
-    Table1,
-    Table1Row,
-    certify_row,
-    display_table,
-    markdown_table,
-    run_table1,
-    table1_csv_rows,
-)
+from fuzzynsb.experiments.table1 import Table1, display_table, markdown_table, table1_csv_rows
 
 __all__ = [
     "FIELD_GOAL",
     "FIELD_OBSTACLES",
-    "FIELD_START_BOX",
-    "PAPER_BREAKPOINTS",
-    "PAPER_CENTERS",
-    "PAPER_DISTANCE",
     "PAPER_TABLE1",
-    "READING_NAMES",
-    "TABLE1_COLUMNS",
-    "TABLE1_DISTANCES",
-    "TABLE1_ROBOTS",
     "Fig5Data",
     "Fig6Data",
     "Fig7Data",
     "GainRun",
-    "PrintedRow",
     "ReproduceOptions",
     "ReproduceResult",
-    "RowCertificate",
-    "SeedRun",
-    "Stat",
     "Table1",
-    "Table1Row",
-    "certify_row",
     "default_options",
     "display_table",
     "figures_dict",
@@ -80,12 +37,5 @@ __all__ = [
     "markdown_table",
     "paper_design",
     "plan_size",
-    "printed_row",
-    "reproduce",
-    "run_fig5",
-    "run_fig6",
-    "run_fig7",
-    "run_table1",
     "table1_csv_rows",
-    "time_to_goal",
 ]

@@ -2,7 +2,9 @@
 
 Holds the vectorised pair field and pure aggregation, the null-space-based composition of the
 obstacle, goal and swarm tasks, the ``scenario.yaml`` parser and the step loop with its
-metrics.
+metrics. The public API is re-exported here, except
+:func:`fuzzynsb.swarm.simulate.simulate` (a package attribute of that name would hide its
+module).
 
 May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`,
 :mod:`fuzzynsb.bounds`, numpy.
@@ -23,7 +25,7 @@ from fuzzynsb.swarm.dynamics import (
 )
 from fuzzynsb.swarm.nsb import DEFAULT_RCOND, NSBVelocity, nsb_velocity
 from fuzzynsb.swarm.scenario import Scenario, load_scenario
-from fuzzynsb.swarm.simulate import SimulationResult, obstacle_clearance, simulate
+from fuzzynsb.swarm.simulate import SimulationResult, obstacle_clearance
 
 __all__ = [
     "DEFAULT_RCOND",
@@ -41,6 +43,5 @@ __all__ = [
     "nsb_velocity",
     "obstacle_clearance",
     "pair_field",
-    "simulate",
     "swarm_shape",
 ]

@@ -26,6 +26,7 @@ from PIL import Image
 import fuzzynsb.experiments as rp
 from fuzzynsb.cli import main
 from fuzzynsb.errors import ScenarioError
+from fuzzynsb.experiments.reproduce import reproduce
 from fuzzynsb.fuzzy.design import load_design
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -209,7 +210,7 @@ def test_plan_size_counts_simulations() -> None:
         table_steps=200, fig5_robots=3, fig5_steps=100, fig6_robots=(3,), fig6_steps=50,
         fig7_robots=3, fig7_steps=50, k_vo=(-1.0,), k_vg=(0.05, 0.1),
     )  # fmt: skip
-    res = rp.reproduce(options=small, progress=calls.append)
+    res = reproduce(options=small, progress=calls.append)
     assert sum(calls) == rp.plan_size(small) == 1 + 1 + 1 + 2
     assert rp.plan_size(opts) == 6 * 2 + 1 + 2 + 4
     assert len(res.table.rows) == 1 and len(res.fig7.runs) == 2
