@@ -443,8 +443,7 @@ def aggregate(
     Raises
     ------
     SimulationError
-        On non-finite positions or velocities, or a step moving a robot farther than
-        ``max_travel``; the message names the step and suggests a smaller ``dt``.
+        As :func:`euler`, the loop this runs.
 
     Examples
     --------
