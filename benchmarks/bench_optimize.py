@@ -1,7 +1,7 @@
 """Benchmark ``fuzzynsb optimize`` for N = 30, Nf = 3 (target: <= 60 s on this machine).
 
-Prints the wall time of :func:`fuzzynsb.optimize.search.optimize_design` (certification of the input
-and of the result included) on ``examples/paper.yaml`` and ``examples/strong.yaml`` and its
+Prints the wall time of :func:`fuzzynsb.optimize.optimize_design` (certification of the input and
+of the result included) on ``examples/paper.yaml`` and ``examples/strong.yaml`` and its
 ratio to a baseline measured in the same run: one ``certify_radius`` call (plus
 ``check_certificate``) on the same design and N. Also prints R* before/after.
 
@@ -15,10 +15,8 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from fuzzynsb.bounds.farthest import certify_radius, check_certificate
 from fuzzynsb.fuzzy.design import Design, load_design
-from fuzzynsb.optimize.options import OptimizeOptions
-from fuzzynsb.optimize.search import optimize_design
+from fuzzynsb.optimize import OptimizeOptions, certified_bound, optimize_design
 
 __all__ = ["main"]
 
@@ -47,8 +45,7 @@ def main() -> int:
         n = args.robots
 
         def baseline(design: Design = design, n: int = n) -> None:
-            cert = certify_radius(design, robots=n)
-            check_certificate(cert, design)
+            certified_bound(design, robots=n)
 
         t_base = _best(baseline, args.repeat)
         result = optimize_design(design, options=OptimizeOptions(robots=n))
