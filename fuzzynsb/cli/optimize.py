@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -240,20 +241,23 @@ def _overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _check_cli(values: dict[str, Any]) -> None:
-    from fuzzynsb.errors import OptimizationError
+    """Check the command-line overrides (:class:`~fuzzynsb.errors.InputError`, exit 2)."""
+    from fuzzynsb.errors import InputError
+    from fuzzynsb.io.validate import integer, positive_number
 
-    limits = {"robots": 2, "dim": 1, "samples": 2, "digits": 4}
-    for key, low in limits.items():
-        if key in values and values[key] < low:
-            raise OptimizationError(f"--{key} must be >= {low}, got {values[key]}")
-    if "digits" in values and values["digits"] > 15:
-        raise OptimizationError(f"--digits must be <= 15, got {values['digits']}")
+    limits = {"robots": (2, None), "dim": (1, None), "samples": (2, None), "digits": (4, 15)}
+    for key, (low, high) in limits.items():
+        if key in values:
+            integer(values[key], key=f"--{key}", minimum=low, maximum=high)
     for key in ("max_force", "sign_margin"):
-        if key in values and not values[key] > 0:
-            raise OptimizationError(f"--{key.replace('_', '-')} must be > 0, got {values[key]}")
+        if key in values:
+            positive_number(values[key], key="--" + key.replace("_", "-"))
     for key in ("min_repulsion", "min_slope"):
-        if key in values and not values[key] >= 0:
-            raise OptimizationError(f"--{key.replace('_', '-')} must be >= 0, got {values[key]}")
+        flag = "--" + key.replace("_", "-")
+        if key in values and not (math.isfinite(values[key]) and values[key] >= 0):
+            raise InputError(
+                f"{flag[2:]} must be a finite number >= 0, got {values[key]}", key=flag
+            )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -261,16 +265,15 @@ def run(args: argparse.Namespace) -> int:
     from fuzzynsb.errors import OptimizationError
     from fuzzynsb.fuzzy.design import load_design
     from fuzzynsb.io.atomic import write_text
-    from fuzzynsb.optimize.options import OptimizeOptions, options_from_spec
-    from fuzzynsb.optimize.search import optimize_design
+    from fuzzynsb.io.validate import integer
+    from fuzzynsb.optimize import OptimizeOptions, optimize_design, options_from_spec
 
     design = load_design(args.rules)
     values = options_from_spec(design.spec)
     cli = _overrides(args)
     _check_cli(cli)
     values.update(cli)
-    if args.plot_step < 1:
-        raise OptimizationError(f"--plot-step must be >= 1, got {args.plot_step}")
+    integer(args.plot_step, key="--plot-step", minimum=1)
     result = optimize_design(design, options=OptimizeOptions(**values))
     written: str | None = None
     if args.output and result.yaml is not None and result.design is not None:

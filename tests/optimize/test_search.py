@@ -403,3 +403,22 @@ def test_unexpected_solver_status_is_an_error(
         optimize_design(load_design(EXAMPLES / "nf2.yaml"))
     code, _, err = _run(capsys, "optimize", str(EXAMPLES / "nf2.yaml"))
     assert code == 2 and status in err
+
+
+@pytest.mark.parametrize(
+    ("args", "key"),
+    [
+        (["-N", "1"], "--robots"),
+        (["--digits", "20"], "--digits"),
+        (["--max-force", "0"], "--max-force"),
+        (["--max-force", "inf"], "--max-force"),
+        (["--min-slope", "-1"], "--min-slope"),
+        (["--plot-step", "0"], "--plot-step"),
+    ],
+)
+def test_bad_command_line_values_are_exit_2(
+    capsys: pytest.CaptureFixture[str], args: list[str], key: str
+) -> None:
+    code, out, err = _run(capsys, "optimize", str(EXAMPLES / "nf2.yaml"), *args)
+    assert code == 2 and out == ""
+    assert f"error: {key}:" in err and "Traceback" not in err
