@@ -15,6 +15,7 @@ from fuzzynsb.errors import InputError, SimulationError
 from fuzzynsb.swarm.dynamics import (
     aggregate,
     aggregation_velocity,
+    euler,
     min_pair_distance,
     pair_field,
     swarm_shape,
@@ -226,3 +227,32 @@ def test_many_coincident_and_near_coincident_robots(chunk: int | None) -> None:
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
     assert smin == min(math.dist(a, b) for a, b in itertools.combinations(p.tolist(), 2))
     np.testing.assert_allclose(got.sum(axis=0), 0.0, atol=1e-9)
+
+
+def test_euler_by_hand_and_errors_name_the_step() -> None:
+    """v = -p with dt = 1/2 halves the positions each step (exact in binary floating point)."""
+    seen: list[tuple[int, list[float]]] = []
+    p0 = np.array([[8.0], [-4.0]])
+    run = euler(
+        p0,
+        lambda p, k: -p,
+        dt=0.5,
+        max_steps=3,
+        threshold=0.0,
+        max_travel=10.0,
+        after_step=lambda k, p: seen.append((k, p[:, 0].tolist())),
+    )
+    assert run.positions.tolist() == [[1.0], [-0.5]] and p0.tolist() == [[8.0], [-4.0]]
+    assert seen == [(1, [4.0, -2.0]), (2, [2.0, -1.0]), (3, [1.0, -0.5])]
+    assert (run.steps, run.time, run.status, run.max_speed) == (3, 1.5, "max-steps", 1.0)
+    # converged as soon as the speed is below the threshold, before any further step
+    run = euler(p0, lambda p, k: -p, dt=0.5, max_steps=99, threshold=2.5, max_travel=10.0)
+    assert run.status == "converged" and run.steps == 2
+
+    def nan_at_two(p: np.ndarray, k: int) -> np.ndarray:
+        return np.full_like(p, np.nan) if k == 2 else -p
+
+    with pytest.raises(SimulationError, match=r"^step 2: velocity is not finite"):
+        euler(p0, nan_at_two, dt=0.5, max_steps=9, threshold=0.0, max_travel=10.0)
+    with pytest.raises(SimulationError, match=r"^step 0: robot 0 would move 4 .* max_travel = 3"):
+        euler(p0, lambda p, k: -p, dt=0.5, max_steps=9, threshold=0.0, max_travel=3.0)

@@ -271,3 +271,24 @@ def test_no_robot_enters_a_safe_distance_by_more_than_one_step(
     worst = clearance.min(axis=(0, 2))
     biggest = travel.max(axis=0) if travel.size else np.zeros(robots)
     assert np.all(worst >= -biggest - 1e-9)
+
+
+def test_pure_aggregation_is_the_hand_written_euler_loop(tmp_path: Path) -> None:
+    """Without obstacles and goal every saved frame equals a loop written here, bit for bit."""
+    from fuzzynsb.swarm.dynamics import pair_field
+
+    sc = scenario(
+        tmp_path,
+        "robots: {count: 6, dim: 2, seed: 4, init: {box: [[0, 0], [40, 40]]}}\n"
+        "time: {dt: 0.05, steps: 120, save_every: 40}\n",
+    )
+    res = simulate(sc)
+    p = sc.initial_positions()
+    mine = [p.copy()]
+    for k in range(1, 121):
+        v, _ = pair_field(p, sc.design.force, sc.design.distance)
+        p = p + v * 0.05
+        if k % 40 == 0:
+            mine.append(p.copy())
+    assert res.steps == 120 and res.frame_steps.tolist() == [0, 40, 80, 120]
+    np.testing.assert_array_equal(res.frames, np.stack(mine))
