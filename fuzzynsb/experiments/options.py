@@ -9,7 +9,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 from fuzzynsb.experiments.data import TABLE1_DISTANCES, TABLE1_ROBOTS
@@ -64,26 +64,12 @@ class ReproduceOptions:
     save_every: int = 5
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready copy."""
-        return {
-            "quick": self.quick,
-            "robots": list(self.robots),
-            "distances": list(self.distances),
-            "seeds": list(self.seeds),
-            "box_factor": self.box_factor,
-            "dt": self.dt,
-            "tol": self.tol,
-            "table_steps": self.table_steps,
-            "fig5_robots": self.fig5_robots,
-            "fig5_steps": self.fig5_steps,
-            "fig6_robots": list(self.fig6_robots),
-            "fig6_steps": self.fig6_steps,
-            "fig7_robots": self.fig7_robots,
-            "fig7_steps": self.fig7_steps,
-            "k_vo": list(self.k_vo),
-            "k_vg": list(self.k_vg),
-            "save_every": self.save_every,
-        }
+        """JSON-ready copy: every attribute, in order (tuples as lists)."""
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            out[f.name] = list(value) if isinstance(value, tuple) else value
+        return out
 
 
 def default_options(*, quick: bool = False) -> ReproduceOptions:

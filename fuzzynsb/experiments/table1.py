@@ -21,7 +21,7 @@ paper prints (:data:`~fuzzynsb.experiments.data.PAPER_TABLE1`).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from fractions import Fraction
 from typing import Any, Literal
 
@@ -100,17 +100,8 @@ class SeedRun:
     holds: Mapping[str, bool]
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready copy."""
-        return {
-            "seed": self.seed,
-            "steps": self.steps,
-            "converged": self.converged,
-            "nearest_radius": self.nearest_radius,
-            "max_radius": self.max_radius,
-            "sum_sq": self.sum_sq,
-            "diameter": self.diameter,
-            "holds": dict(self.holds),
-        }
+        """JSON-ready copy: every attribute, in order."""
+        return {f.name: getattr(self, f.name) for f in fields(self)} | {"holds": dict(self.holds)}
 
 
 @dataclass(frozen=True)

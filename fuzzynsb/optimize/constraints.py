@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from fractions import Fraction
 from typing import Any
 
@@ -65,14 +65,9 @@ class Constraints:
     defaults: tuple[str, ...]
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready mapping."""
-        return {
-            "max_force": self.max_force,
-            "min_repulsion": self.min_repulsion,
-            "min_slope": self.min_slope,
-            "sign_margin": self.sign_margin,
-            "defaults": list(self.defaults),
-        }
+        """JSON-ready mapping: the float values and the defaulted names (not :attr:`exact`)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "exact"}
+        return out | {"defaults": list(self.defaults)}
 
 
 def _q(x: float) -> Fraction:
