@@ -34,8 +34,6 @@ MAX_LINES = 600
 OVERSIZE: frozenset[str] = frozenset(
     {
         "fuzzynsb/bounds/farthest.py",
-        "fuzzynsb/experiments/reproduce.py",
-        "fuzzynsb/optimize/search.py",
         "fuzzynsb/theory/falsify.py",
         "fuzzynsb/theory/symbolic.py",
     }

@@ -1,4 +1,4 @@
-"""Tests of ``fuzzynsb optimize`` (:mod:`fuzzynsb.optimize.search`, :mod:`fuzzynsb.cli.optimize`).
+"""Tests of ``fuzzynsb optimize`` (:mod:`fuzzynsb.optimize`, :mod:`fuzzynsb.cli.optimize`).
 
 Every constraint is checked on the *written file*, loaded afresh, with float evaluations of
 ``Design.force`` on dense grids and finite differences (not with the optimiser's rows); the
@@ -24,8 +24,9 @@ from fuzzynsb.errors import OptimizationError, RuleFileError
 from fuzzynsb.fuzzy.design import Design, build_design, load_design
 from fuzzynsb.fuzzy.rules import load_rules, partition_spec
 from fuzzynsb.fuzzy.strategies import designs
+from fuzzynsb.fuzzy.transforms import with_centers
+from fuzzynsb.optimize import force_weights, optimize_design
 from fuzzynsb.optimize.options import OptimizeOptions, options_from_spec
-from fuzzynsb.optimize.search import force_weights, optimize_design, with_centers
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -47,7 +48,7 @@ def _certified(design: Design, robots: int, dim: int = 2) -> float:
 def _check_written(
     design: Design, *, max_force: float, min_repulsion: float, min_slope: float | None = None
 ) -> None:
-    """Every constraint of the issue, recomputed from the force law on dense grids."""
+    """Every design constraint (``docs/optimize.rst``), recomputed from the force law on dense grids."""
     d = design.distance
     lo, hi = design.universe
     u = np.unique(np.concatenate([np.linspace(lo - 5, hi + 5, 40001), design.peaks, [0.0, -d]]))
@@ -292,16 +293,6 @@ def test_force_is_linear_in_the_centres(design: Design, data: st.DataObject) -> 
     np.testing.assert_allclose(new.force(u), expected, rtol=0, atol=1e-12)
 
 
-def test_with_centers_full_form_translates_sets() -> None:
-    spec = load_rules(EXAMPLES / "trapezoids.yaml")
-    new = with_centers(spec, [Fraction(-2), Fraction(-1), Fraction(0), Fraction(1), Fraction(3)])
-    assert new.centers_exact == (-2, -1, 0, 1, 3)
-    old_pb, new_pb = spec.output.term("PB"), new.output.term("PB")
-    shift = new_pb.peak_exact - old_pb.peak_exact
-    assert new_pb.exact == tuple(x + shift for x in old_pb.exact)
-    assert new.output.universe_exact[1] >= 3 and new.output.universe_exact[0] <= -2
-
-
 # --------------------------------------------------------------------------- options
 
 
@@ -371,7 +362,7 @@ def test_refuses_design_without_exact_force(
 
 def _never_proved(monkeypatch: pytest.MonkeyPatch) -> None:
     """Make every certification in the optimiser fail (a radius far below any R*)."""
-    import fuzzynsb.optimize.search as opt
+    import fuzzynsb.optimize.results as opt
 
     real = opt.certify_radius
 
@@ -405,10 +396,29 @@ def test_unexpected_solver_status_is_an_error(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], status: str
 ) -> None:
     """A status other than optimal/infeasible is a failure (exit 2), never a finding."""
-    import fuzzynsb.optimize.search as opt
+    import fuzzynsb.optimize.lp as opt
 
     monkeypatch.setattr(opt, "_solve", lambda problem, log: status)
     with pytest.raises(OptimizationError, match=status):
         optimize_design(load_design(EXAMPLES / "nf2.yaml"))
     code, _, err = _run(capsys, "optimize", str(EXAMPLES / "nf2.yaml"))
     assert code == 2 and status in err
+
+
+@pytest.mark.parametrize(
+    ("args", "key"),
+    [
+        (["-N", "1"], "--robots"),
+        (["--digits", "20"], "--digits"),
+        (["--max-force", "0"], "--max-force"),
+        (["--max-force", "inf"], "--max-force"),
+        (["--min-slope", "-1"], "--min-slope"),
+        (["--plot-step", "0"], "--plot-step"),
+    ],
+)
+def test_bad_command_line_values_are_exit_2(
+    capsys: pytest.CaptureFixture[str], args: list[str], key: str
+) -> None:
+    code, out, err = _run(capsys, "optimize", str(EXAMPLES / "nf2.yaml"), *args)
+    assert code == 2 and out == ""
+    assert f"error: {key}:" in err and "Traceback" not in err
