@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from fuzzynsb.bounds.farthest import certify_radius, check_certificate
+from fuzzynsb.bounds import certify_radius, check_certificate
 from fuzzynsb.fuzzy.design import Design, load_design
 
 __all__ = ["baseline_grid", "main"]

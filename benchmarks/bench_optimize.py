@@ -15,7 +15,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from fuzzynsb.bounds.farthest import certify_radius, check_certificate
+from fuzzynsb.bounds import certify_radius, check_certificate
 from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.optimize.options import OptimizeOptions
 from fuzzynsb.optimize.search import optimize_design

@@ -33,13 +33,11 @@ MAX_LINES = 600
 #: Modules still over :data:`MAX_LINES` while they are being split (must only shrink).
 OVERSIZE: frozenset[str] = frozenset(
     {
-        "fuzzynsb/bounds/farthest.py",
         "fuzzynsb/experiments/reproduce.py",
         "fuzzynsb/fuzzy/rules.py",
         "fuzzynsb/optimize/search.py",
         "fuzzynsb/swarm/scenario.py",
         "fuzzynsb/theory/falsify.py",
-        "fuzzynsb/theory/symbolic.py",
     }
 )
 #: Known module import cycles while they are being removed (must only shrink).

@@ -22,12 +22,12 @@ from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 
 from fuzzynsb.bounds.farthest import certify_radius
+from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
 from fuzzynsb.fuzzy.design import build_design, load_design
 from fuzzynsb.fuzzy.rules import partition_spec
 from fuzzynsb.fuzzy.strategies import designs
 from fuzzynsb.swarm.dynamics import aggregate, aggregation_velocity
 from fuzzynsb.theory.falsify import falsify_paper, simulation_dt
-from fuzzynsb.theory.symbolic import vdot_sum_sq_bound
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

@@ -1,8 +1,42 @@
 """Certified bounds on the swarm's size, in exact rational arithmetic.
 
-Holds the exact polynomial tools (Sturm sequences, Bernstein subdivision), the search and
-the independent check of the farthest-robot certificate :math:`R^*(N)`. Nothing here is
-reported as proved unless an exact check has passed.
+Holds the exact polynomial tools (:mod:`~fuzzynsb.bounds.polynomial`: Sturm sequences,
+Bernstein subdivision), the farthest-robot certificate :math:`R^*(N)`: its data and the
+validation of the force (:mod:`~fuzzynsb.bounds.certificate`), its search
+(:mod:`~fuzzynsb.bounds.farthest`), its independent exact check
+(:mod:`~fuzzynsb.bounds.check`) and its sympy re-check (:mod:`~fuzzynsb.bounds.recheck`),
+and the V-based bound (:mod:`~fuzzynsb.bounds.vbound`). Nothing here is reported as proved
+unless an exact check has passed.
 
 May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`, numpy, sympy.
 """
+
+from fuzzynsb.bounds.certificate import THEOREM as THEOREM
+from fuzzynsb.bounds.certificate import CertCell as CertCell
+from fuzzynsb.bounds.certificate import ExactForce as ExactForce
+from fuzzynsb.bounds.certificate import PieceLike as PieceLike
+from fuzzynsb.bounds.certificate import RadiusCertificate as RadiusCertificate
+from fuzzynsb.bounds.certificate import usable_pieces as usable_pieces
+from fuzzynsb.bounds.check import check_certificate as check_certificate
+from fuzzynsb.bounds.farthest import certify_radius as certify_radius
+from fuzzynsb.bounds.farthest import closed_form_tail_radius as closed_form_tail_radius
+from fuzzynsb.bounds.recheck import CertificateRecheck as CertificateRecheck
+from fuzzynsb.bounds.recheck import recheck_certificate as recheck_certificate
+from fuzzynsb.bounds.vbound import VdotBound as VdotBound
+from fuzzynsb.bounds.vbound import vdot_sum_sq_bound as vdot_sum_sq_bound
+
+__all__ = [
+    "THEOREM",
+    "CertCell",
+    "CertificateRecheck",
+    "ExactForce",
+    "PieceLike",
+    "RadiusCertificate",
+    "VdotBound",
+    "certify_radius",
+    "check_certificate",
+    "closed_form_tail_radius",
+    "recheck_certificate",
+    "usable_pieces",
+    "vdot_sum_sq_bound",
+]

@@ -1,4 +1,4 @@
-r"""Certified farthest-robot radius bound :math:`R^*(N)` (theory notes §5, made rigorous).
+r"""Search for the farthest-robot radius bound :math:`R^*(N)` (:func:`certify_radius`).
 
 For the aggregation dynamics (eq. 8) :math:`\dot p_i = \sum_{j\ne i} F(s_{ij}-d)
 (p_j-p_i)/s_{ij}` with :math:`N \ge 2` robots in any dimension, let
@@ -17,30 +17,20 @@ The full proof is in ``docs/certificate.rst``; in short, for a farthest robot wi
 :math:`s_j^2/(2R) \le t_j \le s_j \le 2R` and :math:`\hat e\cdot\dot p_i = -\sum_j t_j g(s_j)`.
 An affine minorant :math:`\ell_R(t) = \alpha + \kappa t/R` of :math:`t\,g(s)` on that feasible
 set gives :math:`\sum_j t_j g(s_j) \ge (N-1)\alpha + N\kappa =: \mu`. Linearity in :math:`t`
-reduces the minorant property to one-dimensional inequalities in :math:`s` that are checked
-per piece of :math:`F` as positivity of polynomials of degree :math:`\le 3` with exact
-rational coefficients.
+reduces the minorant property to the one-dimensional inequalities (i)-(iv) listed in
+:mod:`fuzzynsb.bounds.certificate`, checked per piece of :math:`F` as positivity of
+polynomials of degree :math:`\le 3` with exact rational coefficients.
 
-A *cell* :math:`[R_a, R_b]` (or the unbounded tail :math:`[R_T, \infty)`) with rationals
-:math:`\alpha < 0 \le \kappa` is certified when, with :math:`F = F(s - d)`,
-
-* (i) :math:`F(s-d) - \alpha - \kappa s/R_a > 0` for :math:`0 \le s \le 2R_a`;
-* (ii) :math:`s F(s-d) - 2R_a\alpha - \kappa s^2/R_a > 0` for :math:`0 \le s \le 2R_a`
-  (omitted in dimension 1, where :math:`t_j = s_j`);
-* (iii) :math:`F(s-d) - \alpha - 2\kappa > 0` for :math:`2R_a \le s \le 2R_b`
-  (for all :math:`s \ge 2R_T` in the tail, where :math:`F` is the constant
-  :math:`F(\beta_b)` beyond :math:`\beta_b + d`: one closed-form inequality);
-* (iv) :math:`\mu = (N-1)\alpha + N\kappa > 0`.
-
-The lines are *found* by a float search (:func:`certify_radius`), accepted by an exact
-Bernstein-subdivision test, and re-checked by :func:`check_certificate` on an independent
-exact path (Sturm sequences in the variable :math:`u = s - d`, its own piece handling).
+The lines are *found* by a float search, accepted by an exact Bernstein-subdivision test,
+and re-checked by :func:`fuzzynsb.bounds.check.check_certificate` on an independent exact
+path (Sturm sequences in the variable :math:`u = s - d`, its own piece handling).
 
 Examples
 --------
 >>> from fractions import Fraction as Q
+>>> from fuzzynsb.bounds.check import check_certificate
 >>> from fuzzynsb.fuzzy.design import Piece
->>> class Lin:  # F(u) = u/10 on [-10, 0], u/50 on [0, 50]  (the notes' §3 design)
+>>> class Lin:  # F(u) = u/10 on [-10, 0], u/50 on [0, 50]
 ...     distance_exact = Q(10)
 ...     pieces = (Piece(Q(-10), Q(0), Q(1, 10), Q(0), Q(0), Q(1)),
 ...               Piece(Q(0), Q(50), Q(1, 50), Q(0), Q(0), Q(1)))
@@ -53,16 +43,24 @@ True
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from fractions import Fraction
-from typing import Literal, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzynsb.bounds.certificate import (
+    THEOREM,
+    CertCell,
+    ExactForce,
+    PieceLike,
+    RadiusCertificate,
+    piece_value,
+    usable_pieces,
+)
+from fuzzynsb.bounds.check import check_certificate
 from fuzzynsb.bounds.polynomial import (
     Poly,
     bernstein_positive,
@@ -72,158 +70,12 @@ from fuzzynsb.bounds.polynomial import (
     poly_sub,
     poly_trim,
     round_up,
-    sturm_positive,
 )
+from fuzzynsb.io.validate import integer, robot_count
 
-__all__ = [
-    "THEOREM",
-    "CertCell",
-    "ExactForce",
-    "PieceLike",
-    "RadiusCertificate",
-    "certify_radius",
-    "check_certificate",
-    "notes_tail_radius",
-]
-
-THEOREM = "farthest-robot supporting-line bound (notes §5; docs/certificate.rst)"
-"""Name of the theorem a proved :class:`RadiusCertificate` comes from."""
+__all__ = ["certify_radius", "closed_form_tail_radius"]
 
 FloatArray = NDArray[np.float64]
-
-
-class PieceLike(Protocol):
-    r"""One exact piece: :math:`F(u) = (p u + q)/(r u + s)` on :math:`[lo, hi]`."""
-
-    @property
-    def lo(self) -> Fraction: ...
-    @property
-    def hi(self) -> Fraction: ...
-    @property
-    def p(self) -> Fraction: ...
-    @property
-    def q(self) -> Fraction: ...
-    @property
-    def r(self) -> Fraction: ...
-    @property
-    def s(self) -> Fraction: ...
-
-
-class ExactForce(Protocol):
-    """What certification needs from a design (:class:`fuzzynsb.fuzzy.design.Design` satisfies it).
-
-    ``pieces`` are contiguous and cover the input universe; outside it :math:`F` is constant
-    (its value at the nearer end). ``None`` means no exact description is available.
-    """
-
-    @property
-    def pieces(self) -> Sequence[PieceLike] | None: ...
-    @property
-    def distance_exact(self) -> Fraction: ...
-
-
-@dataclass(frozen=True)
-class CertCell:
-    r"""One radius cell :math:`[R_a, R_b]` (``r_hi is None``: :math:`[R_a, \infty)`).
-
-    Attributes
-    ----------
-    r_lo, r_hi:
-        The radii covered.
-    alpha, kappa:
-        The supporting line :math:`\ell_R(t) = \alpha + \kappa t / R`.
-    margin:
-        :math:`\mu = (N-1)\alpha + N\kappa`: for every configuration whose largest radius
-        :math:`R` lies in the cell, every farthest robot moves inward at speed
-        :math:`\ge \mu`.
-    """
-
-    r_lo: Fraction
-    r_hi: Fraction | None
-    alpha: Fraction
-    kappa: Fraction
-    margin: Fraction
-
-    def to_dict(self) -> dict[str, object]:
-        """JSON-ready form, exact values as strings."""
-        return {
-            "r_lo": str(self.r_lo),
-            "r_hi": None if self.r_hi is None else str(self.r_hi),
-            "alpha": str(self.alpha),
-            "kappa": str(self.kappa),
-            "margin": str(self.margin),
-            "margin_float": float(self.margin),
-        }
-
-
-@dataclass(frozen=True)
-class RadiusCertificate:
-    """Result of :func:`certify_radius`.
-
-    Attributes
-    ----------
-    status:
-        ``"proved"`` only if every inequality was checked exactly and the independent
-        re-check (:func:`check_certificate`) passed.
-    bound:
-        :attr:`bound_exact` rounded up to a float (``None`` if not proved).
-    bound_exact:
-        The rational :math:`R^*` proved: largest radius eventually, see module docstring.
-    theorem:
-        Name of the theorem used.
-    reason:
-        Why not proved, or a one-line summary.
-    robots, dim:
-        :math:`N` and the dimension the statement is made for (any dimension ``>= 2`` gives
-        the same certificate; ``dim == 1`` uses the sharper one-dimensional geometry).
-    cells:
-        The cover of :math:`[R^*, \\infty)`, the last cell unbounded.
-    tail_from:
-        :math:`R_T`, start of the unbounded tail cell.
-    checked:
-        Whether :func:`check_certificate` passed.
-    inward_speed:
-        :math:`\\min` of the cell margins: certified inward speed of a farthest robot.
-    notes_tail:
-        The notes' closed-form tail radius (for comparison), ``None`` when
-        :math:`N/(N-1) \\le 2\\rho`.
-    """
-
-    status: Literal["proved", "not-proved"]
-    bound: float | None
-    bound_exact: Fraction | None
-    theorem: str
-    reason: str
-    robots: int
-    dim: int
-    cells: tuple[CertCell, ...] = ()
-    tail_from: Fraction | None = None
-    checked: bool = False
-    inward_speed: Fraction | None = None
-    notes_tail: Fraction | None = None
-    extra: dict[str, float] = field(default_factory=dict, compare=False)
-
-    def to_dict(self) -> dict[str, object]:
-        """JSON-ready summary (exact values as strings like ``"123/4"``)."""
-
-        def q(x: Fraction | None) -> str | None:
-            return None if x is None else str(x)
-
-        return {
-            "status": self.status,
-            "bound": self.bound,
-            "bound_exact": q(self.bound_exact),
-            "theorem": self.theorem,
-            "reason": self.reason,
-            "robots": self.robots,
-            "dim": self.dim,
-            "cells": [c.to_dict() for c in self.cells],
-            "tail_from": q(self.tail_from),
-            "checked": self.checked,
-            "inward_speed": q(self.inward_speed),
-            "notes_tail": q(self.notes_tail),
-            **{k: v for k, v in self.extra.items()},
-        }
 
 
 # --------------------------------------------------------------------------- exact segments
@@ -239,32 +91,12 @@ class _Segment:
     den: Poly
 
 
-def _validate(force: ExactForce) -> tuple[Sequence[PieceLike], Fraction] | str:
-    """Pieces and ``d`` or the reason they cannot be used."""
-    pieces = force.pieces
-    if pieces is None:
-        return "the force has no exact piecewise description (pieces is None)"
-    if len(pieces) == 0:
-        return "the force has no pieces"
-    d = Fraction(force.distance_exact)
-    if d <= 0:
-        return f"distance d = {d} is not positive"
-    for k, pc in enumerate(pieces):
-        if not pc.lo < pc.hi:
-            return f"piece {k} has lo >= hi"
-        if k and pieces[k - 1].hi != pc.lo:
-            return f"pieces {k - 1} and {k} are not contiguous"
-        if pc.r * pc.lo + pc.s <= 0 or pc.r * pc.hi + pc.s <= 0:
-            return f"piece {k} has a non-positive denominator"
-    return pieces, d
-
-
 def _segments(pieces: Sequence[PieceLike], d: Fraction) -> tuple[_Segment, ...]:
     """Pieces in the variable ``s = u + d``, restricted to ``s >= 0``, constant extensions."""
     segs: list[_Segment] = []
     first, last = pieces[0], pieces[-1]
-    lo_val = _value(first, first.lo)
-    hi_val = _value(last, last.hi)
+    lo_val = piece_value(first, first.lo)
+    hi_val = piece_value(last, last.hi)
     if first.lo + d > 0:
         segs.append(_Segment(Fraction(0), first.lo + d, (Fraction(lo_val),), (Fraction(1),)))
     for pc in pieces:
@@ -276,10 +108,6 @@ def _segments(pieces: Sequence[PieceLike], d: Fraction) -> tuple[_Segment, ...]:
         segs.append(_Segment(a, b, num, den))
     segs.append(_Segment(max(last.hi + d, Fraction(0)), None, (Fraction(hi_val),), (Fraction(1),)))
     return tuple(segs)
-
-
-def _value(pc: PieceLike, u: Fraction) -> Fraction:
-    return (pc.p * u + pc.q) / (pc.r * u + pc.s)
 
 
 def _cell_polys(
@@ -473,27 +301,30 @@ def _rat_down(x: float, digits: int = 10) -> Fraction:
 # --------------------------------------------------------------------------- public API
 
 
-def notes_tail_radius(force: ExactForce, *, robots: int) -> Fraction | None:
-    r"""The notes' closed-form tail radius :math:`R_T = t_1(1-\rho)/(N/(N-1) - 2\rho)`.
+def closed_form_tail_radius(force: ExactForce, *, robots: int) -> Fraction | None:
+    r"""A closed-form tail radius :math:`R_T = t_1(1-\rho)/(N/(N-1) - 2\rho)`.
+
+    It comes from the cruder minorant :math:`m_R \ge A_{\min}` of the envelope bound
+    (``docs/certificate.rst``, Step 4, comparison of tails).
 
     :math:`t_1 = \beta_b + d`, :math:`A_{\max} = F(\beta_b)` (the saturated force),
     :math:`A_{\min} = \min F` on :math:`[-d, \beta_b]`, :math:`\rho = |A_{\min}|/(A_{\max} +
     |A_{\min}|)`. ``None`` when the pieces are unusable or :math:`N/(N-1) \le 2\rho`.
-    Given for comparison; the certificate's own tail (:attr:`RadiusCertificate.tail_from`)
-    is usually far smaller.
+    Given for comparison; the certificate's own tail
+    (:attr:`~fuzzynsb.bounds.certificate.RadiusCertificate.tail_from`) is usually far smaller.
     """
-    v = _validate(force)
+    v = usable_pieces(force)
     if isinstance(v, str) or robots < 2:
         return None
     pieces, d = v
-    a_max = _value(pieces[-1], pieces[-1].hi)
+    a_max = piece_value(pieces[-1], pieces[-1].hi)
     vals = [a_max]
     for pc in pieces:
         for u in (pc.lo, pc.hi):
             if -d <= u:
-                vals.append(_value(pc, max(u, -d)))
+                vals.append(piece_value(pc, max(u, -d)))
         if pc.lo < -d < pc.hi:
-            vals.append(_value(pc, -d))
+            vals.append(piece_value(pc, -d))
     a_min = min(vals)
     if a_max <= 0 or a_min >= 0:
         return None
@@ -505,7 +336,9 @@ def notes_tail_radius(force: ExactForce, *, robots: int) -> Fraction | None:
     return t1 * (1 - rho) / den
 
 
-def _not_proved(reason: str, robots: int, dim: int, **kw: object) -> RadiusCertificate:
+def _not_proved(
+    reason: str, robots: int, dim: int, *, closed_form_tail: Fraction | None = None
+) -> RadiusCertificate:
     return RadiusCertificate(
         status="not-proved",
         bound=None,
@@ -514,7 +347,7 @@ def _not_proved(reason: str, robots: int, dim: int, **kw: object) -> RadiusCerti
         reason=reason,
         robots=robots,
         dim=dim,
-        **kw,  # type: ignore[arg-type]
+        closed_form_tail=closed_form_tail,
     )
 
 
@@ -553,16 +386,14 @@ def certify_radius(
         ``status == "proved"`` only if every inequality checked in exact rational arithmetic
         on two independent paths.
     """
-    if isinstance(robots, bool) or not isinstance(robots, int) or robots < 2:
-        raise ValueError(f"robots must be an integer >= 2, got {robots!r}")
-    if isinstance(dim, bool) or not isinstance(dim, int) or dim < 1:
-        raise ValueError(f"dim must be an integer >= 1, got {dim!r}")
-    v = _validate(force)
+    robot_count(robots)
+    integer(dim, key="dim", minimum=1)
+    v = usable_pieces(force)
     if isinstance(v, str):
         return _not_proved(f"not-proved: {v}", robots, dim)
     pieces, d = v
     segs = _segments(pieces, d)
-    notes_rt = notes_tail_radius(force, robots=robots)
+    tail_rt = closed_form_tail_radius(force, robots=robots)
     n = robots
     f_hi = segs[-1].num[0] if segs[-1].num else Fraction(0)
     f_d = poly_eval(segs[0].num, Fraction(0)) / poly_eval(segs[0].den, Fraction(0))
@@ -576,7 +407,7 @@ def certify_radius(
             f"F(beta_b) = {float(f_hi):.6g}); no supporting line can have a positive margin",
             robots,
             dim,
-            notes_tail=notes_rt,
+            closed_form_tail=tail_rt,
         )
     model = _FloatModel(segs)
     scale = float(d)
@@ -592,7 +423,7 @@ def certify_radius(
                 f"not-proved: no certificate found for the tail cell [{float(r_fixed):.6g}, inf)",
                 robots,
                 dim,
-                notes_tail=notes_rt,
+                closed_form_tail=tail_rt,
             )
         cells: list[CertCell] = [cell]
     else:
@@ -605,7 +436,7 @@ def certify_radius(
                     f"{hi:.3g} (cover cannot be closed)",
                     robots,
                     dim,
-                    notes_tail=notes_rt,
+                    closed_form_tail=tail_rt,
                 )
         lo = hi / 2.0 if hi > scale else scale * 1e-6
         while hi - lo > rel_tol * hi:
@@ -624,7 +455,7 @@ def certify_radius(
                 f"not-proved: the exact check failed near R = {hi:.6g}",
                 robots,
                 dim,
-                notes_tail=notes_rt,
+                closed_form_tail=tail_rt,
             )
         cells = [cell]
         # downward extension by bounded cells (only helps for non-monotone forces)
@@ -669,7 +500,7 @@ def certify_radius(
         tail_from=cells[-1].r_lo,
         checked=False,
         inward_speed=speed,
-        notes_tail=notes_rt,
+        closed_form_tail=tail_rt,
     )
     ok = check_certificate(cert, force)
     if not ok:
@@ -707,110 +538,3 @@ def _exact_cell(
         if _cell_ok_bernstein(segs, cell, robots, dim):
             return cell
     return None
-
-
-# --------------------------------------------------------------------------- independent check
-
-
-def _check_pos_u(num: Poly, den: Poly, extra: Poly, lo: Fraction, hi: Fraction) -> bool:
-    """``num(u) * m(u) - extra(u) * den(u) > 0`` on [lo, hi], decided by Sturm sequences."""
-    return sturm_positive(poly_sub(num, poly_mul(extra, den)), lo, hi)
-
-
-def check_certificate(cert: RadiusCertificate, force: ExactForce) -> bool:
-    r"""Re-check every inequality of ``cert`` in exact rational arithmetic.
-
-    This path shares no code with the search: it works in the variable :math:`u = s - d`
-    directly on ``force.pieces`` and decides polynomial positivity with Sturm sequences
-    (:func:`fuzzynsb.bounds.polynomial.sturm_positive`), while :func:`certify_radius` found the
-    lines
-    in floating point and accepted them with Bernstein subdivision in the variable :math:`s`.
-
-    Checks: the pieces are valid (contiguous, positive denominators); the cells cover
-    :math:`[R^*, \infty)` contiguously starting at ``bound_exact`` with the last one unbounded
-    and starting at ``tail_from``; ``bound >= bound_exact``; for each cell
-    :math:`\alpha < 0 \le \kappa`, margin :math:`= (N-1)\alpha + N\kappa > 0`, and
-    inequalities (i)-(iii) of the module docstring on every piece.
-
-    Returns
-    -------
-    bool
-        ``True`` only if everything holds (``False`` for a not-proved certificate).
-    """
-    if cert.status != "proved" or not cert.cells or cert.bound_exact is None:
-        return False
-    n, dim = cert.robots, cert.dim
-    if n < 2 or dim < 1:
-        return False
-    pieces = force.pieces
-    if pieces is None or len(pieces) == 0:
-        return False
-    d = Fraction(force.distance_exact)
-    if d <= 0:
-        return False
-    for k, pc in enumerate(pieces):
-        if pc.lo >= pc.hi or pc.r * pc.lo + pc.s <= 0 or pc.r * pc.hi + pc.s <= 0:
-            return False
-        if k and pieces[k - 1].hi != pc.lo:
-            return False
-    if cert.bound is None or Fraction(cert.bound) < cert.bound_exact:
-        return False
-    cells = cert.cells
-    if cells[0].r_lo != cert.bound_exact or cells[0].r_lo <= 0:
-        return False
-    if cells[-1].r_hi is not None or cert.tail_from != cells[-1].r_lo:
-        return False
-    for c1, c2 in itertools.pairwise(cells):
-        if c1.r_hi is None or c1.r_hi != c2.r_lo or c1.r_lo >= c1.r_hi:
-            return False
-    if cert.inward_speed is not None and cert.inward_speed != min(c.margin for c in cells):
-        return False
-    # u-pieces: constant below the universe, the pieces, constant above
-    u_lo, u_hi = pieces[0].lo, pieces[-1].hi
-    f_lo = (pieces[0].p * u_lo + pieces[0].q) / (pieces[0].r * u_lo + pieces[0].s)
-    f_hi = (pieces[-1].p * u_hi + pieces[-1].q) / (pieces[-1].r * u_hi + pieces[-1].s)
-    one = Fraction(1)
-    upieces: list[tuple[Fraction, Fraction | None, Poly, Poly]] = []
-    if -d < u_lo:
-        upieces.append((-d, u_lo, (f_lo,), (one,)))
-    for pc in pieces:
-        if pc.hi > -d:
-            upieces.append(
-                (max(pc.lo, -d), pc.hi, poly_trim((pc.q, pc.p)), poly_trim((pc.s, pc.r)))
-            )
-    upieces.append((max(u_hi, -d), None, (f_hi,), (one,)))
-    for c in cells:
-        if not (c.alpha < 0 <= c.kappa):
-            return False
-        if c.margin != (n - 1) * c.alpha + n * c.kappa or c.margin <= 0:
-            return False
-        ra, rb, al, ka = c.r_lo, c.r_hi, c.alpha, c.kappa
-        umax_ii = 2 * ra - d  # (i), (ii) for u in [-d, 2 R_a - d]
-        # s = u + d;  (i): F - alpha - kappa (u + d)/R_a;  (ii): (u + d) F - 2 R_a alpha
-        #   - kappa (u + d)^2 / R_a;  (iii): F - alpha - 2 kappa
-        e_i: Poly = poly_trim((al + ka * d / ra, ka / ra))
-        e_ii: Poly = poly_trim((2 * ra * al + ka * d * d / ra, 2 * ka * d / ra, ka / ra))
-        shift: Poly = poly_trim((d, one))
-        e_iii: Poly = (al + 2 * ka,)
-        for lo, hi, num, den in upieces:
-            top = umax_ii if hi is None else min(hi, umax_ii)
-            if lo <= top:
-                if not _check_pos_u(num, den, e_i, lo, top):
-                    return False
-                if dim >= 2 and not sturm_positive(
-                    poly_sub(poly_mul(shift, num), poly_mul(e_ii, den)), lo, top
-                ):
-                    return False
-            lo3 = max(lo, umax_ii)
-            if rb is None:
-                if hi is None:
-                    # constant piece on [lo3, inf): one closed-form inequality
-                    if not f_hi - al - 2 * ka > 0:
-                        return False
-                elif lo3 <= hi and not _check_pos_u(num, den, e_iii, lo3, hi):
-                    return False
-            else:
-                hi3 = 2 * rb - d if hi is None else min(hi, 2 * rb - d)
-                if lo3 <= hi3 and not _check_pos_u(num, den, e_iii, lo3, hi3):
-                    return False
-    return True

@@ -1,9 +1,9 @@
-r"""Exact rational helpers for certificates: intervals, polynomials, positivity tests.
+r"""Exact rational helpers for certificates: polynomials and positivity tests.
 
 Everything here works on :class:`fractions.Fraction` and is exact; nothing is rounded except
-by the explicit, outward-rounding converters :func:`round_up` and :func:`round_down`.
+by the explicit, outward-rounding converter :func:`round_up`.
 
-The certificate of :mod:`fuzzynsb.bounds.farthest` reduces to statements of the form
+The certificate of :mod:`fuzzynsb.bounds.certificate` reduces to statements of the form
 "the polynomial :math:`p` is strictly positive on the closed interval :math:`[a, b]`".
 Two independent exact deciders are provided:
 
@@ -27,8 +27,6 @@ False
 True
 >>> bernstein_positive(poly_add(p, (Q(1, 100),)), Q(0), Q(1))
 True
->>> Interval(Q(1), Q(2)) * Interval(Q(-3), Q(1))
-Interval(lo=Fraction(-6, 1), hi=Fraction(2, 1))
 """
 
 from __future__ import annotations
@@ -36,11 +34,9 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from fractions import Fraction
 
 __all__ = [
-    "Interval",
     "Poly",
     "bernstein_coefficients",
     "bernstein_positive",
@@ -51,11 +47,9 @@ __all__ = [
     "poly_scale",
     "poly_sub",
     "poly_trim",
-    "round_down",
     "round_up",
     "sturm_positive",
     "sturm_sequence",
-    "to_fraction",
 ]
 
 Poly = tuple[Fraction, ...]
@@ -63,17 +57,6 @@ Poly = tuple[Fraction, ...]
 
 
 # --------------------------------------------------------------------------- conversions
-
-
-def to_fraction(x: Fraction | int | float | str) -> Fraction:
-    """Convert to :class:`~fractions.Fraction` exactly (floats keep their binary value).
-
-    >>> to_fraction(0.5), to_fraction("3/4"), to_fraction(2)
-    (Fraction(1, 2), Fraction(3, 4), Fraction(2, 1))
-    """
-    if isinstance(x, float) and not math.isfinite(x):
-        raise ValueError(f"cannot convert {x!r} to a Fraction")
-    return Fraction(x)
 
 
 def round_up(x: Fraction) -> float:
@@ -88,70 +71,6 @@ def round_up(x: Fraction) -> float:
     if Fraction(f) < x:
         f = math.nextafter(f, math.inf)
     return f
-
-
-def round_down(x: Fraction) -> float:
-    """The largest float ``<= x`` (outward rounding downwards).
-
-    >>> round_down(Fraction(1, 3)) <= Fraction(1, 3)
-    True
-    """
-    f = float(x)
-    if Fraction(f) > x:
-        f = math.nextafter(f, -math.inf)
-    return f
-
-
-# --------------------------------------------------------------------------- intervals
-
-
-@dataclass(frozen=True)
-class Interval:
-    """A closed interval :math:`[lo, hi]` of rationals with exact arithmetic.
-
-    The operations return enclosures of the set of results (for ``+``, ``-``, ``*`` the
-    exact range; division requires a divisor interval not containing 0).
-    """
-
-    lo: Fraction
-    hi: Fraction
-
-    def __post_init__(self) -> None:
-        if self.lo > self.hi:
-            raise ValueError(f"empty interval [{self.lo}, {self.hi}]")
-
-    @classmethod
-    def point(cls, x: Fraction | int) -> Interval:
-        """The degenerate interval :math:`[x, x]`."""
-        q = Fraction(x)
-        return cls(q, q)
-
-    def __add__(self, other: Interval) -> Interval:
-        return Interval(self.lo + other.lo, self.hi + other.hi)
-
-    def __sub__(self, other: Interval) -> Interval:
-        return Interval(self.lo - other.hi, self.hi - other.lo)
-
-    def __neg__(self) -> Interval:
-        return Interval(-self.hi, -self.lo)
-
-    def __mul__(self, other: Interval) -> Interval:
-        c = (self.lo * other.lo, self.lo * other.hi, self.hi * other.lo, self.hi * other.hi)
-        return Interval(min(c), max(c))
-
-    def __truediv__(self, other: Interval) -> Interval:
-        if other.lo <= 0 <= other.hi:
-            raise ZeroDivisionError("divisor interval contains 0")
-        return self * Interval(1 / other.hi, 1 / other.lo)
-
-    def contains(self, x: Fraction | int) -> bool:
-        """Whether ``lo <= x <= hi``."""
-        return self.lo <= x <= self.hi
-
-    @property
-    def width(self) -> Fraction:
-        """``hi - lo``."""
-        return self.hi - self.lo
 
 
 # --------------------------------------------------------------------------- polynomials

@@ -184,7 +184,7 @@ def plot_robots(step: int = 1) -> tuple[int, ...]:
 
 
 def _curve(design: Design, robots: Sequence[int], dim: int) -> list[float]:
-    from fuzzynsb.bounds.farthest import certify_radius, check_certificate
+    from fuzzynsb.bounds import certify_radius, check_certificate
 
     out: list[float] = []
     for n in robots:
@@ -305,7 +305,7 @@ def run(args: argparse.Namespace) -> int:
     result = optimize_design(design, options=OptimizeOptions(**values))
     written: str | None = None
     if args.output and result.yaml is not None and result.design is not None:
-        from fuzzynsb.bounds.farthest import check_certificate
+        from fuzzynsb.bounds import check_certificate
 
         write_text(args.output, result.yaml)
         back = load_design(args.output)

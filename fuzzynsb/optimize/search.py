@@ -65,7 +65,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzynsb.bounds.farthest import RadiusCertificate, certify_radius, check_certificate
+from fuzzynsb.bounds import RadiusCertificate, certify_radius, check_certificate
 from fuzzynsb.errors import OptimizationError, RuleFileError
 from fuzzynsb.fuzzy.constants import derive_constants, fraction_str
 from fuzzynsb.fuzzy.design import Design, build_design, membership, membership_exact

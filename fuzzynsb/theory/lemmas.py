@@ -268,8 +268,8 @@ def _certificate(ctx: LemmaContext) -> Any:
 
 
 def _check_farthest(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
-    from fuzzynsb.bounds.farthest import check_certificate
-    from fuzzynsb.theory.symbolic import recheck_certificate
+    from fuzzynsb.bounds.check import check_certificate
+    from fuzzynsb.bounds.recheck import recheck_certificate
 
     cert = _certificate(ctx)
     if cert.status != "proved":
@@ -292,7 +292,7 @@ def _cells(k: int) -> str:
 
 
 def _check_vbound(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
-    from fuzzynsb.theory.symbolic import vdot_sum_sq_bound
+    from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
 
     b = vdot_sum_sq_bound(ctx.design, ctx.robots)
     if b.status != "proved" or b.bound_sum_sq is None:

@@ -205,9 +205,9 @@ def verify_design(
         raise InputError(f"dim must be 1, 2 or 3, got {dim!r}", key="dim")
     if not (math.isfinite(budget) and budget > 0):
         raise InputError(f"budget must be a positive number of seconds, got {budget!r}")
-    from fuzzynsb.bounds.farthest import certify_radius, check_certificate
+    from fuzzynsb.bounds import certify_radius, check_certificate
     from fuzzynsb.theory.falsify import falsify_paper
-    from fuzzynsb.theory.symbolic import recheck_certificate, vdot_sum_sq_bound
+    from fuzzynsb.bounds import recheck_certificate, vdot_sum_sq_bound
 
     t0 = time.perf_counter()
     cert = certify_radius(design, robots=robots, dim=dim)

@@ -20,7 +20,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fuzzynsb.bounds.farthest import RadiusCertificate, certify_radius, check_certificate
+from fuzzynsb.bounds import RadiusCertificate, certify_radius, check_certificate
 from fuzzynsb.fuzzy.design import Piece, load_design
 
 U_PAPER = (-10, -6, -3, 0, 10, 25, 50)

@@ -1,4 +1,4 @@
-"""Tests for fuzzynsb.bounds.polynomial: exact intervals, polynomials and positivity deciders.
+"""Tests for fuzzynsb.bounds.polynomial: exact polynomials and positivity deciders.
 
 Every decision is compared with an independent computation: sympy's exact real-root
 isolation, or direct evaluation on a rational grid.
@@ -9,20 +9,17 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
-import pytest
 import sympy
 from hypothesis import given
 from hypothesis import strategies as st
 
 from fuzzynsb.bounds.polynomial import (
-    Interval,
     bernstein_coefficients,
     bernstein_positive,
     poly_add,
     poly_eval,
     poly_mul,
     poly_sub,
-    round_down,
     round_up,
     sturm_positive,
 )
@@ -102,28 +99,6 @@ def test_poly_arithmetic_pointwise(p: list[Fraction], q: list[Fraction], x: Frac
 
 @given(st.fractions(min_value=-1e6, max_value=1e6))
 def test_rounding_is_outward(x: Fraction) -> None:
-    up, down = round_up(x), round_down(x)
-    assert Fraction(down) <= x <= Fraction(up)
+    up = round_up(x)
+    assert x <= Fraction(up)
     assert math.nextafter(up, -math.inf) < x or Fraction(up) == x
-    assert math.nextafter(down, math.inf) > x or Fraction(down) == x
-
-
-@given(small, small, small, small)
-def test_interval_operations_enclose(a: Fraction, b: Fraction, c: Fraction, d: Fraction) -> None:
-    x, y = Interval(min(a, b), max(a, b)), Interval(min(c, d), max(c, d))
-    xs = [x.lo + x.width * Fraction(k, 6) for k in range(7)]
-    ys = [y.lo + y.width * Fraction(k, 6) for k in range(7)]
-    for u in xs:
-        for v in ys:
-            assert (x + y).contains(u + v)
-            assert (x - y).contains(u - v)
-            assert (x * y).contains(u * v)
-            if not y.contains(0):
-                assert (x / y).contains(u / v)
-
-
-def test_interval_rejects_empty_and_zero_division() -> None:
-    with pytest.raises(ValueError):
-        Interval(Fraction(1), Fraction(0))
-    with pytest.raises(ZeroDivisionError):
-        Interval.point(1) / Interval(Fraction(-1), Fraction(1))

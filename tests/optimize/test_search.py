@@ -18,7 +18,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fuzzynsb.bounds.farthest import certify_radius, check_certificate
+from fuzzynsb.bounds import certify_radius, check_certificate
 from fuzzynsb.cli import main
 from fuzzynsb.errors import OptimizationError, RuleFileError
 from fuzzynsb.fuzzy.design import Design, build_design, load_design
