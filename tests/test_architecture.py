@@ -37,7 +37,6 @@ OVERSIZE: frozenset[str] = frozenset(
         "fuzzynsb/fuzzy/rules.py",
         "fuzzynsb/optimize/search.py",
         "fuzzynsb/swarm/scenario.py",
-        "fuzzynsb/theory/falsify.py",
     }
 )
 #: Known module import cycles while they are being removed (must only shrink).

@@ -27,7 +27,8 @@ from fuzzynsb.fuzzy.design import build_design, load_design
 from fuzzynsb.fuzzy.rules import partition_spec
 from fuzzynsb.fuzzy.strategies import designs
 from fuzzynsb.swarm.dynamics import aggregate, aggregation_velocity
-from fuzzynsb.theory.falsify import falsify_paper, simulation_dt
+from fuzzynsb.theory.falsify import falsify_paper
+from fuzzynsb.theory.simulation import simulation_dt
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

@@ -24,9 +24,13 @@ import argparse
 import json
 import math
 import os
-import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
+
+from fuzzynsb.io.validate import dimension, positive_number, robot_count
+
+if TYPE_CHECKING:  # the engine loads sympy and scipy: only when ``verify`` runs
+    from fuzzynsb.theory.verify import VerifyReport
 
 __all__ = ["format_report", "register", "run"]
 
@@ -67,7 +71,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.set_defaults(func=run)
 
 
-def _f(x: Any, digits: int = 4) -> str:
+def _f(x: float | int | str | None, digits: int = 4) -> str:
     if x is None:
         return "-"
     if isinstance(x, float):
@@ -77,7 +81,7 @@ def _f(x: Any, digits: int = 4) -> str:
     return str(x)
 
 
-def format_report(report: Any) -> str:
+def format_report(report: VerifyReport) -> str:
     """Human-readable report for one N."""
     fal = report.falsification
     lines = [f"N = {report.robots}, n = {report.dim}"]
@@ -126,7 +130,7 @@ def format_report(report: Any) -> str:
     return "\n".join(lines)
 
 
-def _table(reports: list[Any]) -> str:
+def _table(reports: list[VerifyReport]) -> str:
     head = (
         f"{'N':>5} {'sigma':>9} {'sum_sq':>13} {'max_radius':>13} {'diameter':>13} "
         f"{'R*':>9} {'status':>10} {'observed':>9} {'R*/obs':>7}"
@@ -143,11 +147,11 @@ def _table(reports: list[Any]) -> str:
     return "\n".join(rows)
 
 
-def _write_outputs(out: Path, rules: Path, report: Any) -> list[Path]:
+def _write_outputs(out: Path, rules: Path, report: VerifyReport) -> list[Path]:
     import yaml
 
     from fuzzynsb.io.atomic import write_json, write_text
-    from fuzzynsb.theory.falsify import counterexample_scenario
+    from fuzzynsb.theory.results import counterexample_scenario
 
     folder = out / f"N{report.robots}"
     written: list[Path] = []
@@ -185,29 +189,19 @@ def _write_outputs(out: Path, rules: Path, report: Any) -> list[Path]:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``fuzzynsb verify``."""
-    from fuzzynsb.errors import InputError
     from fuzzynsb.fuzzy.design import load_design
-    from fuzzynsb.theory.verify import DEFAULT_ROBOTS, verify_design
+    from fuzzynsb.theory.verify import DEFAULT_ROBOTS, verify_sizes
 
     rules = Path(args.rules)
     design = load_design(rules)
-    if args.dim not in (1, 2, 3):
-        raise InputError(f"--dim must be 1, 2 or 3, got {args.dim}", key="--dim")
-    if not (math.isfinite(args.budget) and args.budget > 0):
-        raise InputError(f"--budget must be positive, got {args.budget}", key="--budget")
+    dim = dimension(args.dim, key="--dim")
+    budget = positive_number(args.budget, key="--budget")
     sizes = tuple(args.robots) if args.robots else DEFAULT_ROBOTS
     for n in sizes:
-        if n < 2:
-            raise InputError(f"--robots must be >= 2, got {n}", key="--robots")
+        robot_count(n, key="--robots")
     table = not args.robots
-    weights = [math.sqrt(n) for n in sizes]
-    remaining = float(args.budget) * (1 if table else len(sizes))
     reports = []
-    for k, n in enumerate(sizes):
-        share = remaining * weights[k] / sum(weights[k:]) if table else float(args.budget)
-        t0 = time.perf_counter()
-        rep = verify_design(design, n, args.dim, budget=share, seed=args.seed)
-        remaining = max(remaining - (time.perf_counter() - t0), 0.0)
+    for rep in verify_sizes(design, sizes, dim, budget=budget, shared=table, seed=args.seed):
         reports.append(rep)
         if args.json:
             print(json.dumps(rep.to_dict()), flush=True)

@@ -1,9 +1,63 @@
 """The convergence theorem: the paper's bound, its falsification, and verification.
 
-Holds the paper's :math:`\\sigma` and its three readings, the sympy identities of the
-Lyapunov argument, the search for counterexamples, the registry of proof obligations and the
-orchestration of ``fuzzynsb verify``.
+Holds the paper's :math:`\\sigma` and its three readings (:mod:`~fuzzynsb.theory.paper`), the
+sympy identities of the Lyapunov argument (:mod:`~fuzzynsb.theory.symbolic`), the search for
+counterexamples (:mod:`~fuzzynsb.theory.falsify` with its two searches
+:mod:`~fuzzynsb.theory.lyapunov` and :mod:`~fuzzynsb.theory.simulation`, and its result types
+:mod:`~fuzzynsb.theory.results`), the registry of proof obligations
+(:mod:`~fuzzynsb.theory.lemmas`) and the orchestration of ``fuzzynsb verify``
+(:mod:`~fuzzynsb.theory.verify`).
 
 May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`,
-:mod:`fuzzynsb.bounds`, :mod:`fuzzynsb.swarm`, numpy, sympy.
+:mod:`fuzzynsb.bounds`, :mod:`fuzzynsb.swarm`, numpy, scipy, sympy.
 """
+
+from fuzzynsb.theory.falsify import falsify_paper as falsify_paper
+from fuzzynsb.theory.lemmas import LEMMAS as LEMMAS
+from fuzzynsb.theory.lemmas import Lemma as Lemma
+from fuzzynsb.theory.lemmas import LemmaContext as LemmaContext
+from fuzzynsb.theory.lemmas import LemmaResult as LemmaResult
+from fuzzynsb.theory.lemmas import run_lemmas as run_lemmas
+from fuzzynsb.theory.lyapunov import search_vdot as search_vdot
+from fuzzynsb.theory.paper import READINGS as READINGS
+from fuzzynsb.theory.paper import PaperBound as PaperBound
+from fuzzynsb.theory.paper import Reading as Reading
+from fuzzynsb.theory.paper import paper_bound as paper_bound
+from fuzzynsb.theory.paper import paper_sigma as paper_sigma
+from fuzzynsb.theory.paper import reading_values as reading_values
+from fuzzynsb.theory.paper import vdot as vdot
+from fuzzynsb.theory.results import Counterexample as Counterexample
+from fuzzynsb.theory.results import Counts as Counts
+from fuzzynsb.theory.results import FalsificationResult as FalsificationResult
+from fuzzynsb.theory.results import counterexample_scenario as counterexample_scenario
+from fuzzynsb.theory.simulation import simulate_starts as simulate_starts
+from fuzzynsb.theory.simulation import simulation_dt as simulation_dt
+from fuzzynsb.theory.verify import VerifyReport as VerifyReport
+from fuzzynsb.theory.verify import verify_design as verify_design
+from fuzzynsb.theory.verify import verify_sizes as verify_sizes
+
+__all__ = [
+    "LEMMAS",
+    "READINGS",
+    "Counterexample",
+    "Counts",
+    "FalsificationResult",
+    "Lemma",
+    "LemmaContext",
+    "LemmaResult",
+    "PaperBound",
+    "Reading",
+    "VerifyReport",
+    "counterexample_scenario",
+    "falsify_paper",
+    "paper_bound",
+    "paper_sigma",
+    "reading_values",
+    "run_lemmas",
+    "search_vdot",
+    "simulate_starts",
+    "simulation_dt",
+    "vdot",
+    "verify_design",
+    "verify_sizes",
+]

@@ -20,13 +20,25 @@ import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any
+from typing import Literal
+
+from fuzzynsb.bounds.certificate import RadiusCertificate
+from fuzzynsb.bounds.check import check_certificate
+from fuzzynsb.bounds.farthest import certify_radius
+from fuzzynsb.bounds.recheck import CertificateRecheck, recheck_certificate
+from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
+from fuzzynsb.fuzzy.design import Design, load_design
+from fuzzynsb.theory import symbolic
+from fuzzynsb.theory.falsify import falsify_paper
+from fuzzynsb.theory.paper import paper_constants
+from fuzzynsb.theory.results import Counterexample, Counts, FalsificationResult
 
 __all__ = [
     "LEMMAS",
     "Lemma",
     "LemmaContext",
     "LemmaResult",
+    "LemmaStatus",
     "get_lemma",
     "obligation",
     "obligation_main",
@@ -34,7 +46,11 @@ __all__ = [
     "run_lemmas",
 ]
 
-STATUSES = ("holds", "fails", "not-falsified", "not-proved")
+#: What a proof obligation can conclude.
+LemmaStatus = Literal["holds", "fails", "not-falsified", "not-proved"]
+
+#: What a check returns: status, one line of evidence, the counterexample's numbers.
+CheckResult = tuple[LemmaStatus, str, dict[str, object] | None]
 
 
 @dataclass(frozen=True)
@@ -49,20 +65,30 @@ class LemmaContext:
         ``N`` and ``n``.
     budget, seed:
         For checks that search (the falsification engine).
+    counts:
+        A count budget for the search instead of ``budget`` seconds.
     falsification:
-        A precomputed :class:`fuzzynsb.theory.falsify.FalsificationResult` (else computed on
+        A precomputed :class:`fuzzynsb.theory.results.FalsificationResult` (else computed on
         demand).
     certificate:
-        A precomputed :class:`fuzzynsb.bounds.farthest.RadiusCertificate` (else computed on demand).
+        A precomputed :class:`fuzzynsb.bounds.certificate.RadiusCertificate` (else computed on
+        demand).
+    checked, recheck:
+        The verdicts of :func:`fuzzynsb.bounds.check.check_certificate` and
+        :func:`fuzzynsb.bounds.recheck.recheck_certificate` on ``certificate``, when the caller
+        already has them (else computed on demand).
     """
 
-    design: Any
+    design: Design
     robots: int = 30
     dim: int = 2
     budget: float = 5.0
     seed: int = 0
-    falsification: Any = None
-    certificate: Any = None
+    falsification: FalsificationResult | None = None
+    certificate: RadiusCertificate | None = None
+    checked: bool | None = None
+    recheck: CertificateRecheck | None = None
+    counts: Counts | None = None
 
 
 @dataclass(frozen=True)
@@ -83,12 +109,12 @@ class LemmaResult:
 
     name: str
     statement: str
-    expected: str
-    status: str
+    expected: Literal["holds", "fails"]
+    status: LemmaStatus
     detail: str
-    counterexample: dict[str, Any] | None = None
+    counterexample: dict[str, object] | None = None
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, object]:
         """JSON-ready mapping."""
         return {
             "name": self.name,
@@ -123,8 +149,8 @@ class Lemma:
     name: str
     statement: str
     assumptions: str
-    expected: str
-    check: Callable[[LemmaContext], tuple[str, str, dict[str, Any] | None]] = field(repr=False)
+    expected: Literal["holds", "fails"]
+    check: Callable[[LemmaContext], CheckResult] = field(repr=False)
     per_robots: bool = True
 
 
@@ -134,9 +160,7 @@ _SYMBOLIC_SIZES = (2, 3, 4, 5)
 
 
 @functools.cache
-def _symbolic(which: str) -> tuple[str, str, dict[str, Any] | None]:
-    from fuzzynsb.theory import symbolic
-
+def _symbolic(which: str) -> CheckResult:
     fn = {
         "centroid": symbolic.centroid_invariance,
         "vdot": symbolic.vdot_identity,
@@ -154,32 +178,29 @@ def _symbolic(which: str) -> tuple[str, str, dict[str, Any] | None]:
     )
 
 
-def _check_centroid(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
+def _check_centroid(ctx: LemmaContext) -> CheckResult:
     return _symbolic("centroid")
 
 
-def _check_vdot(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
+def _check_vdot(ctx: LemmaContext) -> CheckResult:
     return _symbolic("vdot")
 
 
-def _check_sum_squares(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
+def _check_sum_squares(ctx: LemmaContext) -> CheckResult:
     return _symbolic("sum_squares")
 
 
 # --------------------------------------------------------------------------- the paper
 
 
-def _force_exact(design: Any, u: Fraction) -> Fraction | None:
-    fe = getattr(design, "force_exact", None)
-    if fe is None or getattr(design, "pieces", None) is None:
+def _force_exact(design: Design, u: Fraction) -> Fraction | None:
+    if design.pieces is None:
         return None
-    return Fraction(fe(u))
+    return Fraction(design.force_exact(u))
 
 
-def _check_eq18(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
+def _check_eq18(ctx: LemmaContext) -> CheckResult:
     """g(s) >= G_amin for s > d: look for an exact counterexample at a few distances."""
-    from fuzzynsb.theory.paper import paper_constants
-
     design = ctx.design
     const = paper_constants(design)
     d = Fraction(design.distance_exact)
@@ -207,15 +228,15 @@ def _check_eq18(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
     return "not-falsified", "g(s) >= G_amin at every distance tried", None
 
 
-def _falsification(ctx: LemmaContext) -> Any:
+def _falsification(ctx: LemmaContext) -> FalsificationResult:
     if ctx.falsification is not None:
         return ctx.falsification
-    from fuzzynsb.theory.falsify import falsify_paper
+    return falsify_paper(
+        ctx.design, ctx.robots, ctx.dim, budget=ctx.budget, seed=ctx.seed, counts=ctx.counts
+    )
 
-    return falsify_paper(ctx.design, ctx.robots, ctx.dim, budget=ctx.budget, seed=ctx.seed)
 
-
-def _check_paper_vdot(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
+def _check_paper_vdot(ctx: LemmaContext) -> CheckResult:
     res = _falsification(ctx)
     vs = res.vdot_search
     if vs.counterexample is not None:
@@ -234,13 +255,12 @@ def _check_paper_vdot(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | Non
     )
 
 
-def _check_paper_sigma(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
+def _check_paper_sigma(ctx: LemmaContext) -> CheckResult:
     res = _falsification(ctx)
-    bad = [v for v in res.readings.values() if v.counterexample is not None]
-    sims = [v for v in bad if v.counterexample.kind == "simulation"]
+    bad = [v.counterexample for v in res.readings.values() if v.counterexample is not None]
+    sims = [cx for cx in bad if cx.kind == "simulation"]
     if sims:
-        v = max(sims, key=lambda v: v.counterexample.ratio)
-        cx = v.counterexample
+        cx = max(sims, key=_ratio)
         names = ", ".join(x.reading for x in bad)
         return (
             "fails",
@@ -259,27 +279,32 @@ def _check_paper_sigma(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | No
 # --------------------------------------------------------------------------- corrected bounds
 
 
-def _certificate(ctx: LemmaContext) -> Any:
+def _ratio(cx: Counterexample) -> float:
+    return cx.ratio
+
+
+def _certificate(ctx: LemmaContext) -> RadiusCertificate:
     if ctx.certificate is not None:
         return ctx.certificate
-    from fuzzynsb.bounds.farthest import certify_radius
-
     return certify_radius(ctx.design, robots=ctx.robots, dim=ctx.dim)
 
 
-def _check_farthest(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
-    from fuzzynsb.bounds.check import check_certificate
-    from fuzzynsb.bounds.recheck import recheck_certificate
-
+def _check_farthest(ctx: LemmaContext) -> CheckResult:
     cert = _certificate(ctx)
     if cert.status != "proved":
         return "not-proved", f"N = {ctx.robots}: {cert.reason}", None
-    second = check_certificate(cert, ctx.design)
-    third = recheck_certificate(cert, ctx.design)
+    # the caller's verdicts are only reused for the certificate they were computed on
+    mine = ctx.certificate is not None
+    second = ctx.checked if mine and ctx.checked is not None else None
+    if second is None:
+        second = check_certificate(cert, ctx.design)
+    third = ctx.recheck if mine and ctx.recheck is not None else None
+    if third is None:
+        third = recheck_certificate(cert, ctx.design)
     if second and third.status == "holds":
         return (
             "holds",
-            f"N = {ctx.robots}: R* = {cert.bound:.6g} ({_cells(len(cert.cells))}); "
+            f"N = {ctx.robots}: R* = {_fmt(cert.bound)} ({_cells(len(cert.cells))}); "
             f"check_certificate and the sympy re-check ({third.inequalities} inequalities) agree",
             None,
         )
@@ -287,13 +312,15 @@ def _check_farthest(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]
     return "not-proved", f"N = {ctx.robots}: certificate did not re-check: {why}", None
 
 
+def _fmt(x: float | None) -> str:
+    return "-" if x is None else f"{x:.6g}"
+
+
 def _cells(k: int) -> str:
     return f"{k} cell" if k == 1 else f"{k} cells"
 
 
-def _check_vbound(ctx: LemmaContext) -> tuple[str, str, dict[str, Any] | None]:
-    from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
-
+def _check_vbound(ctx: LemmaContext) -> CheckResult:
     b = vdot_sum_sq_bound(ctx.design, ctx.robots)
     if b.status != "proved" or b.bound_sum_sq is None:
         return "not-proved", f"N = {ctx.robots}: {b.reason}", None
@@ -396,10 +423,17 @@ def obligation(name: str) -> tuple[Lemma, Callable[..., LemmaResult]]:
     lemma = get_lemma(name)
 
     def check(
-        design: object, *, robots: int = 30, dim: int = 2, budget: float = 3.0, seed: int = 0
+        design: Design,
+        *,
+        robots: int = 30,
+        dim: int = 2,
+        budget: float = 3.0,
+        seed: int = 0,
+        counts: Counts | None = None,
     ) -> LemmaResult:
         """Run the obligation for ``design``."""
-        return run_lemma(lemma, LemmaContext(design, robots, dim, budget, seed))
+        ctx = LemmaContext(design, robots, dim, budget, seed, counts=counts)
+        return run_lemma(lemma, ctx)
 
     return lemma, check
 
@@ -409,8 +443,6 @@ def obligation_main(name: str, argv: Sequence[str] | None = None) -> int:
 
     Prints the status next to the documented one and returns 0 when they agree.
     """
-    from fuzzynsb.fuzzy.design import load_design
-
     args = list(sys.argv[1:] if argv is None else argv)
     path = args[0] if args else "examples/paper.yaml"
     robots = int(args[1]) if len(args) > 1 else 30

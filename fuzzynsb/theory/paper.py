@@ -27,23 +27,29 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, Protocol
+from typing import Any, Literal, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from fuzzynsb.fuzzy.constants import derive_constants
+from fuzzynsb.fuzzy.design import Design
 
 __all__ = [
     "READINGS",
     "DesignLike",
     "PaperBound",
     "PaperConstants",
+    "Reading",
     "diameter",
     "max_radius",
     "offsets",
     "paper_bound",
     "paper_constants",
     "paper_sigma",
+    "reading_limit",
     "reading_values",
+    "readings",
     "sum_sq",
     "vdot",
 ]
@@ -162,38 +168,26 @@ def paper_constants(design: DesignLike) -> PaperConstants:
 
 def _derive_from_lead(design: DesignLike) -> PaperConstants | None:
     """Use :func:`fuzzynsb.fuzzy.constants.derive_constants` for a real
-    :class:`~fuzzynsb.fuzzy.design.Design`.
+    :class:`~fuzzynsb.fuzzy.design.Design` (``None`` for a duck-typed stand-in).
     """
-    if not hasattr(design, "spec"):
+    if not isinstance(design, Design):
         return None  # a duck-typed stand-in: compute from peaks and centres
-    try:
-        from fuzzynsb.fuzzy import constants as lead
-    except ImportError:
-        return None
-    derive: Callable[[Any], Any] | None = getattr(lead, "derive_constants", None)
-    if derive is None:
-        return None
-    c = derive(design)
+    c = derive_constants(design)
     d = float(design.distance)
     a_min = float(c.A_min)
     g_amin = float(c.G_amin)
-    ex = getattr(c, "exact", None)
     exact: dict[str, Fraction] | None = None
-    if ex is not None:
-        try:
-            qd = Fraction(getattr(design, "distance_exact", None) or _exact(d))
-            q_amin = Fraction(_field(ex, "A_min"))
-            q_g = Fraction(_field(ex, "G_amin"))
-            exact = {
-                "A_min": q_amin,
-                "A_max": Fraction(_field(ex, "A_max")),
-                "G_amin": q_g,
-                "alpha": min(q_g, abs(q_amin)),
-                "beta": abs(q_amin) * qd,
-                "distance": qd,
-            }
-        except (TypeError, ValueError, KeyError, AttributeError):
-            exact = None
+    if c.exact is not None:
+        ex = c.exact
+        qd = Fraction(design.distance_exact)
+        exact = {
+            "A_min": ex.A_min,
+            "A_max": ex.A_max,
+            "G_amin": ex.G_amin,
+            "alpha": min(ex.G_amin, abs(ex.A_min)),
+            "beta": abs(ex.A_min) * qd,
+            "distance": qd,
+        }
     return PaperConstants(
         A_min=a_min,
         A_max=float(c.A_max),
@@ -203,12 +197,6 @@ def _derive_from_lead(design: DesignLike) -> PaperConstants | None:
         distance=d,
         exact=exact,
     )
-
-
-def _field(obj: Any, name: str) -> Any:
-    if isinstance(obj, dict):
-        return obj[name]
-    return getattr(obj, name)
 
 
 def paper_sigma(design: DesignLike, robots: int) -> float:
@@ -311,12 +299,33 @@ def diameter(positions: ArrayLike) -> float:
     return math.sqrt(best)
 
 
+#: A reading of the paper's "restricted area".
+Reading = Literal["sum_sq", "max_radius", "diameter"]
+
 #: The three readings of the "restricted area": name -> (quantity, compare with σ or σ²).
-READINGS: dict[str, Callable[[ArrayLike], float]] = {
+READINGS: dict[Reading, Callable[[ArrayLike], float]] = {
     "sum_sq": sum_sq,
     "max_radius": max_radius,
     "diameter": diameter,
 }
+
+
+def readings(positions: ArrayLike) -> dict[Reading, float]:
+    """The value of each reading (:data:`READINGS`) at a configuration.
+
+    >>> readings([[0.0, 0.0], [2.0, 0.0]])
+    {'sum_sq': 2.0, 'max_radius': 1.0, 'diameter': 2.0}
+    """
+    return {name: fn(positions) for name, fn in READINGS.items()}
+
+
+def reading_limit(name: Reading, sigma: float) -> float:
+    """The limit of reading ``name``: :math:`\\sigma^2` for ``sum_sq``, else :math:`\\sigma`.
+
+    >>> reading_limit("sum_sq", 3.0), reading_limit("diameter", 3.0)
+    (9.0, 3.0)
+    """
+    return sigma * sigma if name == "sum_sq" else sigma
 
 
 def reading_values(positions: ArrayLike, sigma: float) -> dict[str, tuple[float, float, bool]]:
@@ -329,9 +338,8 @@ def reading_values(positions: ArrayLike, sigma: float) -> dict[str, tuple[float,
     ((2.0, 2.25, True), True, False)
     """
     out: dict[str, tuple[float, float, bool]] = {}
-    for name, fn in READINGS.items():
-        value = fn(positions)
-        limit = sigma * sigma if name == "sum_sq" else sigma
+    for name, value in readings(positions).items():
+        limit = reading_limit(name, sigma)
         out[name] = (value, limit, value <= limit)
     return out
 

@@ -19,14 +19,31 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import Literal
 
-from fuzzynsb.errors import InputError
+from fuzzynsb.bounds.certificate import RadiusCertificate
+from fuzzynsb.bounds.check import check_certificate
+from fuzzynsb.bounds.farthest import certify_radius
+from fuzzynsb.bounds.recheck import CertificateRecheck, recheck_certificate
+from fuzzynsb.bounds.vbound import VdotBound, vdot_sum_sq_bound
+from fuzzynsb.fuzzy.design import Design
+from fuzzynsb.io.validate import dimension, positive_number, robot_count
+from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.lemmas import LemmaContext, LemmaResult, run_lemmas
+from fuzzynsb.theory.paper import Reading
+from fuzzynsb.theory.results import Counts, FalsificationResult
 
-__all__ = ["DEFAULT_ROBOTS", "VerifyReport", "split_budget", "verify_design"]
+__all__ = [
+    "DEFAULT_ROBOTS",
+    "VerifyReport",
+    "budget_share",
+    "split_budget",
+    "verify_design",
+    "verify_sizes",
+]
 
 #: The table of ``fuzzynsb verify`` without ``--robots``.
 DEFAULT_ROBOTS: tuple[int, ...] = (2, 5, 10, 20, 30, 50, 100)
@@ -47,13 +64,13 @@ class VerifyReport:
     falsification:
         The falsification engine's result (paper's :math:`\\sigma`, readings, simulations).
     certificate:
-        The :class:`fuzzynsb.bounds.farthest.RadiusCertificate`.
+        The :class:`fuzzynsb.bounds.certificate.RadiusCertificate`.
     certificate_checked:
-        :func:`fuzzynsb.bounds.farthest.check_certificate`'s verdict.
+        :func:`fuzzynsb.bounds.check.check_certificate`'s verdict.
     recheck:
-        The sympy re-check (:class:`fuzzynsb.theory.symbolic.CertificateRecheck`).
+        The sympy re-check (:class:`fuzzynsb.bounds.recheck.CertificateRecheck`).
     vbound:
-        The V-based statement (:class:`fuzzynsb.theory.symbolic.VdotBound`).
+        The V-based statement (:class:`fuzzynsb.bounds.vbound.VdotBound`).
     bound, theorem:
         The smallest *certified* radius bound and the theorem it comes from (``None``/``""``
         if nothing is proved).
@@ -69,13 +86,13 @@ class VerifyReport:
 
     robots: int
     dim: int
-    status: str
+    status: Literal["proved", "not-proved"]
     lemmas: tuple[LemmaResult, ...]
-    falsification: Any
-    certificate: Any
+    falsification: FalsificationResult
+    certificate: RadiusCertificate
     certificate_checked: bool
-    recheck: Any
-    vbound: Any
+    recheck: CertificateRecheck
+    vbound: VdotBound
     bound: float | None
     theorem: str
     tightness: float | None
@@ -88,12 +105,12 @@ class VerifyReport:
         return float(self.falsification.sigma)
 
     @property
-    def observed(self) -> dict[str, float]:
+    def observed(self) -> dict[Reading, float]:
         """Largest final ``max_radius``, ``sum_sq``, ``diameter`` over converged runs."""
         return dict(self.falsification.observed)
 
-    def to_dict(self) -> dict[str, Any]:
-        """The issue's JSON keys (plus a few extra ones).
+    def to_dict(self) -> dict[str, object]:
+        """The JSON keys of ``fuzzynsb verify --json`` (``docs/cli.rst``).
 
         ``robots, dim, lemmas, paper: {sigma, readings: {sum_sq, max_radius, diameter}:
         {status, counterexample}}, corrected: {bound, status, theorem, certificate},
@@ -160,24 +177,40 @@ def _finite(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
-def split_budget(total: float, robots: tuple[int, ...]) -> list[float]:
+def budget_share(remaining: float, robots: Sequence[int]) -> float:
+    """Seconds for ``robots[0]`` when ``remaining`` is shared over ``robots`` by :math:`\\sqrt N`.
+
+    >>> budget_share(10.0, (4, 16))
+    3.3333333333333335
+    """
+    weights = [math.sqrt(n) for n in robots]
+    return remaining * weights[0] / sum(weights)
+
+
+def split_budget(total: float, robots: Sequence[int]) -> list[float]:
     """Share ``total`` seconds over swarm sizes, proportional to :math:`\\sqrt N`.
+
+    The shares :func:`verify_sizes` gives when every size uses exactly its share.
 
     >>> [round(b, 2) for b in split_budget(10.0, (4, 16))]
     [3.33, 6.67]
     """
-    w = [math.sqrt(n) for n in robots]
-    s = sum(w)
-    return [total * x / s for x in w]
+    out: list[float] = []
+    remaining = total
+    for k in range(len(robots)):
+        out.append(budget_share(remaining, robots[k:]))
+        remaining -= out[-1]
+    return out
 
 
 def verify_design(
-    design: Any,
+    design: Design,
     robots: int,
     dim: int = 2,
     *,
     budget: float = 30.0,
     seed: int = 0,
+    counts: Counts | None = None,
 ) -> VerifyReport:
     """Verify the paper's theorem and certify the corrected bound for one ``N``.
 
@@ -194,26 +227,22 @@ def verify_design(
         fast).
     seed:
         Random seed of the search.
+    counts:
+        A count budget for the search instead of ``budget`` seconds
+        (:class:`fuzzynsb.theory.results.Counts`).
 
     Returns
     -------
     VerifyReport
     """
-    if isinstance(robots, bool) or not isinstance(robots, int) or robots < 2:
-        raise InputError(f"robots must be an integer >= 2, got {robots!r}", key="robots")
-    if dim not in (1, 2, 3):
-        raise InputError(f"dim must be 1, 2 or 3, got {dim!r}", key="dim")
-    if not (math.isfinite(budget) and budget > 0):
-        raise InputError(f"budget must be a positive number of seconds, got {budget!r}")
-    from fuzzynsb.bounds import certify_radius, check_certificate
-    from fuzzynsb.theory.falsify import falsify_paper
-    from fuzzynsb.bounds import recheck_certificate, vdot_sum_sq_bound
-
+    robot_count(robots)
+    dimension(dim)
+    positive_number(budget, key="budget")
     t0 = time.perf_counter()
     cert = certify_radius(design, robots=robots, dim=dim)
     checked = bool(check_certificate(cert, design)) if cert.status == "proved" else False
     recheck = recheck_certificate(cert, design)
-    fal = falsify_paper(design, robots, dim, budget=budget, seed=seed)
+    fal = falsify_paper(design, robots, dim, budget=budget, seed=seed, counts=counts)
     vb = vdot_sum_sq_bound(design, robots)
     ctx = LemmaContext(
         design=design,
@@ -223,6 +252,9 @@ def verify_design(
         seed=seed,
         falsification=fal,
         certificate=cert,
+        checked=checked,
+        recheck=recheck,
+        counts=counts,
     )
     lemmas = run_lemmas(ctx)
     candidates: list[tuple[float, str]] = []
@@ -261,3 +293,43 @@ def verify_design(
         consistent=consistent,
         elapsed=time.perf_counter() - t0,
     )
+
+
+def verify_sizes(
+    design: Design,
+    robots: Sequence[int],
+    dim: int = 2,
+    *,
+    budget: float = 30.0,
+    shared: bool = False,
+    seed: int = 0,
+    counts: Counts | None = None,
+) -> Iterator[VerifyReport]:
+    """:func:`verify_design` for each swarm size in turn, as each finishes.
+
+    Parameters
+    ----------
+    design, dim, seed, counts:
+        As for :func:`verify_design`.
+    robots:
+        The swarm sizes.
+    budget:
+        Seconds per size, or in total when ``shared``.
+    shared:
+        Share ``budget`` over the sizes in proportion to :math:`\\sqrt N`
+        (:func:`budget_share`); time a size does not use passes to the later ones.
+
+    Yields
+    ------
+    VerifyReport
+        One per size, in order.
+    """
+    sizes = tuple(robot_count(n) for n in robots)
+    remaining = budget
+    for k, n in enumerate(sizes):
+        share = budget
+        if shared:  # at least 1% of the planned share, should earlier sizes overrun
+            share = max(budget_share(remaining, sizes[k:]), 0.01 * budget_share(budget, sizes))
+        report = verify_design(design, n, dim, budget=share, seed=seed, counts=counts)
+        remaining = max(remaining - report.elapsed, 0.0)
+        yield report

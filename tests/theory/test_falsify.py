@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 import yaml
 
-from fuzzynsb.theory.falsify import counterexample_scenario, falsify_paper, search_vdot
+from fuzzynsb.theory.falsify import falsify_paper
+from fuzzynsb.theory.lyapunov import search_vdot
+from fuzzynsb.theory.results import counterexample_scenario
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

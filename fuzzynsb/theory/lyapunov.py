@@ -1,0 +1,174 @@
+"""Search (a) of the falsification engine: :math:`\\dot V \\ge 0` outside the paper's radius.
+
+Random configurations of several shapes (:func:`fuzzynsb.theory.simulation.start_configurations`)
+are scored by :math:`\\dot V` (:func:`fuzzynsb.theory.paper.vdot`), then the best are improved
+by local optimisation (L-BFGS-B, scipy) with the constraint
+:math:`\\sum\\lVert e_i\\rVert^2 \\ge \\kappa\\sigma^2` built in by rescaling. The budget is
+seconds, or a number of evaluations (:class:`~fuzzynsb.theory.results.Counts`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzynsb.io.validate import dimension, robot_count
+from fuzzynsb.theory.paper import DesignLike, paper_bound, readings, sum_sq, vdot
+from fuzzynsb.theory.results import Counterexample, VdotSearch, positions_tuple
+from fuzzynsb.theory.simulation import simulation_dt, start_configurations
+
+__all__ = ["search_vdot"]
+
+
+def _scaled(x: NDArray[np.float64], floor: float) -> NDArray[np.float64]:
+    """Centre ``x`` and scale it up (never down) until ``sum_sq >= floor``."""
+    e: NDArray[np.float64] = np.asarray(x - x.mean(axis=0), dtype=np.float64)
+    ss = float(np.sum(e * e))
+    if ss <= 0:
+        e = e + np.eye(e.shape[0], e.shape[1]) * 1e-9
+        ss = float(np.sum(e * e))
+    if ss < floor:
+        e = e * math.sqrt(floor / ss)
+    return e
+
+
+def search_vdot(
+    design: DesignLike,
+    robots: int,
+    dim: int = 2,
+    *,
+    budget: float = 5.0,
+    seed: int = 0,
+    kappa: float = 1.01,
+    vdot_margin: float = 0.0,
+    max_evaluations: int | None = None,
+) -> VdotSearch:
+    """Search (a): find :math:`\\sum\\lVert e\\rVert^2 > \\sigma^2` with :math:`\\dot V \\ge 0`.
+
+    .. math::
+
+        \\max_{p}\\ \\dot V(p) = -\\sum_{i<j} F(s_{ij}-d)\\,s_{ij}
+        \\quad\\text{s.t.}\\quad \\sum_i \\lVert e_i\\rVert^2 \\ge \\kappa\\,\\sigma^2 .
+
+    Parameters
+    ----------
+    design:
+        The design.
+    robots, dim:
+        ``N >= 2`` and ``n``.
+    budget:
+        Seconds (ignored when ``max_evaluations`` is given).
+    seed:
+        Random seed.
+    kappa:
+        Safety factor > 1 on the constraint, so a counterexample is strict.
+    vdot_margin:
+        A configuration counts only when :math:`\\dot V \\ge` this (default 0).
+    max_evaluations:
+        A budget in :math:`\\dot V` evaluations instead of seconds: the search then never
+        reads the clock, so its answer does not depend on the machine's load.
+
+    Returns
+    -------
+    VdotSearch
+    """
+    robot_count(robots)
+    dimension(dim)
+    from scipy.optimize import minimize
+
+    t0 = time.perf_counter()
+    rng = np.random.default_rng([seed, robots, dim, 1])
+    bound = paper_bound(design, robots)
+    sigma = bound.sigma
+    d = float(design.distance)
+    force = design.force
+    floor = kappa * sigma * sigma
+    if not math.isfinite(floor):
+        return VdotSearch("not-falsified", None, -math.inf, 0, time.perf_counter() - t0)
+    evals = 0
+    best_v = -math.inf
+    best_p: NDArray[np.float64] | None = None
+    best_label = ""
+    pool: list[tuple[float, str, NDArray[np.float64]]] = []
+
+    def score(x: NDArray[np.float64]) -> float:
+        nonlocal evals
+        evals += 1
+        return vdot(_scaled(x, floor), force, d)
+
+    def consider(v: float, label: str, x: NDArray[np.float64]) -> None:
+        nonlocal best_v, best_p, best_label
+        if v > best_v:
+            best_v, best_p, best_label = v, _scaled(x, floor), label
+
+    def spent(share: float) -> bool:
+        if max_evaluations is not None:
+            return evals >= share * max_evaluations
+        return time.perf_counter() - t0 >= share * budget
+
+    # random phase: ~30% of the budget
+    gen = start_configurations(robots, dim, d, rng)
+    scales = [0.02, 0.1, 0.3, 1.0, 3.0]
+    while not spent(0.3) or evals < 20:
+        label, x = next(gen)
+        x = x * scales[evals % len(scales)]
+        v = score(x)
+        pool.append((v, label, x))
+        consider(v, label, x)
+        if evals > 2000 or (evals >= 50 and best_v > vdot_margin):
+            break
+    pool.sort(key=lambda t: -t[0])
+    # local phase, only when random search found nothing
+    for _v0, label, x0 in pool[:20] if not best_v > vdot_margin else []:
+        if spent(1.0):
+            break
+        shape = x0.shape
+
+        def fun(z: NDArray[np.float64], shape: tuple[int, ...] = shape) -> float:
+            return -score(z.reshape(shape))
+
+        if max_evaluations is None:
+            short = budget - (time.perf_counter() - t0) <= 1
+            maxfun = 4000
+        else:
+            short, maxfun = False, max(min(4000, max_evaluations - evals), 1)
+        res = minimize(
+            fun,
+            x0.ravel(),
+            method="L-BFGS-B",
+            options={"maxiter": 5 if short else 60, "maxfun": maxfun},
+        )
+        z = np.asarray(res.x, dtype=np.float64).reshape(shape)
+        consider(-float(res.fun), label + "+lbfgs", z)
+        if best_v > vdot_margin:
+            break
+    elapsed = time.perf_counter() - t0
+    if best_p is None or not best_v >= vdot_margin:
+        return VdotSearch("not-falsified", None, best_v, evals, elapsed)
+    p = best_p
+    v = vdot(p, force, d)
+    ss = sum_sq(p)
+    if not (v >= vdot_margin and ss > sigma * sigma):
+        return VdotSearch("not-falsified", None, v, evals, elapsed)
+    cx = Counterexample(
+        kind="vdot",
+        reading="sum_sq",
+        robots=robots,
+        dim=dim,
+        sigma=sigma,
+        value=ss,
+        limit=sigma * sigma,
+        vdot=v,
+        start=best_label,
+        positions=positions_tuple(p),
+        final_positions=None,
+        dt=simulation_dt(design, robots),
+        steps=0,
+        converged=False,
+        max_speed=math.nan,
+        final=readings(p),
+    )
+    return VdotSearch("falsified", cx, v, evals, elapsed)
