@@ -18,6 +18,7 @@ forgery whose condition it also checks (all but the stated ``inward_speed``).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from fractions import Fraction as Q
@@ -43,7 +44,7 @@ class Force:
 
 def through(points: list[tuple[int, Q]], d: int = 10) -> Force:
     pcs = []
-    for (u0, f0), (u1, f1) in zip(points, points[1:], strict=False):
+    for (u0, f0), (u1, f1) in itertools.pairwise(points):
         m = (f1 - f0) / (u1 - u0)
         pcs.append(Piece(Q(u0), Q(u1), m, f0 - m * u0, Q(0), Q(1)))
     return Force(tuple(pcs), Q(d))
