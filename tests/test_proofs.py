@@ -9,6 +9,7 @@ from types import ModuleType
 import pytest
 
 from fuzzynsb.theory.lemmas import LEMMAS
+from fuzzynsb.theory.results import Counts
 
 ROOT = Path(__file__).resolve().parent.parent
 PROOFS = sorted((ROOT / "proofs").glob("lemma_*.py"))
@@ -30,7 +31,7 @@ def test_every_lemma_has_a_proof_module() -> None:
 @pytest.mark.parametrize("path", PROOFS, ids=[p.stem for p in PROOFS])
 def test_proof_obligation(path: Path, paper) -> None:  # type: ignore[no-untyped-def]
     mod = _load(path)
-    res = mod.check(paper, robots=30, dim=2, budget=2.0, seed=0)
+    res = mod.check(paper, robots=30, dim=2, seed=0, counts=Counts(100, 6, 1000, 1))
     assert res.status == mod.LEMMA.expected, res.detail
     if res.status == "fails":
         # a false lemma carries its counterexample

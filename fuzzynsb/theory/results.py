@@ -47,7 +47,8 @@ class Counts:
         :math:`\\dot V` evaluations of the Lyapunov search (random phase and local
         optimisation together).
     runs:
-        Simulations of the simulation search (a continued adversarial start counts once).
+        Simulations of the simulation search; the adversarial starts always run, so this
+        caps the random ones after them (a continued start counts once).
     steps:
         Euler steps of one simulation piece; an adversarial start that has not converged is
         continued from where it stopped, up to ``continued`` pieces in all.

@@ -11,9 +11,13 @@ import yaml
 
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.lyapunov import search_vdot
-from fuzzynsb.theory.results import counterexample_scenario
+from fuzzynsb.theory.results import Counts, counterexample_scenario
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+#: Search budgets in counts, not seconds: the same result on a loaded machine.
+SHORT = Counts(evaluations=100, runs=6, steps=1000, continued=1)
+SMALL_SWARM = Counts(evaluations=100, runs=6, steps=5000, continued=1)
 
 
 def _vdot_ref(p: np.ndarray, design) -> float:  # type: ignore[no-untyped-def]
@@ -29,11 +33,11 @@ def _vdot_ref(p: np.ndarray, design) -> float:  # type: ignore[no-untyped-def]
 
 @pytest.fixture(scope="module")
 def result30(paper):  # type: ignore[no-untyped-def]
-    return falsify_paper(paper, 30, 2, budget=4.0, seed=1)
+    return falsify_paper(paper, 30, 2, seed=1, counts=SHORT)
 
 
 def test_vdot_counterexample_rechecked(paper) -> None:  # type: ignore[no-untyped-def]
-    vs = search_vdot(paper, 30, 2, budget=1.0, seed=0)
+    vs = search_vdot(paper, 30, 2, seed=0, max_evaluations=100)
     assert vs.status == "falsified"
     cx = vs.counterexample
     assert cx is not None
@@ -75,7 +79,7 @@ def test_simulation_counterexample_converged(result30) -> None:  # type: ignore[
 
 def test_small_swarm_not_falsified(paper) -> None:  # type: ignore[no-untyped-def]
     # N = 2: sigma = 50/sqrt(2) = 35.4, equilibrium at distance d = 10: nothing to find
-    res = falsify_paper(paper, 2, 2, budget=1.0, seed=0)
+    res = falsify_paper(paper, 2, 2, seed=0, counts=SMALL_SWARM)
     assert res.status == "not-falsified"
     assert all(v.counterexample is None for v in res.readings.values())
     assert res.observed["diameter"] == pytest.approx(10.0, abs=1e-3)
@@ -98,3 +102,23 @@ def test_scenario_replays(result30, tmp_path: Path) -> None:  # type: ignore[no-
     if cx.kind == "simulation":
         assert metrics["sum_sq"] == pytest.approx(cx.value, rel=1e-3)
     assert metrics["robots"] == 30
+
+
+def test_count_budget_is_reproducible(paper, result30) -> None:  # type: ignore[no-untyped-def]
+    """On counts the engine never reads the clock: a second run finds exactly the same."""
+    again = falsify_paper(paper, 30, 2, seed=1, counts=SHORT)
+    assert again.counts == SHORT
+    assert [(o.start, o.steps, o.converged) for o in again.observations] == [
+        (o.start, o.steps, o.converged) for o in result30.observations
+    ]
+    assert again.observed == result30.observed
+    assert all(o.steps <= SHORT.steps * SHORT.continued for o in again.observations)
+    one, two = (search_vdot(paper, 30, 2, seed=0, max_evaluations=100) for _ in range(2))
+    assert (one.evaluations, one.best_vdot) == (two.evaluations, two.best_vdot)
+    assert one.counterexample is not None and two.counterexample is not None
+    assert one.counterexample.positions == two.counterexample.positions
+
+
+def test_counts_are_validated() -> None:
+    with pytest.raises(ValueError, match="steps"):
+        Counts(steps=0)

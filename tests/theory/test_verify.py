@@ -12,6 +12,7 @@ import yaml
 
 from fuzzynsb.cli import main
 from fuzzynsb.fuzzy.design import load_design
+from fuzzynsb.theory.results import Counts
 from fuzzynsb.theory.verify import split_budget, verify_design
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -27,7 +28,7 @@ def test_split_budget_sums() -> None:
 
 def test_report_keys_and_consistency() -> None:
     design = load_design(EXAMPLES / "paper.yaml")
-    rep = verify_design(design, 10, 2, budget=2.0, seed=0)
+    rep = verify_design(design, 10, 2, seed=0, counts=Counts(100, 6, 5000, 2))
     d = rep.to_dict()
     assert set(d) >= KEYS
     assert set(d["paper"]["readings"]) == {"sum_sq", "max_radius", "diameter"}
