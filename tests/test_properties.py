@@ -6,8 +6,10 @@ under ``ci`` (25 examples), proportionally more under ``thorough`` (1000: 40 k),
 the profile's own count; the other properties use the profile's count.
 
 Independent references: the farthest-robot velocities are computed with a numpy eq. (8)
-written here and the force as ``np.interp`` through the design's breakpoints (the strategies
-build partitions of unity, for which eq. (3) is that interpolation, constant outside).
+written here and the force by eq. (3) (centre-average) from the sets' parameters, with
+membership formulas written here. The designs are of every kind the strategies build
+(``DESIGN_KINDS``: monotone partitions of unity, non-monotone centres, and overlapping
+trapezoids, where F is linear-fractional).
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
 from fuzzynsb.fuzzy.design import build_design, load_design
 from fuzzynsb.fuzzy.rules import partition_spec
-from fuzzynsb.fuzzy.strategies import designs
+from fuzzynsb.fuzzy.strategies import DESIGN_KINDS, designs
 from fuzzynsb.swarm.dynamics import aggregate, aggregation_velocity
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.results import Counts
@@ -45,9 +47,25 @@ def _n(ci_examples: int) -> int:
     return max(1, min(base, ci_examples * base // 25))
 
 
+def _membership_ref(params: tuple[float, ...], x: np.ndarray) -> np.ndarray:
+    """trimf (a, b, c) / trapmf (a, b, c, d) by their textbook formula; shoulders allowed."""
+    a, b, c, d = (params[0], params[1], params[1], params[2]) if len(params) == 3 else params
+    with np.errstate(divide="ignore", invalid="ignore"):
+        left = np.where(x >= b, 1.0, np.where(b > a, (x - a) / (b - a), 0.0))
+        right = np.where(x <= c, 1.0, np.where(d > c, (d - x) / (d - c), 0.0))
+    return np.clip(np.minimum(left, right), 0.0, 1.0)
+
+
 def _force_ref(design: Any, u: np.ndarray) -> np.ndarray:
-    """F by interpolation through (u_k, a_k), constant outside (partition-of-unity designs)."""
-    return np.interp(u, design.peaks, design.centers)
+    """Eq. (3), centre-average: F = sum mu_k a_k / sum mu_k, constant outside the universe.
+
+    Written from the sets' parameters alone (not from ``design.pieces``); for a partition of
+    unity it is the interpolation through (u_k, a_k)."""
+    lo, hi = design.universe
+    x = np.clip(np.asarray(u, dtype=float), lo, hi)
+    mus = [_membership_ref(t.params, x) for t in design.spec.input.terms]
+    num = sum(m * a for m, a in zip(mus, design.centers, strict=True))
+    return np.asarray(num / sum(mus), dtype=float)
 
 
 def _velocity_ref(design: Any, p: np.ndarray) -> np.ndarray:
@@ -109,7 +127,7 @@ _N2_AT_RSTAR = build_design(
 
 
 @settings(max_examples=_n(8))
-@given(design=designs(), robots=robots_st, dim=dims_st, seed=seeds_st)
+@given(design=designs(kinds=DESIGN_KINDS), robots=robots_st, dim=dims_st, seed=seeds_st)
 @example(design=_N2_AT_RSTAR, robots=2, dim=2, seed=0)
 def test_simulated_radius_within_certified(design: Any, robots: int, dim: int, seed: int) -> None:
     cert = certify_radius(design, robots=robots, dim=dim)
@@ -141,7 +159,7 @@ def test_simulated_radius_within_certified(design: Any, robots: int, dim: int, s
         assert r_end <= max(r0, r_star) + dt * robots * 2 * max(map(abs, design.centers))
 
 
-@given(design=designs(), robots=robots_st, dim=dims_st, seed=seeds_st)
+@given(design=designs(kinds=DESIGN_KINDS), robots=robots_st, dim=dims_st, seed=seeds_st)
 def test_farthest_robot_moves_inward(design: Any, robots: int, dim: int, seed: int) -> None:
     cert = certify_radius(design, robots=robots, dim=dim)
     if cert.status != "proved" or cert.bound is None:
@@ -180,7 +198,7 @@ def test_farthest_robot_moves_inward(design: Any, robots: int, dim: int, seed: i
     assert checked >= len(shapes)
 
 
-@given(design=designs(), robots=st.integers(3, 30), seed=seeds_st)
+@given(design=designs(kinds=DESIGN_KINDS), robots=st.integers(3, 30), seed=seeds_st)
 def test_vdot_negative_where_v_statement_says(design: Any, robots: int, seed: int) -> None:
     b = vdot_sum_sq_bound(design, robots)
     if b.status != "proved" or b.bound_sum_sq is None:
@@ -194,7 +212,7 @@ def test_vdot_negative_where_v_statement_says(design: Any, robots: int, seed: in
     assert _vdot_closed(e, design) < 0
 
 
-@given(design=designs(), robots=robots_st, dim=dims_st, seed=seeds_st)
+@given(design=designs(kinds=DESIGN_KINDS), robots=robots_st, dim=dims_st, seed=seeds_st)
 def test_vdot_identity_vs_finite_difference(design: Any, robots: int, dim: int, seed: int) -> None:
     rng = np.random.default_rng(seed)
     d = design.distance

@@ -1,14 +1,23 @@
 """Hypothesis strategies that *build* valid designs (no filtering), for your own tests.
 
-Every drawn design satisfies eq. (4) by construction: breakpoints are sorted with the middle
-one at 0 and the first at or below ``-d``; centres are negative and increasing on the
-repulsion side, zero in the middle, positive and increasing on the attraction side. All numbers
-are small rationals, so the designs have exact descriptions.
+Every drawn design satisfies the sign pattern of eq. (4) by construction: breakpoints are
+sorted with the middle one at 0 and the first at or below ``-d``; centres are negative on the
+repulsion side, zero in the middle and positive on the attraction side. All numbers are small
+rationals, so the designs have exact descriptions. :func:`designs` draws the kinds it is
+asked for (``kinds``; all three are :data:`DESIGN_KINDS`, the default is ``("partition",)``):
+
+* ``"partition"`` -- triangular sets forming a partition of unity, centres increasing
+  (:math:`F` piecewise linear and non-decreasing);
+* ``"non-monotone"`` -- the same sets, but the attraction centres dip once (:math:`F` rises,
+  falls, rises again), so at least two attraction sets;
+* ``"trapezoids"`` -- trapezoidal input sets whose plateaus overlap their neighbours' slopes,
+  so the memberships do not sum to one and :math:`F` is piecewise *linear-fractional*
+  (centres increasing, or dipping like ``"non-monotone"``).
 
 Examples
 --------
 >>> from hypothesis import given
->>> @given(designs())
+>>> @given(designs(kinds=DESIGN_KINDS))
 ... def test_force_is_bounded(design):
 ...     ...
 """
@@ -17,15 +26,27 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from fractions import Fraction
+from typing import Literal
 
-import numpy as np
 from hypothesis import strategies as st
-from numpy.typing import NDArray
 
 from fuzzynsb.fuzzy.design import Design, build_design
-from fuzzynsb.fuzzy.rules import RuleSpec, partition_spec
+from fuzzynsb.fuzzy.rules import RuleSpec, parse_rules, partition_spec
 
-__all__ = ["configurations", "designs", "partition_points", "partition_specs"]
+__all__ = [
+    "DESIGN_KINDS",
+    "DesignKind",
+    "designs",
+    "partition_points",
+    "partition_specs",
+    "trapezoid_specs",
+]
+
+#: What :func:`designs` can draw.
+DesignKind = Literal["partition", "non-monotone", "trapezoids"]
+
+#: Every kind :func:`designs` can draw.
+DESIGN_KINDS: tuple[DesignKind, ...] = ("partition", "non-monotone", "trapezoids")
 
 
 def _increasing(weights: Sequence[int], start: Fraction, stop: Fraction) -> list[Fraction]:
@@ -45,9 +66,16 @@ def partition_points(
     *,
     nf: st.SearchStrategy[int] | None = None,
     distance: st.SearchStrategy[Fraction] | None = None,
+    monotone: bool = True,
 ) -> tuple[list[Fraction], list[Fraction], Fraction]:
-    """Draw ``(u, a, d)`` for a valid monotone partition design with exact rationals."""
+    """Draw ``(u, a, d)`` for a valid partition design with exact rationals.
+
+    With ``monotone=False`` the attraction centres are not increasing: one of them exceeds
+    the next (``N_f`` is then at least 2, the least that allows it).
+    """
     n = draw(nf if nf is not None else st.integers(1, 4))
+    if not monotone:
+        n = max(n, 2)
     d = draw(distance if distance is not None else st.integers(2, 60).map(lambda k: Fraction(k, 2)))
     # input breakpoints: u_1 <= -d < ... < 0 < ... < beta_b
     extra = draw(st.sampled_from([Fraction(0), Fraction(1, 4), Fraction(1, 2), Fraction(1)]))
@@ -69,6 +97,9 @@ def partition_points(
     aa = draw(st.lists(st.integers(1, 5), min_size=n, max_size=n))
     a_rep = [-a_min, *_increasing(ra, -a_min, Fraction(0))]
     a_att = [*_increasing(aa, Fraction(0), a_max), a_max]
+    if not monotone:  # centre k rises above centre k + 1: F dips on the attraction side
+        k = draw(st.integers(0, n - 2))
+        a_att[k] = a_att[k + 1] + draw(st.integers(1, 8).map(lambda j: Fraction(j, 8)))
     a = [*a_rep, Fraction(0), *a_att]
     return u, a, d
 
@@ -79,10 +110,69 @@ def partition_specs(
     *,
     nf: st.SearchStrategy[int] | None = None,
     distance: st.SearchStrategy[Fraction] | None = None,
+    monotone: bool = True,
 ) -> RuleSpec:
     """Draw a validated partition-of-unity :class:`~fuzzynsb.fuzzy.rules.RuleSpec`."""
-    u, a, d = draw(partition_points(nf=nf, distance=distance))
+    u, a, d = draw(partition_points(nf=nf, distance=distance, monotone=monotone))
     return partition_spec(u, a, distance=d)
+
+
+def _trap(a: Fraction, b: Fraction, c: Fraction, e: Fraction) -> list[object]:
+    return ["trapmf", a, b, c, e]
+
+
+@st.composite
+def trapezoid_specs(
+    draw: st.DrawFn,
+    *,
+    nf: st.SearchStrategy[int] | None = None,
+    distance: st.SearchStrategy[Fraction] | None = None,
+    monotone: bool = True,
+) -> RuleSpec:
+    """Draw a centre-average :class:`~fuzzynsb.fuzzy.rules.RuleSpec` with trapezoidal sets.
+
+    Input set :math:`k` rises from breakpoint :math:`u_{k-1}` to a plateau centred on
+    :math:`u_k` and falls to :math:`u_{k+1}`; the plateau reaches a drawn fraction of the way
+    to the nearer neighbour (0 or 1/4; 1/4 or 1/2 for the middle set, so there is always
+    one), and where it overlaps a neighbour's slope the memberships sum to more than one and
+    :math:`F` is linear-fractional there. Output set
+    :math:`k` is a trapezoid whose plateau is centred on the partition centre :math:`a_k`.
+    Every input is covered (set :math:`k` is positive on :math:`(u_{k-1}, u_{k+1})`).
+    """
+    u, a, d = draw(partition_points(nf=nf, distance=distance, monotone=monotone))
+    m = len(u) - 1
+    inputs: dict[str, list[object]] = {}
+    for k in range(m + 1):
+        lo = u[k - 1] if k > 0 else u[0]
+        hi = u[k + 1] if k < m else u[m]
+        # the middle set always has a plateau, so the sets are never a partition of unity
+        shares = [Fraction(1, 4), Fraction(1, 2)] if 2 * k == m else [Fraction(0), Fraction(1, 4)]
+        if k == 0:
+            h = (hi - u[0]) * draw(st.sampled_from(shares))
+            inputs[f"B{k + 1}"] = _trap(u[0], u[0], u[0] + h, hi)
+        elif k == m:
+            h = (u[m] - lo) * draw(st.sampled_from(shares))
+            inputs[f"B{k + 1}"] = _trap(lo, u[m] - h, u[m], u[m])
+        else:
+            h = min(u[k] - lo, hi - u[k]) * draw(st.sampled_from(shares))
+            inputs[f"B{k + 1}"] = _trap(lo, u[k] - h, u[k] + h, hi)
+    spread = max(a) - min(a)
+    outputs = {
+        f"A{k + 1}": _trap(ak - spread / 4, ak - spread / 8, ak + spread / 8, ak + spread / 4)
+        for k, ak in enumerate(a)
+    }
+    return parse_rules(
+        {
+            "distance": d,
+            "defuzzify": "center-average",
+            "input": {"universe": [u[0], u[m]], "terms": inputs},
+            "output": {
+                "universe": [min(a) - spread / 4, max(a) + spread / 4],
+                "terms": outputs,
+            },
+            "rules": [[f"B{k + 1}", f"A{k + 1}"] for k in range(m + 1)],
+        }
+    )
 
 
 @st.composite
@@ -91,18 +181,18 @@ def designs(
     *,
     nf: st.SearchStrategy[int] | None = None,
     distance: st.SearchStrategy[Fraction] | None = None,
+    kinds: Sequence[DesignKind] = ("partition",),
 ) -> Design:
-    """Draw a compiled :class:`~fuzzynsb.fuzzy.design.Design` (centre-average, exact pieces)."""
-    return build_design(draw(partition_specs(nf=nf, distance=distance)))
+    """Draw a compiled :class:`~fuzzynsb.fuzzy.design.Design` (centre-average, exact pieces).
 
-
-@st.composite
-def configurations(
-    draw: st.DrawFn, *, robots: int, dim: int, scale: float = 10.0
-) -> NDArray[np.float64]:
-    """Draw ``(robots, dim)`` uniform positions in a box of side ``scale*robots**(1/dim)``."""
-    side = scale * robots ** (1.0 / dim)
-    seed = draw(st.integers(0, 2**32 - 1))
-    rng = np.random.default_rng(seed)
-    pts = rng.uniform(0.0, side, size=(robots, dim))
-    return np.asarray(pts, dtype=np.float64)
+    ``kinds`` says what may be drawn (see the module docstring): the default gives the
+    monotone partitions of unity only, ``kinds=DESIGN_KINDS`` also non-monotone and
+    linear-fractional designs.
+    """
+    kind = draw(st.sampled_from(list(kinds)))
+    if kind == "partition":
+        return build_design(draw(partition_specs(nf=nf, distance=distance)))
+    if kind == "non-monotone":
+        return build_design(draw(partition_specs(nf=nf, distance=distance, monotone=False)))
+    monotone = draw(st.booleans())
+    return build_design(draw(trapezoid_specs(nf=nf, distance=distance, monotone=monotone)))
