@@ -1,6 +1,7 @@
 """Benchmark: time to certify R*(N), against a float baseline measured in the same run.
 
-Baseline (named ``float-grid``): a plain numpy float evaluation of the notes' m_R on a
+Baseline (named ``float-grid``): a plain numpy float evaluation of the envelope bound m_R
+(``docs/certificate.rst``, Step 2) on a
 400 x 400 feasible (t, s) grid at ONE radius plus its lower convex hull at N R/(N-1)
 -- i.e. a single non-rigorous grid evaluation of the quantity the certificate proves
 for all radii at once. The ratio printed is certificate time / baseline time.

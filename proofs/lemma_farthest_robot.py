@@ -1,10 +1,11 @@
-"""The corrected bound R*(N) (theory notes section 5).
+"""The corrected bound R*(N) (docs/certificate.rst).
 
 Statement
     Whenever max_i |e_i| >= R*(N), every farthest robot moves inward at a certified speed.
 Check
-    fuzzynsb.bounds.farthest.certify_radius builds the certificate; check_certificate and
-    fuzzynsb.theory.symbolic.recheck_certificate (sympy, independent) re-check it exactly.
+    fuzzynsb.bounds.farthest.certify_radius builds the certificate;
+    fuzzynsb.bounds.check.check_certificate and fuzzynsb.bounds.recheck.recheck_certificate
+    (sympy, independent) re-check it exactly.
 
 Run: ``python proofs/lemma_farthest_robot.py [RULES.yaml] [N]`` (defaults: examples/paper.yaml,
 30).

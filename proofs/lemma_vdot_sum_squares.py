@@ -3,7 +3,7 @@
 Statement
     V' < 0 whenever sum |e_i|^2 > B(N) (B grows like N^2).
 Check
-    Exact rational constants from the pieces of F; see fuzzynsb.theory.symbolic.VdotBound.
+    Exact rational constants from the pieces of F; see fuzzynsb.bounds.vbound.VdotBound.
 
 Run: ``python proofs/lemma_vdot_sum_squares.py [RULES.yaml] [N]`` (defaults:
 examples/paper.yaml, 30).

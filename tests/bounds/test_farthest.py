@@ -5,7 +5,7 @@ Independent references used here:
 * ``force_np`` / ``velocity_np``: a separate numpy implementation of F (``np.interp`` through
   the breakpoints) and of eq. (8), written in this file;
 * brute-force minimisation of ``t g(s)`` over dense feasible ``(t, s)`` grids and a grid lower
-  convex hull (notes §5), also written here;
+  convex hull (the envelope bound of ``docs/certificate.rst``, Step 2), also written here;
 * tampered certificates, which the exact checker must reject.
 """
 
@@ -85,13 +85,13 @@ def paper_certs() -> dict[int, RadiusCertificate]:
     return {n: certify_radius(PAPER, robots=n) for n in (2, 10, 30, 100)}
 
 
-def test_notes_design_finite_and_plausible(paper_certs: dict[int, RadiusCertificate]) -> None:
+def test_paper_design_finite_and_plausible(paper_certs: dict[int, RadiusCertificate]) -> None:
     for n in (10, 30, 100):
         c = paper_certs[n]
         assert c.status == "proved" and c.checked, c.reason
         assert c.bound is not None and c.bound_exact is not None
         assert Fraction(c.bound) >= c.bound_exact
-        # the notes' rough grid trial gave about 24 / 28 / 29; simulations end near 10
+        # a rough float grid trial gives about 24 / 28 / 29; simulations end near 10
         assert 15.0 < c.bound < 40.0
         assert c.robots == n and c.dim == 2 and c.tail_from == c.cells[-1].r_lo
     # two robots: the only neighbour is the antipode (t = s = 2R): bound is d/2

@@ -36,7 +36,7 @@ def test_constants_paper_design(paper) -> None:  # type: ignore[no-untyped-def]
 
 @pytest.mark.parametrize(
     ("robots", "sigma"),
-    # Table 1 rows that reproduce (N = 10, 20 with d = 10, alpha = 0.02), and notes §3 values
+    # Table 1 rows that reproduce (N = 10, 20 with d = 10, alpha = 0.02), and the paper design
     [(10, 15.81), (30, 9.13), (100, 5.00)],
 )
 def test_sigma_values(paper, robots: int, sigma: float) -> None:  # type: ignore[no-untyped-def]
@@ -64,7 +64,7 @@ def test_sigma_against_table1(
     """Designs with the Table's constants (|A_min| = beta / d, attraction slope alpha).
 
     The four N = 10, 20 rows reproduce to the printed precision; the two N = 30 rows do not
-    (theory notes §3: 8.77 and 25.23 printed, 8.28 and 25.12 from the formula).
+    (8.77 and 25.23 printed, 8.28 and 25.12 from the formula).
     """
     a_min = -Fraction(beta) / dist
     top = Fraction(alpha) * 50  # one attraction segment of slope alpha on [0, 50]
