@@ -11,6 +11,8 @@ unless an exact check has passed.
 May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`, numpy, sympy.
 """
 
+# Explicit re-exports (``import X as X``) of the public API; the names are documented on
+# their own modules' pages, so there is no ``__all__`` here to list them a second time.
 from fuzzynsb.bounds.certificate import THEOREM as THEOREM
 from fuzzynsb.bounds.certificate import CertCell as CertCell
 from fuzzynsb.bounds.certificate import ExactForce as ExactForce
@@ -24,19 +26,3 @@ from fuzzynsb.bounds.recheck import CertificateRecheck as CertificateRecheck
 from fuzzynsb.bounds.recheck import recheck_certificate as recheck_certificate
 from fuzzynsb.bounds.vbound import VdotBound as VdotBound
 from fuzzynsb.bounds.vbound import vdot_sum_sq_bound as vdot_sum_sq_bound
-
-__all__ = [
-    "THEOREM",
-    "CertCell",
-    "CertificateRecheck",
-    "ExactForce",
-    "PieceLike",
-    "RadiusCertificate",
-    "VdotBound",
-    "certify_radius",
-    "check_certificate",
-    "closed_form_tail_radius",
-    "recheck_certificate",
-    "usable_pieces",
-    "vdot_sum_sq_bound",
-]

@@ -12,6 +12,8 @@ May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`,
 :mod:`fuzzynsb.bounds`, :mod:`fuzzynsb.swarm`, numpy, scipy, sympy.
 """
 
+# Explicit re-exports (``import X as X``) of the public API; the names are documented on
+# their own modules' pages, so there is no ``__all__`` here to list them a second time.
 from fuzzynsb.theory.falsify import falsify_paper as falsify_paper
 from fuzzynsb.theory.lemmas import LEMMAS as LEMMAS
 from fuzzynsb.theory.lemmas import Lemma as Lemma
@@ -35,29 +37,3 @@ from fuzzynsb.theory.simulation import simulation_dt as simulation_dt
 from fuzzynsb.theory.verify import VerifyReport as VerifyReport
 from fuzzynsb.theory.verify import verify_design as verify_design
 from fuzzynsb.theory.verify import verify_sizes as verify_sizes
-
-__all__ = [
-    "LEMMAS",
-    "READINGS",
-    "Counterexample",
-    "Counts",
-    "FalsificationResult",
-    "Lemma",
-    "LemmaContext",
-    "LemmaResult",
-    "PaperBound",
-    "Reading",
-    "VerifyReport",
-    "counterexample_scenario",
-    "falsify_paper",
-    "paper_bound",
-    "paper_sigma",
-    "reading_values",
-    "run_lemmas",
-    "search_vdot",
-    "simulate_starts",
-    "simulation_dt",
-    "vdot",
-    "verify_design",
-    "verify_sizes",
-]

@@ -27,7 +27,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, Literal, Protocol
+from typing import Literal, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -67,7 +67,7 @@ class DesignLike(Protocol):
     @property
     def centers(self) -> tuple[float, ...]: ...  # pragma: no cover
 
-    def force(self, u: Any) -> NDArray[np.float64]: ...  # pragma: no cover
+    def force(self, u: ArrayLike) -> NDArray[np.float64]: ...  # pragma: no cover
 
 
 @dataclass(frozen=True)
@@ -344,7 +344,9 @@ def reading_values(positions: ArrayLike, sigma: float) -> dict[str, tuple[float,
     return out
 
 
-def vdot(positions: ArrayLike, force: Callable[[Any], Any], distance: float) -> float:
+def vdot(
+    positions: ArrayLike, force: Callable[[NDArray[np.float64]], ArrayLike], distance: float
+) -> float:
     """:math:`\\dot V = -\\tfrac12 \\sum_i \\sum_{j \\ne i} F(s_{ij} - d)\\, s_{ij}`.
 
     The closed form of eq. (14) (proved in :mod:`fuzzynsb.theory.symbolic`), evaluated over pairs
