@@ -2,17 +2,19 @@
 
 For one swarm size :func:`verify_design` runs, in order,
 
-1. the proof obligations of :mod:`fuzzynsb.theory.lemmas` (symbolic identities once, the rest per
-   N);
+1. :func:`fuzzynsb.bounds.farthest.certify_radius`, then
+   :func:`~fuzzynsb.bounds.check.check_certificate` and the independent sympy re-check
+   (:func:`fuzzynsb.bounds.recheck.recheck_certificate`) on its certificate;
 2. the falsification engine (:func:`fuzzynsb.theory.falsify.falsify_paper`) against the paper's
-   :math:`\\sigma` under the three readings, within the budget;
-3. :func:`fuzzynsb.bounds.farthest.certify_radius` +
-   :func:`~fuzzynsb.bounds.farthest.check_certificate` +
-   the independent sympy re-check (:func:`fuzzynsb.theory.symbolic.recheck_certificate`);
-4. the V-based statement (:func:`fuzzynsb.theory.symbolic.vdot_sum_sq_bound`);
+   :math:`\\sigma` under the three readings, within the budget (seconds, or
+   :class:`~fuzzynsb.theory.results.Counts`);
+3. the V-based statement (:func:`fuzzynsb.bounds.vbound.vdot_sum_sq_bound`);
+4. the proof obligations of :mod:`fuzzynsb.theory.lemmas` (symbolic identities once, the rest per
+   N), handed the results of 1-3 so that nothing is computed twice;
 
 and reports the worst radius observed in converged simulations and the tightness
-:math:`R^*/\\text{observed}`.
+:math:`R^*/\\text{observed}`. :func:`verify_sizes` does this for several sizes, sharing one
+budget over them (:func:`budget_share`).
 """
 
 from __future__ import annotations
