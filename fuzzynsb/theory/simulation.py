@@ -171,6 +171,7 @@ def simulate_starts(
         aggregate(queue[0][1], force, d, dt=dt, max_steps=20, tol=0.0)
         per_step = max((time.perf_counter() - probe) / 20.0, 1e-7)
     longest = 2_000_000 if counts is None else counts.steps * counts.continued
+    failed = 0
     while True:
         remaining = budget - (time.perf_counter() - t0) if counts is None else math.inf
         if remaining <= 0 or (max_runs is not None and len(out) >= max_runs and not queue):
@@ -197,7 +198,10 @@ def simulate_starts(
         t_run = time.perf_counter()
         try:
             run = aggregate(cur, force, d, dt=dt, max_steps=steps, tol=tol)
-        except SimulationError:
+        except SimulationError:  # a run that blew up is not an observation
+            failed += 1
+            if counts is not None and failed >= counts.runs:
+                break  # on counts nothing else would end a stream of failing runs
             continue
         if run.steps >= 200:  # track the step cost (the 20-step probe is optimistic)
             per_step = 0.5 * per_step + 0.5 * (time.perf_counter() - t_run) / run.steps
