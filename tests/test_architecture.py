@@ -31,13 +31,7 @@ RANK = {name: i for i, layer in enumerate(LAYERS) for name in layer}
 MAX_LINES = 600
 
 #: Modules still over :data:`MAX_LINES` while they are being split (must only shrink).
-OVERSIZE: frozenset[str] = frozenset(
-    {
-        "fuzzynsb/bounds/farthest.py",
-        "fuzzynsb/theory/falsify.py",
-        "fuzzynsb/theory/symbolic.py",
-    }
-)
+OVERSIZE: frozenset[str] = frozenset({})
 #: Known module import cycles while they are being removed (must only shrink).
 CYCLES: frozenset[frozenset[str]] = frozenset()
 

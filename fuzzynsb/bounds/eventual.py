@@ -42,7 +42,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Literal
 
-from fuzzynsb.bounds.farthest import ExactForce, PieceLike, RadiusCertificate
+from fuzzynsb.bounds.certificate import ExactForce, PieceLike, RadiusCertificate
 from fuzzynsb.bounds.polynomial import (
     Poly,
     bernstein_positive,

@@ -29,6 +29,7 @@ from fractions import Fraction
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzynsb.bounds.certificate import ExactForce, RadiusCertificate
 from fuzzynsb.bounds.eventual import (
     BernsteinDecider,
     EventualCertificate,
@@ -45,7 +46,6 @@ from fuzzynsb.bounds.eventual import (
     sqrt_up,
     w_poly,
 )
-from fuzzynsb.bounds.farthest import ExactForce, RadiusCertificate
 
 __all__ = ["certify_eventual"]
 

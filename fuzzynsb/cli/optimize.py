@@ -277,7 +277,7 @@ def run(args: argparse.Namespace) -> int:
     result = optimize_design(design, options=OptimizeOptions(**values))
     written: str | None = None
     if args.output and result.yaml is not None and result.design is not None:
-        from fuzzynsb.bounds.farthest import check_certificate
+        from fuzzynsb.bounds import check_certificate
 
         write_text(args.output, result.yaml)
         back = load_design(args.output)

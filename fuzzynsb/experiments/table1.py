@@ -123,7 +123,7 @@ class Table1Row:
     certified_exact:
         :math:`R^*` as a rational, ``None`` unless proved.
     certificate_status, certificate_theorem, certificate_reason:
-        From :class:`fuzzynsb.bounds.farthest.RadiusCertificate`.
+        From :class:`fuzzynsb.bounds.certificate.RadiusCertificate`.
     printed:
         The paper's own row, or ``None``.
     """
@@ -277,7 +277,7 @@ class RowCertificate:
     bound, bound_exact:
         :math:`R^*` (rounded up) and as a rational; both ``None`` unless proved.
     status, theorem, reason:
-        From :class:`fuzzynsb.bounds.farthest.RadiusCertificate`.
+        From :class:`fuzzynsb.bounds.certificate.RadiusCertificate`.
     """
 
     bound: float | None

@@ -6,7 +6,9 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from fuzzynsb.bounds.farthest import RadiusCertificate, certify_radius, check_certificate
+from fuzzynsb.bounds.certificate import RadiusCertificate
+from fuzzynsb.bounds.check import check_certificate
+from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.fuzzy.constants import derive_constants, fraction_str
 from fuzzynsb.fuzzy.design import Design
 from fuzzynsb.fuzzy.spec import RuleSpec
@@ -30,7 +32,7 @@ class DesignSummary:
     bound, bound_exact:
         Certified :math:`R^*` (``None`` when not proved) and its exact value as a string.
     checked:
-        Whether :func:`fuzzynsb.bounds.farthest.check_certificate` passed on this design.
+        Whether :func:`fuzzynsb.bounds.check.check_certificate` passed on this design.
     sigma:
         The paper's :math:`\\sigma` for the same :math:`N` (``None`` when undefined:
         :math:`\\alpha = \\min(G_{a\\min}, |A_{\\min}|) \\le 0`, e.g. a flat attraction
@@ -90,7 +92,7 @@ def certified_bound(design: Design, *, robots: int, dim: int = 2) -> float | Non
 
 def summarize(design: Design, *, robots: int, dim: int = 2) -> DesignSummary:
     """Certify ``design`` (:func:`~fuzzynsb.bounds.farthest.certify_radius` and
-    :func:`~fuzzynsb.bounds.farthest.check_certificate`, the path of ``fuzzynsb verify``) and
+    :func:`~fuzzynsb.bounds.check.check_certificate`, the path of ``fuzzynsb verify``) and
     collect the paper's constants and :math:`\\sigma`."""
     cert = certify_radius(design, robots=robots, dim=dim)
     checked = cert.status == "proved" and check_certificate(cert, design)

@@ -26,7 +26,7 @@ design constraints. Bisection over :math:`R` finds the smallest :math:`R` with
 :math:`\mu > 0`. That LP is only a *proposal*: the proposed centres are rounded to short
 decimals, written as a rules file, parsed back exactly as ``fuzzynsb verify`` parses a file,
 and certified by :func:`fuzzynsb.bounds.farthest.certify_radius` plus
-:func:`fuzzynsb.bounds.farthest.check_certificate`. Only that certified number is reported as
+:func:`fuzzynsb.bounds.check.check_certificate`. Only that certified number is reported as
 :math:`R^*`; if it is not below the input's certified :math:`R^*` (and the input satisfies
 the constraints), the input design is returned unchanged.
 
