@@ -52,6 +52,7 @@ from fuzzynsb.bounds.polynomial import (
     poly_trim,
     sturm_positive,
 )
+from fuzzynsb.bounds.vbound import VdotBound
 
 __all__ = [
     "ASSUMPTIONS",
@@ -63,6 +64,7 @@ __all__ = [
     "SPart",
     "Segment",
     "Stage",
+    "Start",
     "SturmDecider",
     "WStep",
     "check_eventual",
@@ -71,6 +73,7 @@ __all__ = [
     "part_failures",
     "segments_in_s",
     "sqrt_up",
+    "start_radius",
     "w_poly",
 ]
 
@@ -81,7 +84,8 @@ THEOREM = "eventual radius: sum-of-squares / farthest-robot bootstrap (docs/even
 #: What the eventual theorem assumes of a solution, in words (reported with every bound).
 ASSUMPTIONS: tuple[str, ...] = (
     "the solution exists for all t >= 0 with pairwise distinct positions",
-    "the all-time bound R* of the same design and N is proved (the start of the bootstrap)",
+    "the start of the bootstrap is proved for the same design and N: the all-time bound R* "
+    "(checked), or the V-based statement sum |e_i|^2 <= B",
 )
 
 _Q = Fraction
@@ -156,7 +160,8 @@ class EventualCertificate:
     robots:
         :math:`N`.
     start:
-        The all-time bound :math:`R^*` the bootstrap starts from.
+        The radius the bootstrap starts from: the all-time :math:`R^*`, or :math:`\sqrt{B}`
+        rounded up from the V-based statement (:class:`~fuzzynsb.bounds.vbound.VdotBound`).
     bound:
         The eventual radius (the last stage's ``r_to``, or :math:`\sqrt{B}` rounded up if smaller).
     stages:
@@ -325,6 +330,28 @@ def part_failures(
 
 # --------------------------------------------------------------------------- the checker
 
+#: What the bootstrap may start from: a proved all-time certificate, or the V-based statement.
+Start = RadiusCertificate | VdotBound
+
+
+def start_radius(start: Start) -> Fraction | None:
+    r"""The eventual radius a start gives: :math:`R^*`, or :math:`\sqrt{B}` rounded up strictly."""
+    if start.status != "proved":
+        return None
+    if isinstance(start, RadiusCertificate):
+        return start.bound_exact
+    return None if start.bound_sum_sq is None else sqrt_up(start.bound_sum_sq)
+
+
+def _start_ok(cert: EventualCertificate, start: Start) -> bool:
+    if start.status != "proved" or start.robots != cert.robots or cert.start is None:
+        return False
+    if isinstance(start, RadiusCertificate):
+        return start.bound_exact == cert.start
+    # eventually W <= B + eps for every eps > 0, and R^2 <= W: any R0 with R0^2 > B holds
+    return start.bound_sum_sq is not None and cert.start > 0 and cert.start**2 > start.bound_sum_sq
+
+
 #: Every condition :func:`explain_eventual` checks, by the name it reports.
 CONDITIONS: tuple[str, ...] = (
     "start",
@@ -346,9 +373,7 @@ CONDITIONS: tuple[str, ...] = (
 )
 
 
-def check_eventual(
-    cert: EventualCertificate, force: ExactForce, start: RadiusCertificate | None = None
-) -> bool:
+def check_eventual(cert: EventualCertificate, force: ExactForce, start: Start) -> bool:
     """Re-check every inequality of ``cert`` exactly (Sturm sequences), from its numbers alone.
 
     Parameters
@@ -358,7 +383,9 @@ def check_eventual(
     force:
         The design (exact ``pieces`` and ``distance_exact``).
     start:
-        The proved all-time certificate it starts from; its radius must equal ``cert.start``.
+        What it starts from: a proved all-time certificate whose radius is ``cert.start``
+        (checked by the caller with :func:`fuzzynsb.bounds.check.check_certificate`), or a
+        proved V-based statement with :math:`B < \text{cert.start}^2`.
 
     Returns
     -------
@@ -369,15 +396,13 @@ def check_eventual(
     return cert.status == "proved" and not explain_eventual(cert, force, start)
 
 
-def explain_eventual(
-    cert: EventualCertificate, force: ExactForce, start: RadiusCertificate | None = None
-) -> tuple[str, ...]:
+def explain_eventual(cert: EventualCertificate, force: ExactForce, start: Start) -> tuple[str, ...]:
     """The names (from :data:`CONDITIONS`) of the conditions ``cert`` fails; empty if none."""
     pieces = force.pieces
     if pieces is None or cert.start is None or cert.bound is None or not cert.stages:
         return ("start",)
     fails: set[str] = set()
-    if start is not None and (start.status != "proved" or start.bound_exact != cert.start):
+    if not _start_ok(cert, start):
         fails.add("start")
     segs = segments_in_s(pieces, _Q(force.distance_exact))
     n = cert.robots
@@ -453,8 +478,8 @@ def _parts_failures(cell: RCell, segs: Sequence[Segment]) -> set[str]:
 
 
 def sqrt_up(x: Fraction) -> Fraction:
-    """A rational ``r >= sqrt(x)``, about 12 significant digits (exact check: ``r * r >= x``)."""
+    """A rational ``r > sqrt(x)``, about 12 significant digits (exact check: ``r * r > x``)."""
     r = Fraction(math.sqrt(float(x)) * (1 + 1e-12)).limit_denominator(10**12)
-    while r * r < x:
+    while r * r <= x:
         r = r * (1 + Fraction(1, 10**9))
     return r

@@ -38,12 +38,14 @@ from fuzzynsb.bounds.eventual import (
     Segment,
     SPart,
     Stage,
+    Start,
     WStep,
     check_eventual,
     clip_segments,
     part_failures,
     segments_in_s,
     sqrt_up,
+    start_radius,
     w_poly,
 )
 
@@ -244,7 +246,7 @@ def _r_step(
 
 
 def certify_eventual(
-    force: ExactForce, start: RadiusCertificate, *, max_stages: int = 4
+    force: ExactForce, start: Start, *, max_stages: int = 4
 ) -> EventualCertificate:
     """Search and certify an eventual radius for ``start.robots`` robots.
 
@@ -253,7 +255,9 @@ def certify_eventual(
     force:
         The design: exact ``pieces`` and ``distance_exact``.
     start:
-        A proved all-time certificate (:func:`fuzzynsb.bounds.farthest.certify_radius`).
+        A proved all-time certificate (:func:`fuzzynsb.bounds.farthest.certify_radius`, checked
+        by :func:`fuzzynsb.bounds.check.check_certificate`) or a proved V-based statement
+        (:func:`fuzzynsb.bounds.vbound.vdot_sum_sq_bound`).
     max_stages:
         Rounds of the bootstrap at most.
 
@@ -263,19 +267,17 @@ def certify_eventual(
         ``status == "proved"`` only after :func:`check_eventual` accepted it.
     """
     n = start.robots
-    if start.status != "proved" or start.bound_exact is None:
-        return EventualCertificate(
-            "not-proved", n, None, None, reason="the all-time bound R* is not proved"
-        )
+    r0 = start_radius(start)
+    if r0 is None:
+        what = "the all-time bound R*" if isinstance(start, RadiusCertificate) else "the V bound"
+        return EventualCertificate("not-proved", n, None, None, reason=f"{what} is not proved")
     pieces = force.pieces
     if pieces is None:
-        return EventualCertificate(
-            "not-proved", n, start.bound_exact, None, reason="no exact description of F"
-        )
+        return EventualCertificate("not-proved", n, r0, None, reason="no exact description of F")
     segs = segments_in_s(pieces, _Q(force.distance_exact))
     model = _Model(segs)
     stages: list[Stage] = []
-    r = start.bound_exact
+    r = r0
     for _ in range(max_stages):
         w = _w_step(model, segs, n, r)
         if w is None:
@@ -289,14 +291,12 @@ def certify_eventual(
         r = low
     if not stages:
         return EventualCertificate(
-            "not-proved", n, start.bound_exact, None, reason="no sum-of-squares step certified"
+            "not-proved", n, r0, None, reason="no sum-of-squares step certified"
         )
     last = stages[-1]
     bound = min(last.r_to, sqrt_up(last.w.w_bound))
     usable = tuple(stages)
-    cert = EventualCertificate("proved", n, start.bound_exact, bound, usable)
+    cert = EventualCertificate("proved", n, r0, bound, usable)
     if not check_eventual(cert, force, start):
-        return EventualCertificate(
-            "not-proved", n, start.bound_exact, None, reason="the exact re-check failed"
-        )
+        return EventualCertificate("not-proved", n, r0, None, reason="the exact re-check failed")
     return cert
