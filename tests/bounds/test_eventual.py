@@ -292,3 +292,27 @@ def test_forged_parts_are_really_false(
         al, ka, la, c = (float(x) for x in (cell.alpha, cell.kappa, cell.lam, cell.c))
         bad |= bool(np.any(h < al + ka * s - la * (c - s) ** 2))
     assert bad
+
+
+def test_starts_from_the_v_bound_where_r_star_fails() -> None:
+    """Weak attraction: R* is not proved, the V-based statement is, and the bootstrap improves on
+    its sqrt(B) (the start must have a square strictly above B)."""
+    from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
+    from fuzzynsb.fuzzy.design import build_design
+    from fuzzynsb.fuzzy.rules import partition_spec
+
+    weak = build_design(
+        partition_spec([-10, -5, 0, 10, 80], [-1, -0.4, 0, 0.02, 0.08], distance=10)
+    )
+    assert certify_radius(weak, robots=10).status == "not-proved"
+    vb = vdot_sum_sq_bound(weak, 10)
+    assert vb.status == "proved" and vb.bound_sum_sq is not None
+    cert = certify_eventual(weak, vb)
+    assert cert.status == "proved" and cert.bound is not None and cert.start is not None
+    assert cert.start**2 > vb.bound_sum_sq
+    assert cert.bound < cert.start
+    assert check_eventual(cert, weak, vb)
+    low = dataclasses.replace(cert, start=cert.start / 2)
+    assert "start" in explain_eventual(low, weak, vb)
+    other = dataclasses.replace(vb, robots=11)
+    assert "start" in explain_eventual(cert, weak, other)
