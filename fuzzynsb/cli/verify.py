@@ -117,6 +117,19 @@ def format_report(report: VerifyReport) -> str:
             f"    V-based: V' < 0 whenever sum|e|^2 > {_f(float(vb.bound_sum_sq), 6)} "
             f"(RMS radius {_f(vb.bound_rms, 4)})"
         )
+    ev = report.eventual
+    lines.append(
+        f"  eventual: limsup max|e_i| <= {_f(None if ev.bound is None else float(ev.bound), 6)}"
+        f"  status = {ev.status}"
+        + (
+            f"  (from {_f(float(ev.start), 6)}, {len(ev.stages)} stage"
+            f"{'' if len(ev.stages) == 1 else 's'})"
+            if ev.start is not None
+            else ""
+        )
+    )
+    if ev.status != "proved":
+        lines.append(f"    reason: {ev.reason}")
     obs = fal.observed
     conv = sum(1 for o in fal.observations if o.converged)
     lines.append(

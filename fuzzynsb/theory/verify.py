@@ -9,8 +9,10 @@ For one swarm size :func:`verify_design` runs, in order,
    :math:`\\sigma` under the three readings, within the budget (seconds, or
    :class:`~fuzzynsb.theory.results.Counts`);
 3. the V-based statement (:func:`fuzzynsb.bounds.vbound.vdot_sum_sq_bound`);
-4. the proof obligations of :mod:`fuzzynsb.theory.lemmas` (symbolic identities once, the rest per
-   N), handed the results of 1-3 so that nothing is computed twice;
+4. the eventual radius (:func:`fuzzynsb.bounds.eventual_search.certify_eventual`), started
+   from the checked :math:`R^*` and from the V-based statement, the smaller kept;
+5. the proof obligations of :mod:`fuzzynsb.theory.lemmas` (symbolic identities once, the rest per
+   N), handed the results of 1-4 so that nothing is computed twice;
 
 and reports the worst radius observed in converged simulations and the tightness
 :math:`R^*/\\text{observed}`. :func:`verify_sizes` does this for several sizes, sharing one
@@ -28,6 +30,8 @@ from typing import Literal
 
 from fuzzynsb.bounds.certificate import RadiusCertificate
 from fuzzynsb.bounds.check import check_certificate
+from fuzzynsb.bounds.eventual import EventualCertificate
+from fuzzynsb.bounds.eventual_search import certify_eventual
 from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.bounds.recheck import CertificateRecheck, recheck_certificate
 from fuzzynsb.bounds.vbound import VdotBound, vdot_sum_sq_bound
@@ -73,13 +77,17 @@ class VerifyReport:
         The sympy re-check (:class:`fuzzynsb.bounds.recheck.CertificateRecheck`).
     vbound:
         The V-based statement (:class:`fuzzynsb.bounds.vbound.VdotBound`).
+    eventual:
+        The certified eventual radius, a bound on :math:`\\limsup_t \\max_i\\lVert e_i\\rVert`
+        (:class:`fuzzynsb.bounds.eventual.EventualCertificate`, ``docs/eventual.rst``).
     bound, theorem:
         The smallest *certified* radius bound and the theorem it comes from (``None``/``""``
         if nothing is proved).
     tightness:
         ``bound / observed max radius`` (``None`` without a bound or a converged run).
     consistent:
-        ``False`` if some converged run ended outside the certified bound by more than
+        ``False`` if some converged run ended outside a certified bound (the all-time one or
+        the eventual one) by more than
         :math:`10^{-4} d` (converged means speed below :math:`10^{-6} d`, not exactly at rest;
         a larger excess would mean a bug somewhere).
     elapsed:
@@ -95,6 +103,7 @@ class VerifyReport:
     certificate_checked: bool
     recheck: CertificateRecheck
     vbound: VdotBound
+    eventual: EventualCertificate
     bound: float | None
     theorem: str
     tightness: float | None
@@ -116,6 +125,7 @@ class VerifyReport:
 
         ``robots, dim, lemmas, paper: {sigma, readings: {sum_sq, max_radius, diameter}:
         {status, counterexample}}, corrected: {bound, status, theorem, certificate},
+        eventual: {bound, status, theorem, assumptions, certificate, reason},
         observed: {max_radius, sum_sq, diameter}, tightness``.
         """
         fal = self.falsification
@@ -154,6 +164,7 @@ class VerifyReport:
                     None if vb.bound_sum_sq is None else str(vb.bound_sum_sq)
                 ),
             },
+            "eventual": self.eventual.to_dict(),
             "observed": {k: _finite(v) for k, v in fal.observed.items()},
             "tightness": self.tightness,
             "consistent": self.consistent,
@@ -246,6 +257,7 @@ def verify_design(
     recheck = recheck_certificate(cert, design)
     fal = falsify_paper(design, robots, dim, budget=budget, seed=seed, counts=counts)
     vb = vdot_sum_sq_bound(design, robots)
+    eventual = _eventual(design, cert if checked else None, vb)
     ctx = LemmaContext(
         design=design,
         robots=robots,
@@ -278,7 +290,8 @@ def verify_design(
     # a run "converged" when its largest speed fell below 1e-6 d, so it may still sit a
     # hair outside an equilibrium: allow that slack before calling it a contradiction
     slack = 1e-4 * float(design.distance)
-    consistent = bound is None or not math.isfinite(worst) or worst <= bound + slack
+    limits = [b for b in (bound, eventual.bound) if b is not None]
+    consistent = not math.isfinite(worst) or all(worst <= float(b) + slack for b in limits)
     return VerifyReport(
         robots=robots,
         dim=dim,
@@ -289,12 +302,22 @@ def verify_design(
         certificate_checked=checked,
         recheck=recheck,
         vbound=vb,
+        eventual=eventual,
         bound=bound,
         theorem=theorem,
         tightness=tight,
         consistent=consistent,
         elapsed=time.perf_counter() - t0,
     )
+
+
+def _eventual(design: Design, cert: RadiusCertificate | None, vb: VdotBound) -> EventualCertificate:
+    """The smaller proved eventual radius of the two starts (``cert`` only when checked)."""
+    tries = [certify_eventual(design, start) for start in (cert, vb) if start is not None]
+    proved = [t for t in tries if t.status == "proved" and t.bound is not None]
+    if proved:
+        return min(proved, key=lambda t: t.bound or 0)
+    return tries[0] if tries else certify_eventual(design, vb)
 
 
 def verify_sizes(
