@@ -1,0 +1,276 @@
+r"""Second-order facts about the swarm potential: the slope of ``F``, the Hessian, stability.
+
+Eq. (8) is a gradient flow, :math:`\dot p = -\nabla J` with
+
+.. math::
+
+    J(p) = \sum_{i<j} P(s_{ij}), \qquad P'(s) = F(s - d), \qquad s_{ij} = \lVert p_j - p_i\rVert.
+
+For one pair with unit direction :math:`u = (p_j - p_i)/s`, the block of the Hessian of
+:math:`P(s_{ij})` with respect to :math:`p_j` is
+
+.. math::
+
+    A = P''(s)\, u u^\top + \frac{P'(s)}{s}\,(I - u u^\top), \qquad P''(s) = F'(s - d),
+
+added to the diagonal blocks :math:`(i, i)` and :math:`(j, j)` and subtracted from
+:math:`(i, j)` and :math:`(j, i)`. The Jacobian of the field of eq. (8) is minus this Hessian.
+
+**Slope at a breakpoint.** ``F`` is piecewise linear (or linear-fractional), so :math:`F'`
+jumps at the breakpoints and is zero outside the input universe (saturation). Where the
+argument sits on a breakpoint (within :math:`10^{-9}` of the universe's width) this module
+uses the *smaller* one-sided slope. A pair's contribution to the quadratic form is
+:math:`F'\,(u\cdot\delta)^2 + (F/s)(\lVert\delta\rVert^2 - (u\cdot\delta)^2)` with
+:math:`\delta = \delta p_j - \delta p_i`, increasing in :math:`F'`; so the Hessian built this
+way is below (in the Loewner order) every one-sided second derivative of :math:`J`, and a
+``stable`` verdict is conservative. Designs without exact pieces (centroid, gaussian sets) use
+one-sided finite differences of ``F`` with step :math:`10^{-6}` of the universe's width.
+
+**Rigid motions.** :math:`J` is invariant under translations and rotations, so the Hessian has
+zero eigenvalues along them; :func:`stability` removes these modes (an orthonormal basis of
+translations and, for ``n >= 2``, infinitesimal rotations, dropping any that vanish, e.g. the
+rotation about the axis of a collinear swarm in 3-D) before looking at the smallest eigenvalue.
+
+Examples
+--------
+>>> import numpy as np
+>>> from fuzzynsb.fuzzy.rules import partition_spec
+>>> from fuzzynsb.fuzzy.design import build_design
+>>> design = build_design(partition_spec([-10, 0, 10], [-1, 0, 1], distance=10))
+>>> force_slope(design, np.array([-20.0, 0.0, 5.0])).tolist()
+[0.0, 0.1, 0.1]
+>>> pair = np.array([[0.0, 0.0], [10.0, 0.0]])
+>>> st = stability(pair, design)
+>>> st.stable, st.rigid_modes, round(st.min_eigenvalue, 12)
+(True, 3, 0.2)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzynsb.fuzzy.design import Design
+from fuzzynsb.io.validate import positive_number
+
+__all__ = [
+    "CoincidentRobotsError",
+    "Stability",
+    "force_scale",
+    "force_slope",
+    "potential_hessian",
+    "rigid_basis",
+    "stability",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: Relative width (of the input universe) within which an argument counts as on a breakpoint.
+_SNAP = 1e-9
+#: Relative step (of the input universe's width) of the finite differences without pieces.
+_FD_STEP = 1e-6
+#: Grid used for ``max |F|`` when the design has no exact pieces.
+_GRID = 2001
+
+
+class CoincidentRobotsError(ValueError):
+    """Two robots at the same point: the Hessian of :math:`J` is not defined there."""
+
+
+def _knots(design: Design) -> FloatArray:
+    if design.pieces is None:
+        raise ValueError(design.pieces_reason)  # pragma: no cover - callers check
+    return np.array(
+        [float(design.pieces[0].lo)] + [float(pc.hi) for pc in design.pieces], dtype=np.float64
+    )
+
+
+def force_scale(design: Design) -> float:
+    """A natural force scale: :math:`\\max |F|` over the input universe.
+
+    With exact pieces the maximum is taken at the pieces' ends (a linear-fractional function
+    is monotone on each piece); otherwise on a grid of 2001 points spanning the universe.
+
+    >>> from fuzzynsb.fuzzy.rules import partition_spec
+    >>> from fuzzynsb.fuzzy.design import build_design
+    >>> force_scale(build_design(partition_spec([-5, 0, 20], [-1, 0, 0.5], distance=5)))
+    1.0
+    """
+    if design.pieces is not None:
+        u = _knots(design)
+    else:
+        u = np.linspace(*design.universe, _GRID)
+    return float(np.max(np.abs(design.force(u))))
+
+
+def force_slope(design: Design, u: FloatArray) -> FloatArray:
+    """:math:`F'(u)`, elementwise, the smaller one-sided slope at breakpoints (module notes).
+
+    Zero outside the input universe (``F`` saturates there).
+    """
+    arr = np.asarray(u, dtype=np.float64)
+    lo, hi = design.universe
+    if design.pieces is None:
+        h = _FD_STEP * (hi - lo)
+        f0 = design.force(arr)
+        left = (f0 - design.force(arr - h)) / h
+        right = (design.force(arr + h) - f0) / h
+        out: FloatArray = np.minimum(left, right)
+        return out
+    knots = _knots(design)
+    coef = np.array(
+        [[float(pc.p), float(pc.q), float(pc.r), float(pc.s)] for pc in design.pieces]
+    )
+    snap = _SNAP * (hi - lo)
+    near = np.abs(arr[..., None] - knots).min(axis=-1) <= snap
+    nearest = knots[np.abs(arr[..., None] - knots).argmin(axis=-1)]
+    x = np.where(near, nearest, arr)
+
+    def slope(idx: NDArray[np.intp]) -> FloatArray:
+        inside = (idx >= 0) & (idx < len(design.pieces))
+        c = coef[np.clip(idx, 0, len(design.pieces) - 1)]
+        den = c[..., 2] * x + c[..., 3]
+        val = (c[..., 0] * c[..., 3] - c[..., 1] * c[..., 2]) / (den * den)
+        res: FloatArray = np.where(inside, val, 0.0)
+        return res
+
+    right = slope(np.searchsorted(knots, x, side="right") - 1)  # knots[k] <= x < knots[k+1]
+    left = slope(np.searchsorted(knots, x, side="left") - 1)  # knots[k] < x <= knots[k+1]
+    out = np.minimum(left, right)
+    return out
+
+
+def _pairs(positions: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Differences ``p_j - p_i`` (N, N, n) and distances (N, N) with an inf diagonal."""
+    p = np.asarray(positions, dtype=np.float64)
+    diff = p[None, :, :] - p[:, None, :]
+    s = np.sqrt(np.einsum("ijk,ijk->ij", diff, diff))
+    np.fill_diagonal(s, np.inf)
+    return diff, s
+
+
+def potential_hessian(positions: FloatArray, design: Design) -> FloatArray:
+    """Hessian of :math:`J` at ``positions`` (shape ``(N*n, N*n)``, robot-major order).
+
+    The Jacobian of the field of eq. (8) is its negative. Coincident robots (``s = 0``) have
+    no Hessian and raise :class:`CoincidentRobotsError` (a ``ValueError``).
+
+    >>> import numpy as np
+    >>> from fuzzynsb.fuzzy.rules import partition_spec
+    >>> from fuzzynsb.fuzzy.design import build_design
+    >>> design = build_design(partition_spec([-10, 0, 10], [-1, 0, 1], distance=10))
+    >>> potential_hessian(np.array([[0.0], [10.0]]), design).tolist()
+    [[0.1, -0.1], [-0.1, 0.1]]
+    """
+    p = np.asarray(positions, dtype=np.float64)
+    n_rob, dim = p.shape
+    diff, s = _pairs(p)
+    if n_rob > 1 and not float(s.min()) > 0:
+        raise CoincidentRobotsError("coincident robots: the Hessian of J is not defined there")
+    d = positive_number(design.distance, key="distance")
+    with np.errstate(invalid="ignore"):
+        u = diff / s[:, :, None]
+    u[np.arange(n_rob), np.arange(n_rob)] = 0.0
+    err = s - d
+    np.fill_diagonal(err, 0.0)
+    f = design.force(err)
+    fp = force_slope(design, err)
+    g = f / s  # P'(s)/s, zero on the diagonal (s = inf there)
+    uu = u[:, :, :, None] * u[:, :, None, :]
+    blocks = (fp - g)[:, :, None, None] * uu + g[:, :, None, None] * np.eye(dim)
+    idx = np.arange(n_rob)
+    blocks[idx, idx] = 0.0
+    hess = -blocks
+    hess[idx, idx] = blocks.sum(axis=1)
+    out: FloatArray = hess.transpose(0, 2, 1, 3).reshape(n_rob * dim, n_rob * dim)
+    return out
+
+
+def rigid_basis(positions: FloatArray) -> FloatArray:
+    """Orthonormal columns spanning the infinitesimal translations and rotations.
+
+    Shape ``(N*n, k)``: ``n`` translations plus the rotations of the planes of the axes that
+    do not vanish (none in 1-D; for a collinear swarm in 3-D the rotation about its axis does).
+    """
+    p = np.asarray(positions, dtype=np.float64)
+    n_rob, dim = p.shape
+    q = p - p.mean(axis=0)
+    modes = []
+    for k in range(dim):
+        t = np.zeros((n_rob, dim))
+        t[:, k] = 1.0
+        modes.append(t.ravel())
+    for a in range(dim):
+        for b in range(a + 1, dim):
+            r = np.zeros((n_rob, dim))
+            r[:, a], r[:, b] = -q[:, b], q[:, a]
+            modes.append(r.ravel())
+    m = np.array(modes).T
+    uvec, sv, _ = np.linalg.svd(m, full_matrices=False)
+    keep = sv > 1e-9 * max(float(sv.max()), 1.0)
+    out: FloatArray = uvec[:, keep]
+    return out
+
+
+@dataclass(frozen=True)
+class Stability:
+    """Second-order test of an equilibrium.
+
+    Attributes
+    ----------
+    stable:
+        Whether every eigenvalue of the Hessian of :math:`J` off the rigid motions is
+        ``>= -tol * scale``.
+    min_eigenvalue:
+        Smallest eigenvalue off the rigid motions (``inf`` when nothing is left).
+    scale:
+        Largest absolute eigenvalue of the whole Hessian (``1.0`` if it is zero).
+    rigid_modes:
+        Number of rigid motions removed.
+    negative:
+        Number of eigenvalues ``< -tol * scale`` (the Morse index; 0 when ``stable``).
+    """
+
+    stable: bool
+    min_eigenvalue: float
+    scale: float
+    rigid_modes: int
+    negative: int
+
+
+def stability(positions: FloatArray, design: Design, *, tol: float = 1e-9) -> Stability:
+    """Classify an equilibrium by the Hessian of :math:`J` with the rigid motions removed.
+
+    Parameters
+    ----------
+    positions:
+        Shape ``(N, n)``, an equilibrium of eq. (8).
+    design:
+        The design (``force``, ``distance``, ``pieces``, ``universe``).
+    tol:
+        Relative tolerance on the eigenvalues (relative to :attr:`Stability.scale`).
+    """
+    tol = positive_number(tol, key="tol")
+    hess = potential_hessian(positions, design)
+    whole = np.linalg.eigvalsh(hess)
+    scale = float(np.max(np.abs(whole))) if whole.size else 0.0
+    scale = scale if scale > 0 else 1.0
+    rigid = rigid_basis(positions)
+    # orthonormal complement of the rigid motions
+    full, _, _ = np.linalg.svd(rigid, full_matrices=True)
+    comp = full[:, rigid.shape[1] :]
+    if comp.shape[1] == 0:
+        return Stability(True, math.inf, scale, rigid.shape[1], 0)
+    eig = np.linalg.eigvalsh(comp.T @ hess @ comp)
+    limit = -tol * scale
+    negative = int(np.sum(eig < limit))
+    return Stability(
+        stable=negative == 0,
+        min_eigenvalue=float(eig[0]),
+        scale=scale,
+        rigid_modes=int(rigid.shape[1]),
+        negative=negative,
+    )
