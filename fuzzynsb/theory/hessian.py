@@ -48,6 +48,7 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,6 +62,8 @@ __all__ = [
     "Stability",
     "force_scale",
     "force_slope",
+    "potential",
+    "potential_function",
     "potential_hessian",
     "rigid_basis",
     "stability",
@@ -74,6 +77,8 @@ _SNAP = 1e-9
 _FD_STEP = 1e-6
 #: Grid used for ``max |F|`` when the design has no exact pieces.
 _GRID = 2001
+#: Grid (plus the breakpoints) on which :func:`potential` integrates ``F``.
+_QUAD = 4001
 
 
 class CoincidentRobotsError(ValueError):
@@ -141,6 +146,64 @@ def force_slope(design: Design, u: FloatArray) -> FloatArray:
     left = slope(np.searchsorted(knots, x, side="left") - 1)  # knots[k] < x <= knots[k+1]
     out = np.minimum(left, right)
     return out
+
+
+def potential(positions: FloatArray, design: Design) -> float:
+    """The potential :math:`J = \\sum_{i<j} P(s_{ij})`, :math:`P(s) = \\int_0^{s-d} F(u)\\,du`.
+
+    Shorthand for ``potential_function(design)(positions)``.
+
+    >>> import numpy as np
+    >>> from fuzzynsb.fuzzy.rules import partition_spec
+    >>> from fuzzynsb.fuzzy.design import build_design
+    >>> design = build_design(partition_spec([-10, 0, 10], [-1, 0, 1], distance=10))
+    >>> round(potential(np.array([[0.0], [14.0]]), design), 12)  # (4**2 / 2) / 10
+    0.8
+    """
+    return potential_function(design)(positions)[0]
+
+
+def potential_function(design: Design) -> Callable[[FloatArray], tuple[float, FloatArray]]:
+    """:math:`J` and its gradient at positions ``(N, n)``, with ``F`` tabulated once.
+
+    ``F`` is replaced by its linear interpolant on 4001 points of the input universe plus the
+    breakpoints of its pieces, which is integrated exactly. So :math:`J` is exact for a
+    piecewise-linear ``F`` and otherwise off by the interpolation error; the gradient returned
+    is the exact gradient of the :math:`J` returned (minus the field of eq. (8) with the
+    interpolated ``F``), which is what a line search needs. Outside the universe ``F`` is
+    constant and :math:`P` linear.
+    """
+    lo, hi = design.universe
+    grid = np.linspace(lo, hi, _QUAD)
+    if design.pieces is not None:
+        grid = np.union1d(grid, _knots(design))
+    f = design.force(grid)
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(grid))])
+    zero = float(np.interp(0.0, grid, cum)) if lo <= 0.0 <= hi else 0.0
+    slope = np.diff(f) / np.diff(grid)
+    d = float(design.distance)
+
+    def evaluate(positions: FloatArray) -> tuple[float, FloatArray]:
+        p = np.asarray(positions, dtype=np.float64)
+        n_rob, dim = p.shape
+        iu, ju = np.triu_indices(n_rob, k=1)
+        diff = p[ju] - p[iu]
+        s = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+        u = s - d
+        x = np.clip(u, lo, hi)
+        k = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, len(grid) - 2)
+        t = x - grid[k]
+        inner = cum[k] + f[k] * t + 0.5 * slope[k] * t * t
+        outer = f[0] * np.minimum(u - lo, 0.0) + f[-1] * np.maximum(u - hi, 0.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            w = np.where(s > 0, (f[k] + slope[k] * t) / s, 0.0)
+        grad = np.empty((n_rob, dim))
+        for c in range(dim):
+            pull = w * diff[:, c]  # dP/dp_j along axis c; dP/dp_i is its negative
+            grad[:, c] = np.bincount(ju, pull, n_rob) - np.bincount(iu, pull, n_rob)
+        return float(np.sum(inner + outer - zero)), grad
+
+    return evaluate
 
 
 def _pairs(positions: FloatArray) -> tuple[FloatArray, FloatArray]:
