@@ -333,7 +333,8 @@ def find_equilibria(
     continuation: int = 6,
     descent_steps: int = 300,
     kicks: int = 2,
-    max_nfev: int = 200,
+    retries: int = 3,
+    max_nfev: int = 100,
 ) -> EquilibriumSearch:
     """Search for the equilibrium of eq. (8) with the largest farthest radius.
 
@@ -360,6 +361,10 @@ def find_equilibria(
     kicks:
         For ``dim >= 2``: how many of the widest chains are nudged off their line, descended
         and solved again.
+    retries:
+        For the non-chain seeds: how many more rounds of ``descent_steps`` iterations to run
+        when the solve after a round gives no acceptable point (a solve started too far from
+        an equilibrium, or among the kinks of ``F``, may not converge).
     max_nfev:
         Largest number of field evaluations per least-squares solve.
 
@@ -373,7 +378,7 @@ def find_equilibria(
         key: integer(val, key=key, minimum=0)
         for key, val in (
             ("starts", starts), ("continuation", continuation), ("descent_steps", descent_steps),
-            ("kicks", kicks),
+            ("kicks", kicks), ("retries", retries),
         )
     }  # fmt: skip
     nfev = integer(max_nfev, key="max_nfev", minimum=1)
@@ -444,8 +449,13 @@ def find_equilibria(
         for e in widest[: budget["kicks"]]:
             seeds.append(("kicked-chain", np.array(e.positions) + rng.normal(0, 1e-3 * d, (n, dim))))
     for label, x0 in seeds:
-        low = _descend(x0, design, budget["descent_steps"])
-        accept(_solve(low, design, max_nfev=nfev), label)
+        low = x0
+        for _ in range(budget["retries"] + 1):  # descend further while the solve fails
+            low = _descend(low, design, budget["descent_steps"])
+            sol = _solve(low, design, max_nfev=nfev)
+            if sol is not None and _residual(sol, design) <= threshold:
+                break
+        accept(sol, label)
 
     eqs = tuple(sorted((e for _, e in found), key=lambda e: -e.radius))
     stable = [e.radius for e in eqs if e.stable]

@@ -290,7 +290,8 @@ class Stability:
     min_eigenvalue:
         Smallest eigenvalue off the rigid motions (``inf`` when nothing is left).
     scale:
-        Largest absolute eigenvalue of the whole Hessian (``1.0`` if it is zero).
+        Largest absolute eigenvalue off the rigid motions (``1.0`` if it is zero); at an
+        equilibrium the rigid motions are zero modes, so this is the Hessian's spectral radius.
     rigid_modes:
         Number of rigid motions removed.
     negative:
@@ -318,16 +319,16 @@ def stability(positions: FloatArray, design: Design, *, tol: float = 1e-9) -> St
     """
     tol = positive_number(tol, key="tol")
     hess = potential_hessian(positions, design)
-    whole = np.linalg.eigvalsh(hess)
-    scale = float(np.max(np.abs(whole))) if whole.size else 0.0
-    scale = scale if scale > 0 else 1.0
     rigid = rigid_basis(positions)
     # orthonormal complement of the rigid motions
     full, _, _ = np.linalg.svd(rigid, full_matrices=True)
     comp = full[:, rigid.shape[1] :]
     if comp.shape[1] == 0:
-        return Stability(True, math.inf, scale, rigid.shape[1], 0)
+        return Stability(True, math.inf, 1.0, rigid.shape[1], 0)
     eig = np.linalg.eigvalsh(comp.T @ hess @ comp)
+    # at an equilibrium the rigid motions are zero modes, so this is the spectral radius
+    scale = float(np.max(np.abs(eig)))
+    scale = scale if scale > 0 else 1.0
     limit = -tol * scale
     negative = int(np.sum(eig < limit))
     return Stability(
