@@ -15,11 +15,13 @@ the equilibrium with the largest :math:`R`, from several families of seeds:
 * **kicked chains** (``n >= 2``): the widest chains nudged off their line, because a chain may
   be unstable across it.
 
-Every seed except the chains first descends :math:`J` (nonlinear conjugate gradient, a number of iterations; eq. (8)
-is the gradient flow of :math:`J`, so this goes where the dynamics go, only faster), then
-all are solved by least squares on the field (``scipy.optimize.least_squares``, Levenberg-
-Marquardt, analytic Jacobian = minus the Hessian of :math:`J`, with the centroid pinned by
-extra residual rows to quotient out translations). A point is **accepted** only when
+Every seed except the chains first descends :math:`J` (a number of nonlinear conjugate
+gradient iterations; eq. (8) is the gradient flow of :math:`J`, so this goes where the
+dynamics go, only faster), then all are solved by least squares on the field
+(``scipy.optimize.least_squares``, Levenberg-Marquardt, analytic Jacobian = minus the Hessian
+of :math:`J`, with the centroid pinned by extra residual rows to quotient out translations);
+a seed whose solve fails descends further and is solved again (``retries``). A point is
+**accepted** only when
 
 .. math::
 
@@ -217,7 +219,7 @@ def _solve(x0: FloatArray, design: Design, *, max_nfev: int) -> FloatArray | Non
 
 
 def _descend(x0: FloatArray, design: Design, steps: int) -> FloatArray:
-    """Up to ``steps`` nonlinear conjugate gradient iterations on :math:`J` (gradient: minus the field)."""
+    """Up to ``steps`` conjugate-gradient iterations on :math:`J` (gradient: minus the field)."""
     if steps == 0:
         return x0
     shape = x0.shape
@@ -262,7 +264,7 @@ def _continuation(
 ) -> FloatArray | None:
     """The chain for a ladder of sizes ``2 .. N``, each seeded by the previous one resampled."""
     d = design.distance
-    sizes = sorted({int(round(m)) for m in np.geomspace(2, robots, steps + 1)} - {robots})
+    sizes = sorted({round(float(m)) for m in np.geomspace(2, robots, steps + 1)} - {robots})
     chain = np.array([0.0, d])
     for m in [*sizes, robots]:
         sol = _solve(_resample(chain, m)[:, None], design, max_nfev=max_nfev)
@@ -287,15 +289,15 @@ def _shape_seeds(robots: int, dim: int, d: float) -> Iterator[tuple[str, FloatAr
             p[centre:, 0], p[centre:, 1] = r * np.cos(th), r * np.sin(th)
             yield ("ring" if centre == 0 else "ring+centre"), p
     golden = math.pi * (3 - math.sqrt(5))
-    ball = np.zeros((n, dim))  # a Fibonacci disc (2-D) or ball (3-D) of radius about 1
-    k = np.arange(n) + 0.5
-    ball[:, 0], ball[:, 1] = np.cos(golden * k), np.sin(golden * k)
+    ball = np.zeros((n, dim))  # Fibonacci points on a unit circle (2-D) or sphere (3-D)
+    t = np.arange(n) + 0.5
+    ball[:, 0], ball[:, 1] = np.cos(golden * t), np.sin(golden * t)
     if dim == 3:
-        z = 1 - 2 * k / n
+        z = 1 - 2 * t / n
         ball[:, :2] *= np.sqrt(1 - z * z)[:, None]
         ball[:, 2] = z
         yield "shell", ball * d * math.sqrt(n / (4 * math.pi))
-    ball *= np.sqrt(k / n)[:, None]
+    ball *= np.sqrt(t / n)[:, None]  # spread over the unit disc or ball
     two = 0.3 * d * ball
     two[: n // 2, 0] += 3 * d
     yield "two-clusters", two
@@ -356,8 +358,8 @@ def find_equilibria(
     continuation:
         Number of smaller sizes in the continuation ladder (0: no continuation).
     descent_steps:
-        nonlinear conjugate gradient iterations on :math:`J` before solving, for the non-chain seeds (and the line
-        start whose descended state is one of the chains).
+        Nonlinear conjugate-gradient iterations on :math:`J` before solving, for the non-chain
+        seeds (and the line start, whose descended state is one of the chains).
     kicks:
         For ``dim >= 2``: how many of the widest chains are nudged off their line, descended
         and solved again.
@@ -447,7 +449,8 @@ def find_equilibria(
     if dim >= 2:
         widest = sorted((e for _, e in found if e.collinear), key=lambda e: -e.radius)
         for e in widest[: budget["kicks"]]:
-            seeds.append(("kicked-chain", np.array(e.positions) + rng.normal(0, 1e-3 * d, (n, dim))))
+            kick = rng.normal(0.0, 1e-3 * d, (n, dim))
+            seeds.append(("kicked-chain", np.array(e.positions) + kick))
     for label, x0 in seeds:
         low = x0
         for _ in range(budget["retries"] + 1):  # descend further while the solve fails

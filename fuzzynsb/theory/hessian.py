@@ -104,10 +104,7 @@ def force_scale(design: Design) -> float:
     >>> force_scale(build_design(partition_spec([-5, 0, 20], [-1, 0, 0.5], distance=5)))
     1.0
     """
-    if design.pieces is not None:
-        u = _knots(design)
-    else:
-        u = np.linspace(*design.universe, _GRID)
+    u = _knots(design) if design.pieces is not None else np.linspace(*design.universe, _GRID)
     return float(np.max(np.abs(design.force(u))))
 
 
@@ -118,7 +115,8 @@ def force_slope(design: Design, u: FloatArray) -> FloatArray:
     """
     arr = np.asarray(u, dtype=np.float64)
     lo, hi = design.universe
-    if design.pieces is None:
+    pieces = design.pieces
+    if pieces is None:
         h = _FD_STEP * (hi - lo)
         f0 = design.force(arr)
         left = (f0 - design.force(arr - h)) / h
@@ -126,17 +124,15 @@ def force_slope(design: Design, u: FloatArray) -> FloatArray:
         out: FloatArray = np.minimum(left, right)
         return out
     knots = _knots(design)
-    coef = np.array(
-        [[float(pc.p), float(pc.q), float(pc.r), float(pc.s)] for pc in design.pieces]
-    )
+    coef = np.array([[float(pc.p), float(pc.q), float(pc.r), float(pc.s)] for pc in pieces])
     snap = _SNAP * (hi - lo)
     near = np.abs(arr[..., None] - knots).min(axis=-1) <= snap
     nearest = knots[np.abs(arr[..., None] - knots).argmin(axis=-1)]
     x = np.where(near, nearest, arr)
 
     def slope(idx: NDArray[np.intp]) -> FloatArray:
-        inside = (idx >= 0) & (idx < len(design.pieces))
-        c = coef[np.clip(idx, 0, len(design.pieces) - 1)]
+        inside = (idx >= 0) & (idx < len(pieces))
+        c = coef[np.clip(idx, 0, len(pieces) - 1)]
         den = c[..., 2] * x + c[..., 3]
         val = (c[..., 0] * c[..., 3] - c[..., 1] * c[..., 2]) / (den * den)
         res: FloatArray = np.where(inside, val, 0.0)

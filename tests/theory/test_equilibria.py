@@ -94,9 +94,7 @@ def test_every_equilibrium_solves_eq8_by_a_double_loop(
             assert eq.residual <= res.threshold == pytest.approx(1e-9)
 
 
-def test_widest_chain_matches_a_long_euler_run(
-    paper: Design, search_1d: EquilibriumSearch
-) -> None:
+def test_widest_chain_matches_a_long_euler_run(paper: Design, search_1d: EquilibriumSearch) -> None:
     n, d, dt = 10, paper.distance, 0.05
     x = 12.0 * np.arange(n, dtype=np.float64)
     for _ in range(200_000):
