@@ -462,15 +462,19 @@ def find_equilibria(
 
     eqs = tuple(sorted((e for _, e in found), key=lambda e: -e.radius))
     stable = [e.radius for e in eqs if e.stable]
-    worst = eqs[0] if eqs else None
+    radius, positions, is_stable, residual = (
+        (eqs[0].radius, eqs[0].positions, eqs[0].stable, eqs[0].residual)
+        if eqs
+        else (math.nan, (), False, math.nan)
+    )
     return EquilibriumSearch(
         robots=n,
         dim=dim,
-        status="found" if worst is not None else "none",
-        worst_radius=worst.radius if worst is not None else math.nan,
-        worst_positions=worst.positions if worst is not None else (),
-        stable=worst.stable if worst is not None else False,
-        residual=worst.residual if worst is not None else math.nan,
+        status="found" if eqs else "none",
+        worst_radius=radius,
+        worst_positions=positions,
+        stable=is_stable,
+        residual=residual,
         worst_stable_radius=max(stable) if stable else None,
         found=len(eqs),
         starts=tried,

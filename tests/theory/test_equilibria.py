@@ -233,3 +233,14 @@ def test_centroid_design_without_exact_pieces() -> None:
     assert res.status == "found"
     for eq in res.equilibria:
         assert np.max(np.abs(brute_field(np.array(eq.positions), design))) <= res.threshold
+
+
+def test_nothing_accepted_gives_status_none(paper: Design) -> None:
+    res = find_equilibria(
+        paper, robots=4, dim=1, starts=0, spacings=(), continuation=0, descent_steps=0, max_nfev=1
+    )
+    assert (
+        res.status == "none" and res.found == 0 and res.failed == res.starts == 3
+    )  # line + two clusters
+    assert math.isnan(res.worst_radius) and res.worst_positions == ()
+    assert res.worst_stable_radius is None and not res.stable
