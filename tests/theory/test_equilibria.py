@@ -17,7 +17,12 @@ from scipy.integrate import quad
 from fuzzynsb.errors import InputError
 from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.theory.equilibria import EquilibriumSearch, find_equilibria
-from fuzzynsb.theory.hessian import potential_function, potential_hessian, stability
+from fuzzynsb.theory.hessian import (
+    force_slope,
+    potential_function,
+    potential_hessian,
+    stability,
+)
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 #: Small count budgets: the file must stay fast.
@@ -244,3 +249,10 @@ def test_nothing_accepted_gives_status_none(paper: Design) -> None:
     )  # line + two clusters
     assert math.isnan(res.worst_radius) and res.worst_positions == ()
     assert res.worst_stable_radius is None and not res.stable
+
+
+def test_slope_takes_the_smaller_side_at_breakpoints(paper: Design) -> None:
+    # paper.yaml: F(u) = u/10 on [-10, 0], u/50 on [0, 50], constant outside
+    u = np.array([-20.0, -10.0, -5.0, 0.0, 1e-13, 20.0, 50.0, 70.0])
+    expected = [0.0, 0.0, 0.1, 0.02, 0.02, 0.02, 0.0, 0.0]
+    np.testing.assert_allclose(force_slope(paper, u), expected, atol=1e-12)
