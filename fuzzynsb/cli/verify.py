@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 from fuzzynsb.io.validate import dimension, positive_number, robot_count
 
 if TYPE_CHECKING:  # the engine loads sympy and scipy: only when ``verify`` runs
+    from fuzzynsb.fuzzy.design import Design
     from fuzzynsb.theory.verify import VerifyReport
 
 __all__ = ["format_report", "register", "run"]
@@ -130,6 +131,16 @@ def format_report(report: VerifyReport) -> str:
     )
     if ev.status != "proved":
         lines.append(f"    reason: {ev.reason}")
+    eq = report.equilibria
+    if eq.status == "found":
+        stable = "stable" if eq.stable else "unstable"
+        lines.append(
+            f"  widest equilibrium found: max|e_i| = {_f(eq.worst_radius, 6)} ({stable}; "
+            f"{eq.found} distinct, widest stable {_f(eq.worst_stable_radius, 6)})"
+        )
+    else:
+        lines.append("  widest equilibrium found: none")
+    lines.append(f"  bracket eventual/equilibrium = {_f(report.bracket, 4)}")
     obs = fal.observed
     conv = sum(1 for o in fal.observations if o.converged)
     lines.append(
@@ -160,11 +171,12 @@ def _table(reports: list[VerifyReport]) -> str:
     return "\n".join(rows)
 
 
-def _write_outputs(out: Path, rules: Path, report: VerifyReport) -> list[Path]:
+def _write_outputs(out: Path, rules: Path, design: Design, report: VerifyReport) -> list[Path]:
     import yaml
 
     from fuzzynsb.io.atomic import write_json, write_text
-    from fuzzynsb.theory.results import counterexample_scenario
+    from fuzzynsb.theory.results import counterexample_scenario, replay_scenario
+    from fuzzynsb.theory.simulation import simulation_dt
 
     folder = out / f"N{report.robots}"
     written: list[Path] = []
@@ -195,6 +207,19 @@ def _write_outputs(out: Path, rules: Path, report: VerifyReport) -> list[Path]:
         "failures": list(report.recheck.failures),
         "latex": list(report.recheck.latex),
     }
+    eq = report.equilibria
+    if eq.status == "found":
+        scen = replay_scenario(
+            eq.worst_positions, rules=rel, dt=simulation_dt(design, report.robots), steps=2000
+        )
+        header = (
+            f"# The widest equilibrium found: max|e_i| = {eq.worst_radius:.6g} "
+            f"({'stable' if eq.stable else 'unstable'}; N = {eq.robots}, n = {eq.dim}).\n"
+            f"# Replay: fuzzynsb simulate {folder.name}/worst_equilibrium.yaml (the swarm stays)\n"
+        )
+        path = folder / "worst_equilibrium.yaml"
+        write_text(path, header + yaml.safe_dump(scen, sort_keys=False))
+        written.append(path)
     written.append(write_json(folder / "certificate.json", cert))
     written.append(write_json(folder / "report.json", report.to_dict()))
     return written
@@ -221,7 +246,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             print(format_report(rep), flush=True)
         if args.out:
-            _write_outputs(Path(args.out), rules, rep)
+            _write_outputs(Path(args.out), rules, design, rep)
     if table and not args.json:
         print()
         print(_table(reports))

@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -31,6 +32,7 @@ __all__ = [
     "VdotSearch",
     "counterexample_scenario",
     "positions_tuple",
+    "replay_scenario",
 ]
 
 #: What a search can conclude (never "proved").
@@ -321,13 +323,24 @@ def counterexample_scenario(
     {'positions': [[0.0], [2.0]]}
     """
     n_steps = steps if steps is not None else (cx.steps if cx.steps > 0 else 1000)
+    return replay_scenario(cx.positions, rules=rules, dt=cx.dt, steps=n_steps, seed=seed)
+
+
+def replay_scenario(
+    positions: Sequence[Sequence[float]], *, rules: str, dt: float, steps: int, seed: int = 1
+) -> dict[str, object]:
+    """A pure-aggregation scenario dict that starts at ``positions`` (``docs/scenario.rst``).
+
+    >>> replay_scenario(((0.0,), (2.0,)), rules="r.yaml", dt=0.1, steps=5)["time"]
+    {'dt': 0.1, 'steps': 5}
+    """
     return {
         "rules": rules,
         "robots": {
-            "count": cx.robots,
-            "dim": cx.dim,
-            "init": {"positions": [list(p) for p in cx.positions]},
+            "count": len(positions),
+            "dim": len(positions[0]),
+            "init": {"positions": [list(p) for p in positions]},
             "seed": seed,
         },
-        "time": {"dt": cx.dt, "steps": int(n_steps)},
+        "time": {"dt": dt, "steps": int(steps)},
     }

@@ -11,7 +11,9 @@ For one swarm size :func:`verify_design` runs, in order,
 3. the V-based statement (:func:`fuzzynsb.bounds.vbound.vdot_sum_sq_bound`);
 4. the eventual radius (:func:`fuzzynsb.bounds.eventual_search.certify_eventual`), started
    from the checked :math:`R^*` and from the V-based statement, the smaller kept;
-5. the proof obligations of :mod:`fuzzynsb.theory.lemmas` (symbolic identities once, the rest per
+5. the search for the widest equilibrium (:func:`fuzzynsb.theory.equilibria.find_equilibria`):
+   the lower end of the bracket on where swarms end up, whose upper end is 4;
+6. the proof obligations of :mod:`fuzzynsb.theory.lemmas` (symbolic identities once, the rest per
    N), handed the results of 1-4 so that nothing is computed twice;
 
 and reports the worst radius observed in converged simulations and the tightness
@@ -37,6 +39,7 @@ from fuzzynsb.bounds.recheck import CertificateRecheck, recheck_certificate
 from fuzzynsb.bounds.vbound import VdotBound, vdot_sum_sq_bound
 from fuzzynsb.fuzzy.design import Design
 from fuzzynsb.io.validate import dimension, positive_number, robot_count
+from fuzzynsb.theory.equilibria import EquilibriumSearch, find_equilibria
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.lemmas import LemmaContext, LemmaResult, run_lemmas
 from fuzzynsb.theory.paper import Reading
@@ -80,6 +83,9 @@ class VerifyReport:
     eventual:
         The certified eventual radius, a bound on :math:`\\limsup_t \\max_i\\lVert e_i\\rVert`
         (:class:`fuzzynsb.bounds.eventual.EventualCertificate`, ``docs/eventual.rst``).
+    equilibria:
+        The widest equilibrium found (:class:`fuzzynsb.theory.equilibria.EquilibriumSearch`):
+        a measurement, the lower end of the bracket.
     bound, theorem:
         The smallest *certified* radius bound and the theorem it comes from (``None``/``""``
         if nothing is proved).
@@ -104,6 +110,7 @@ class VerifyReport:
     recheck: CertificateRecheck
     vbound: VdotBound
     eventual: EventualCertificate
+    equilibria: EquilibriumSearch
     bound: float | None
     theorem: str
     tightness: float | None
@@ -116,6 +123,15 @@ class VerifyReport:
         return float(self.falsification.sigma)
 
     @property
+    def bracket(self) -> float | None:
+        """``eventual.bound / equilibria.worst_radius``: how far the certified eventual radius
+        is from the widest equilibrium found (``None`` when either is missing)."""
+        ev, eq = self.eventual.bound, self.equilibria
+        if ev is None or eq.status != "found" or not eq.worst_radius > 0:
+            return None
+        return float(ev) / eq.worst_radius
+
+    @property
     def observed(self) -> dict[Reading, float]:
         """Largest final ``max_radius``, ``sum_sq``, ``diameter`` over converged runs."""
         return dict(self.falsification.observed)
@@ -126,6 +142,7 @@ class VerifyReport:
         ``robots, dim, lemmas, paper: {sigma, readings: {sum_sq, max_radius, diameter}:
         {status, counterexample}}, corrected: {bound, status, theorem, certificate},
         eventual: {bound, status, theorem, assumptions, certificate, reason},
+        equilibria: {worst_radius, stable, found, ...}, bracket,
         observed: {max_radius, sum_sq, diameter}, tightness``.
         """
         fal = self.falsification
@@ -165,6 +182,8 @@ class VerifyReport:
                 ),
             },
             "eventual": self.eventual.to_dict(),
+            "equilibria": self.equilibria.as_dict(),
+            "bracket": self.bracket,
             "observed": {k: _finite(v) for k, v in fal.observed.items()},
             "tightness": self.tightness,
             "consistent": self.consistent,
@@ -224,6 +243,7 @@ def verify_design(
     budget: float = 30.0,
     seed: int = 0,
     counts: Counts | None = None,
+    equilibrium_starts: int = 8,
 ) -> VerifyReport:
     """Verify the paper's theorem and certify the corrected bound for one ``N``.
 
@@ -243,6 +263,8 @@ def verify_design(
     counts:
         A count budget for the search instead of ``budget`` seconds
         (:class:`fuzzynsb.theory.results.Counts`).
+    equilibrium_starts:
+        Random starts of the equilibrium search (on top of its structured seeds).
 
     Returns
     -------
@@ -258,6 +280,9 @@ def verify_design(
     fal = falsify_paper(design, robots, dim, budget=budget, seed=seed, counts=counts)
     vb = vdot_sum_sq_bound(design, robots)
     eventual = _eventual(design, cert if checked else None, vb)
+    equilibria = find_equilibria(
+        design, robots=robots, dim=dim, starts=equilibrium_starts, seed=seed
+    )
     ctx = LemmaContext(
         design=design,
         robots=robots,
@@ -303,6 +328,7 @@ def verify_design(
         recheck=recheck,
         vbound=vb,
         eventual=eventual,
+        equilibria=equilibria,
         bound=bound,
         theorem=theorem,
         tightness=tight,

@@ -17,7 +17,18 @@ from fuzzynsb.theory.verify import split_budget, verify_design
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
-KEYS = {"robots", "dim", "lemmas", "paper", "corrected", "observed", "tightness"}
+KEYS = {
+    "robots",
+    "dim",
+    "lemmas",
+    "paper",
+    "corrected",
+    "eventual",
+    "equilibria",
+    "bracket",
+    "observed",
+    "tightness",
+}
 
 
 def test_split_budget_sums() -> None:
@@ -39,6 +50,13 @@ def test_report_keys_and_consistency() -> None:
     assert rep.status == "proved" and rep.consistent
     # tightness is the ratio of two independently reported numbers
     assert d["tightness"] == pytest.approx(d["corrected"]["bound"] / d["observed"]["max_radius"])
+    # both ends of the bracket, and its ratio from the two reported numbers
+    ev, eq = d["eventual"], d["equilibria"]
+    assert {"bound", "status", "theorem", "assumptions", "certificate"} <= set(ev)
+    assert {"worst_radius", "stable", "found"} <= set(eq)
+    assert ev["status"] == "proved" and ev["bound"] < d["corrected"]["bound"]
+    assert eq["worst_radius"] <= ev["bound"]
+    assert d["bracket"] == pytest.approx(ev["bound"] / eq["worst_radius"])
     json.dumps(d)  # JSON-ready
 
 
@@ -57,6 +75,13 @@ def test_cli_json_and_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     scen = yaml.safe_load((out / "N30" / "counterexample_max_radius.yaml").read_text())
     assert (out / "N30" / scen["rules"]).resolve() == rules.resolve()
     assert main(["simulate", str(out / "N30" / "counterexample_max_radius.yaml")]) == 0
+    # the widest equilibrium replays as an equilibrium: the swarm stays at its radius
+    capsys.readouterr()
+    eq_file = out / "N30" / "worst_equilibrium.yaml"
+    assert main(["simulate", str(eq_file), "--json"]) == 0
+    replay = json.loads(capsys.readouterr().out)
+    assert replay["final_max_radius"] == pytest.approx(obj["equilibria"]["worst_radius"], rel=1e-6)
+    assert replay["final_max_radius"] <= obj["eventual"]["bound"]
 
 
 def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
@@ -64,6 +89,7 @@ def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
     assert code == 0
     text = capsys.readouterr().out
     assert "farthest_robot" in text and "tightness" in text
+    assert "eventual:" in text and "widest equilibrium" in text and "bracket" in text
 
 
 @pytest.mark.parametrize(
