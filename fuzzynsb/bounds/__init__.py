@@ -5,10 +5,13 @@ Bernstein subdivision), the farthest-robot certificate :math:`R^*(N)`: its data 
 validation of the force (:mod:`~fuzzynsb.bounds.certificate`), its search
 (:mod:`~fuzzynsb.bounds.farthest`), its independent exact check
 (:mod:`~fuzzynsb.bounds.check`) and its sympy re-check (:mod:`~fuzzynsb.bounds.recheck`),
-and the V-based bound (:mod:`~fuzzynsb.bounds.vbound`). Nothing here is reported as proved
-unless an exact check has passed.
+the V-based bound (:mod:`~fuzzynsb.bounds.vbound`), and the eventual radius: its certificate
+and exact checker (:mod:`~fuzzynsb.bounds.eventual`) and its search
+(:mod:`~fuzzynsb.bounds.eventual_search`). Nothing here is reported as proved unless an exact
+check has passed.
 
-May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`, numpy, sympy.
+May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`, numpy, scipy (the
+search only), sympy.
 """
 
 # Explicit re-exports (``import X as X``) of the public API; the names are documented on
@@ -20,6 +23,10 @@ from fuzzynsb.bounds.certificate import PieceLike as PieceLike
 from fuzzynsb.bounds.certificate import RadiusCertificate as RadiusCertificate
 from fuzzynsb.bounds.certificate import usable_pieces as usable_pieces
 from fuzzynsb.bounds.check import check_certificate as check_certificate
+from fuzzynsb.bounds.eventual import EventualCertificate as EventualCertificate
+from fuzzynsb.bounds.eventual import check_eventual as check_eventual
+from fuzzynsb.bounds.eventual import explain_eventual as explain_eventual
+from fuzzynsb.bounds.eventual_search import certify_eventual as certify_eventual
 from fuzzynsb.bounds.farthest import certify_radius as certify_radius
 from fuzzynsb.bounds.farthest import closed_form_tail_radius as closed_form_tail_radius
 from fuzzynsb.bounds.recheck import CertificateRecheck as CertificateRecheck

@@ -14,6 +14,8 @@ May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`,
 
 # Explicit re-exports (``import X as X``) of the public API; the names are documented on
 # their own modules' pages, so there is no ``__all__`` here to list them a second time.
+from fuzzynsb.theory.equilibria import EquilibriumSearch as EquilibriumSearch
+from fuzzynsb.theory.equilibria import find_equilibria as find_equilibria
 from fuzzynsb.theory.falsify import falsify_paper as falsify_paper
 from fuzzynsb.theory.lemmas import LEMMAS as LEMMAS
 from fuzzynsb.theory.lemmas import Lemma as Lemma
