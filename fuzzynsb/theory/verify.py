@@ -10,7 +10,7 @@ For one swarm size :func:`verify_design` runs, in order,
    :class:`~fuzzynsb.theory.results.Counts`);
 3. the V-based statement (:func:`fuzzynsb.bounds.vbound.vdot_sum_sq_bound`);
 4. the eventual radius (:func:`fuzzynsb.bounds.eventual_search.certify_eventual`), started
-   from the checked :math:`R^*` and from the V-based statement, the smaller kept;
+   from the checked :math:`R^*`, or from the V-based statement where :math:`R^*` fails;
 5. the search for the widest equilibrium (:func:`fuzzynsb.theory.equilibria.find_equilibria`):
    the lower end of the bracket on where swarms end up, whose upper end is 4;
 6. the proof obligations of :mod:`fuzzynsb.theory.lemmas` (symbolic identities once, the rest per
@@ -337,13 +337,12 @@ def verify_design(
     )
 
 
-def _eventual(design: Design, cert: RadiusCertificate | None, vb: VdotBound) -> EventualCertificate:
-    """The smaller proved eventual radius of the two starts (``cert`` only when checked)."""
-    tries = [certify_eventual(design, start) for start in (cert, vb) if start is not None]
-    proved = [t for t in tries if t.status == "proved" and t.bound is not None]
-    if proved:
-        return min(proved, key=lambda t: t.bound or 0)
-    return tries[0] if tries else certify_eventual(design, vb)
+def _eventual(
+    design: Design, cert: RadiusCertificate | None, vb: VdotBound
+) -> EventualCertificate:
+    """The eventual radius, started from the checked :math:`R^*` (``cert``), or from the
+    V-based statement where :math:`R^*` is not available."""
+    return certify_eventual(design, cert if cert is not None else vb)
 
 
 def verify_sizes(
