@@ -159,6 +159,53 @@ def test_simulated_radius_within_certified(design: Any, robots: int, dim: int, s
         assert r_end <= max(r0, r_star) + dt * robots * 2 * max(map(abs, design.centers))
 
 
+@settings(max_examples=_n(6))
+@given(
+    design=designs(kinds=DESIGN_KINDS),
+    robots=st.integers(3, 10),
+    dim=dims_st,
+    seed=seeds_st,
+    start=st.sampled_from(["random", "line", "two-cluster"]),
+)
+def test_converged_radius_within_eventual(
+    design: Any, robots: int, dim: int, seed: int, start: str
+) -> None:
+    """Converged swarms from random, line and two-cluster starts end inside the certified
+    eventual radius (an equilibrium is where solutions end up)."""
+    from fuzzynsb.bounds.check import check_certificate
+    from fuzzynsb.bounds.eventual import check_eventual
+    from fuzzynsb.bounds.eventual_search import certify_eventual
+
+    cert = certify_radius(design, robots=robots, dim=dim)
+    if cert.status != "proved" or not check_certificate(cert, design):
+        event("R* not proved")
+        return
+    ev = certify_eventual(design, cert)
+    if ev.status != "proved" or ev.bound is None:
+        event("eventual not proved")
+        return
+    assert check_eventual(ev, design, cert)
+    assert cert.bound_exact is not None and ev.bound <= cert.bound_exact
+    rng = np.random.default_rng(seed)
+    r_star = float(cert.bound_exact or 1)
+    p0 = np.zeros((robots, dim))
+    if start == "random":
+        p0 = rng.uniform(-1.0, 1.0, size=(robots, dim)) * r_star
+    elif start == "line":
+        p0[:, 0] = np.linspace(-r_star, r_star, robots)
+    else:
+        half = robots // 2
+        p0[:half, 0] = -r_star / 2 + rng.normal(0, 0.01 * r_star, half)
+        p0[half:, 0] = r_star / 2 + rng.normal(0, 0.01 * r_star, robots - half)
+    dt = simulation_dt(design, robots)
+    run = aggregate(p0, design.force, design.distance, dt=dt, max_steps=20000, tol=1e-7)
+    if not run.converged:
+        event("not converged")
+        return
+    event("converged")
+    assert _radius(run.positions) <= float(ev.bound) + 1e-3 * float(design.distance)
+
+
 @given(design=designs(kinds=DESIGN_KINDS), robots=robots_st, dim=dims_st, seed=seeds_st)
 def test_farthest_robot_moves_inward(design: Any, robots: int, dim: int, seed: int) -> None:
     cert = certify_radius(design, robots=robots, dim=dim)
