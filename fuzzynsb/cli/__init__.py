@@ -1,8 +1,9 @@
 """Command-line interface: ``fuzzynsb <command> ...``.
 
 Each subcommand lives in its own module under :mod:`fuzzynsb.cli` and exposes
-``register(subparsers)``, which adds its parser and sets ``func`` (a callable taking the parsed
-namespace and returning an exit code). The CLI may import every other subpackage; nothing
+``register(subparsers)``, which adds its parser with :func:`fuzzynsb.cli.commands.add_command`
+(that module holds every command's help texts) and so sets ``func`` (a callable taking the
+parsed namespace and returning an exit code). The CLI may import every other subpackage; nothing
 imports it. Exit codes are shared by every command and defined in :mod:`fuzzynsb.errors`
 (:func:`fuzzynsb.errors.exit_code`):
 
@@ -23,12 +24,13 @@ import sys
 from collections.abc import Sequence
 
 from fuzzynsb import __version__
+from fuzzynsb.cli.commands import COMMAND_TEXT
 from fuzzynsb.errors import EXIT_ERROR, FuzzyNSBError, exit_code
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``--help`` lists them.
-COMMANDS: tuple[str, ...] = ("design", "simulate", "verify", "reproduce", "optimize")
+COMMANDS: tuple[str, ...] = tuple(COMMAND_TEXT)
 
 
 class _Parser(argparse.ArgumentParser):

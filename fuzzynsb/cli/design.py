@@ -10,6 +10,7 @@ import argparse
 import json
 from typing import Any
 
+from fuzzynsb.cli.commands import add_command
 from fuzzynsb.fuzzy.constants import DesignConstants, derive_constants, fraction_str
 from fuzzynsb.fuzzy.design import Design, load_design
 
@@ -28,21 +29,12 @@ _EQ4 = ("zero_at_zero", "attraction_positive", "repulsion_negative")
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``design`` subcommand."""
-    p = sub.add_parser(
-        "design",
-        help="validate a rules.yaml design and report its constants",
-        description=(
-            "Load a rules.yaml design, build its scikit-fuzzy system and compiled evaluator, "
-            "and report the paper's constants (eqs. 5-7) and the shape conditions of eq. (4). "
-            "Exit 0: valid design; 1: the design violates eq. (4); 2: invalid input."
-        ),
-    )
+    p = add_command(sub, "design", run)
     p.add_argument("rules", metavar="RULES.yaml", help="design file")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a report")
     p.add_argument(
         "--plot", metavar="OUT.png", help="draw input/output sets, F(u) and g(s) to this file"
     )
-    p.set_defaults(func=run)
 
 
 def _num(x: float) -> str:

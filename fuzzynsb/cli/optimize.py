@@ -22,6 +22,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from fuzzynsb.cli.commands import add_command
+
 if TYPE_CHECKING:
     from fuzzynsb.fuzzy.design import Design
     from fuzzynsb.optimize.results import DesignSummary, OptimizeResult
@@ -31,20 +33,7 @@ __all__ = ["format_report", "plot_robots", "register", "run", "save_optimize_plo
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``optimize`` subcommand."""
-    p = sub.add_parser(
-        "optimize",
-        help="search output centres that minimise the certified radius R*(N) (cvxpy)",
-        description=(
-            "Search the output centres a_k (input sets fixed) that minimise the certified "
-            "farthest-robot radius R*(N) (--objective corrected, default) or the paper's sigma "
-            "(--objective paper, for comparison), under the sign conditions of eq. (4), a "
-            "monotone F, a force limit, a minimum repulsion and optionally a minimum slope at "
-            "0. The result is re-certified by the code path of `fuzzynsb verify`; that is the "
-            "number reported. Options may also be given in an `optimize:` section of the rules "
-            "file. Exit 0: a design was returned; 1: infeasible constraints or nothing "
-            "certified; 2: invalid input or a solver failure."
-        ),
-    )
+    p = add_command(sub, "optimize", run)
     p.add_argument("rules", metavar="RULES.yaml", help="design file to start from")
     p.add_argument("--robots", "-N", type=int, help="number of robots N (default 30)")
     p.add_argument("--dim", type=int, help="dimension n of the swarm (default 2)")
@@ -86,7 +75,6 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="certify every K-th N for the R*(N) plot (default 1: all of 2..100)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a report")
-    p.set_defaults(func=run)
 
 
 def _num(x: float | None, *, none: str = "-") -> str:

@@ -19,6 +19,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from fuzzynsb.cli.commands import add_command
+
 __all__ = ["OUTPUT_FILES", "register", "run"]
 
 #: Files written into ``--out``.
@@ -35,18 +37,7 @@ OUTPUT_FILES: tuple[str, ...] = (
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``reproduce`` subcommand."""
-    p = sub.add_parser(
-        "reproduce",
-        help="re-run the paper's Table 1 and Figures 5-7 with the bundled design",
-        description=(
-            "Run Table 1 (N = 10, 20, 30 x sigma_s* = 10, 30, the design scaled to each "
-            "distance, a few seeds per row: median and range of the paper's R and of the "
-            "farthest radius, the paper's sigma and its verdict per reading, the certified R*) "
-            "and the simulations of Figures 5-7, and write table1.csv, table1.md, table1.json, "
-            "fig5.png, fig6.png, fig7.png and figures.json. Exit 0: every R* proved and at "
-            "least every observed farthest radius; 1: some R* not proved; 2: invalid input."
-        ),
-    )
+    p = add_command(sub, "reproduce", run)
     p.add_argument(
         "--out",
         metavar="DIR",
@@ -66,7 +57,6 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "--json", action="store_true", help="print a JSON summary (files, status, table)"
     )
-    p.set_defaults(func=run)
 
 
 def _csv_text(rows: list[list[str]]) -> str:

@@ -17,21 +17,14 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from fuzzynsb.cli.commands import add_command
+
 __all__ = ["format_metrics", "register", "run"]
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``simulate`` subcommand."""
-    p = sub.add_parser(
-        "simulate",
-        help="simulate a swarm (eq. 8) or NSB multitasking from a scenario.yaml",
-        description=(
-            "Run the scenario with explicit Euler steps p[k+1] = p[k] + v[k] dt, where v is "
-            "the NSB composition v_o + N_o v_g + N_og v_s (pure aggregation, eq. 8, without "
-            "obstacles and goal). Exit 0: the run finished; 2: invalid input or a run that "
-            "had to stop."
-        ),
-    )
+    p = add_command(sub, "simulate", run)
     p.add_argument("scenario", metavar="SCENARIO.yaml", help="scenario file")
     p.add_argument(
         "--out",
@@ -48,7 +41,6 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="override a scenario value, e.g. gains.k_vg=0.05 (repeatable; values are YAML)",
     )
     p.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
-    p.set_defaults(func=run)
 
 
 def _num(x: Any) -> str:

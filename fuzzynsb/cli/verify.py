@@ -27,6 +27,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from fuzzynsb.cli.commands import add_command
 from fuzzynsb.io.validate import dimension, positive_number, robot_count
 
 if TYPE_CHECKING:  # the engine loads sympy and scipy: only when ``verify`` runs
@@ -37,16 +38,7 @@ __all__ = ["format_report", "register", "run"]
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``verify`` subcommand."""
-    p = sub.add_parser(
-        "verify",
-        help="verify the paper's theorem: lemmas, falsify sigma, certify a corrected radius",
-        description=(
-            "Run the proof obligations, search for counterexamples to the paper's radius "
-            "sigma under three readings (sum of squares, largest radius, diameter) and "
-            "certify the farthest-robot radius R*(N). Exit 0: corrected bound proved for "
-            "every N; 1: not proved for some N; 2: bad input."
-        ),
-    )
+    p = add_command(sub, "verify", run)
     p.add_argument("rules", metavar="RULES.yaml", help="design file")
     p.add_argument(
         "--robots",
@@ -68,7 +60,6 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "--out", metavar="DIR", help="write reports, certificates and counterexample scenarios"
     )
-    p.set_defaults(func=run)
 
 
 def _f(x: float | int | str | None, digits: int = 4) -> str:
