@@ -33,7 +33,7 @@ Examples
 from __future__ import annotations
 
 import itertools
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from fractions import Fraction
 from typing import Any, Literal
 
@@ -144,30 +144,25 @@ class DesignConstants:
     warnings: tuple[str, ...]
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready mapping (the keys of ``fuzzynsb design --json``)."""
-        return {
-            "status": self.status,
-            "nf": self.nf,
-            "distance": self.distance,
-            "defuzzify": self.defuzzify,
-            "peaks": list(self.peaks),
-            "centers": list(self.centers),
-            "slopes": list(self.slopes),
-            "A_min": self.A_min,
-            "A_max": self.A_max,
-            "a_first": self.a_first,
-            "a_last": self.a_last,
-            "G_amin": self.G_amin,
-            "G_amax": self.G_amax,
-            "G_rmin": self.G_rmin,
-            "G_rmax": self.G_rmax,
-            "alpha": self.alpha,
-            "beta": self.beta,
-            "exact": False if self.exact is None else self.exact.to_dict(),
-            "conditions": asdict(self.conditions),
-            "eq4": self.conditions.eq4,
-            "warnings": list(self.warnings),
-        }
+        """JSON-ready mapping (the keys of ``fuzzynsb design --json``).
+
+        The numeric fields in order (tuples as lists), then ``exact``, ``conditions``, ``eq4``
+        and ``warnings``.
+        """
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            if f.name not in _NOT_PLAIN:
+                v = getattr(self, f.name)
+                out[f.name] = list(v) if isinstance(v, tuple) else v
+        out["exact"] = False if self.exact is None else self.exact.to_dict()
+        out["conditions"] = asdict(self.conditions)
+        out["eq4"] = self.conditions.eq4
+        out["warnings"] = list(self.warnings)
+        return out
+
+
+#: The :class:`DesignConstants` fields that :meth:`DesignConstants.to_dict` writes its own way.
+_NOT_PLAIN = frozenset({"conditions", "exact", "warnings"})
 
 
 def _slope_constants(

@@ -18,7 +18,7 @@ from __future__ import annotations
 import functools
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from fractions import Fraction
 from typing import Literal
 
@@ -115,15 +115,8 @@ class LemmaResult:
     counterexample: dict[str, object] | None = None
 
     def to_dict(self) -> dict[str, object]:
-        """JSON-ready mapping."""
-        return {
-            "name": self.name,
-            "statement": self.statement,
-            "expected": self.expected,
-            "status": self.status,
-            "detail": self.detail,
-            "counterexample": self.counterexample,
-        }
+        """JSON-ready mapping of every field, in order."""
+        return asdict(self)
 
 
 @dataclass(frozen=True)
