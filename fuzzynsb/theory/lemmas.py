@@ -20,7 +20,7 @@ import sys
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from fractions import Fraction
-from typing import Literal
+from typing import Any, Literal
 
 from fuzzynsb.bounds.certificate import RadiusCertificate
 from fuzzynsb.bounds.check import check_certificate
@@ -409,24 +409,17 @@ def run_lemmas(ctx: LemmaContext, names: tuple[str, ...] | None = None) -> tuple
 
 
 def obligation(name: str) -> tuple[Lemma, Callable[..., LemmaResult]]:
-    """The lemma ``name`` and a ``check(design, *, robots, dim, budget, seed)`` that runs it.
+    """The lemma ``name`` and a ``check(design, *, budget=3.0, **context)`` that runs it.
 
-    This is what each module in ``proofs/`` exposes as ``LEMMA, check``.
+    ``context`` holds further :class:`LemmaContext` fields (``robots``, ``dim``, ``seed``,
+    ``counts``, ...), with that class's defaults. This is what each module in ``proofs/``
+    exposes as ``LEMMA, check``.
     """
     lemma = get_lemma(name)
 
-    def check(
-        design: Design,
-        *,
-        robots: int = 30,
-        dim: int = 2,
-        budget: float = 3.0,
-        seed: int = 0,
-        counts: Counts | None = None,
-    ) -> LemmaResult:
+    def check(design: Design, *, budget: float = 3.0, **context: Any) -> LemmaResult:
         """Run the obligation for ``design``."""
-        ctx = LemmaContext(design, robots, dim, budget, seed, counts=counts)
-        return run_lemma(lemma, ctx)
+        return run_lemma(lemma, LemmaContext(design, budget=budget, **context))
 
     return lemma, check
 
