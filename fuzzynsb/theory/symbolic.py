@@ -18,7 +18,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Literal
+from typing import Any, Literal
 
 import sympy as sp  # type: ignore[import-untyped]
 
@@ -67,6 +67,21 @@ def _sq_dist(p: list[list[sp.Symbol]], i: int, j: int) -> sp.Expr:
     return sp.expand(sum(((p[j][k] - p[i][k]) ** 2 for k in range(len(p[i]))), sp.Integer(0)))
 
 
+def _force_and_distance() -> tuple[Any, sp.Symbol]:
+    """The undefined force function ``F`` and the positive symbol ``d``."""
+    return sp.Function("F"), sp.Symbol("d", positive=True)
+
+
+def _sum_sq_about_centroid(p: list[list[sp.Symbol]]) -> sp.Expr:
+    """:math:`\\sum_i\\lVert p_i - p_c\\rVert^2`, :math:`p_c` the centroid of the rows of ``p``."""
+    robots, dim = len(p), len(p[0])
+    n = sp.Integer(robots)
+    centroid = [sum((p[i][k] for i in range(robots)), sp.Integer(0)) / n for k in range(dim)]
+    return sum(
+        ((p[i][k] - centroid[k]) ** 2 for i in range(robots) for k in range(dim)), sp.Integer(0)
+    )
+
+
 def centroid_invariance(robots: int, dim: int = 2) -> IdentityCheck:
     """Check eq. (10): :math:`\\sum_i \\dot p_i = 0` for eq. (8) with an undefined ``F``.
 
@@ -79,8 +94,7 @@ def centroid_invariance(robots: int, dim: int = 2) -> IdentityCheck:
     >>> centroid_invariance(3).status
     'holds'
     """
-    F = sp.Function("F")
-    d = sp.Symbol("d", positive=True)
+    F, d = _force_and_distance()
     p = _coords(robots, dim)
     total = [sp.Integer(0)] * dim
     for i in range(robots):
@@ -115,14 +129,9 @@ def vdot_identity(robots: int, dim: int = 2) -> IdentityCheck:
     >>> vdot_identity(3).status
     'holds'
     """
-    F = sp.Function("F")
-    d = sp.Symbol("d", positive=True)
+    F, d = _force_and_distance()
     p = _coords(robots, dim)
-    n = sp.Integer(robots)
-    centroid = [sum((p[i][k] for i in range(robots)), sp.Integer(0)) / n for k in range(dim)]
-    V = sp.Rational(1, 2) * sum(
-        ((p[i][k] - centroid[k]) ** 2 for i in range(robots) for k in range(dim)), sp.Integer(0)
-    )
+    V = sp.Rational(1, 2) * _sum_sq_about_centroid(p)
     S = {
         (i, j): sp.Symbol(f"S_{i}_{j}", positive=True)
         for i, j in itertools.combinations(range(robots), 2)
@@ -175,14 +184,10 @@ def sum_squares_identity(robots: int, dim: int = 2) -> IdentityCheck:
     'holds'
     """
     p = _coords(robots, dim)
-    n = sp.Integer(robots)
-    centroid = [sum((p[i][k] for i in range(robots)), sp.Integer(0)) / n for k in range(dim)]
     lhs = sum(
         (_sq_dist(p, i, j) for i, j in itertools.combinations(range(robots), 2)), sp.Integer(0)
     )
-    rhs = n * sum(
-        ((p[i][k] - centroid[k]) ** 2 for i in range(robots) for k in range(dim)), sp.Integer(0)
-    )
+    rhs = sp.Integer(robots) * _sum_sq_about_centroid(p)
     res = sp.expand(lhs - rhs)
     tex = r"\sum_{i<j} s_{ij}^2 = N \sum_{i=1}^{N} \lVert e_i \rVert^2"
     return IdentityCheck(
