@@ -31,6 +31,7 @@ from fuzzynsb.theory.paper import vdot as vdot
 from fuzzynsb.theory.results import Counterexample as Counterexample
 from fuzzynsb.theory.results import Counts as Counts
 from fuzzynsb.theory.results import FalsificationResult as FalsificationResult
+from fuzzynsb.theory.results import SearchBudget as SearchBudget
 from fuzzynsb.theory.results import counterexample_scenario as counterexample_scenario
 from fuzzynsb.theory.simulation import simulate_starts as simulate_starts
 from fuzzynsb.theory.simulation import simulation_dt as simulation_dt

@@ -36,6 +36,7 @@ from fuzzynsb.theory.results import (
     FalsificationResult,
     FalsifyStatus,
     ReadingVerdict,
+    SearchBudget,
     positions_tuple,
 )
 from fuzzynsb.theory.simulation import simulate_starts
@@ -85,14 +86,7 @@ def falsify_paper(
     dimension(dim)
     t0 = time.perf_counter()
     sigma = paper_bound(design, robots).sigma
-    vs = search_vdot(
-        design,
-        robots,
-        dim,
-        budget=vdot_share * budget,
-        seed=seed,
-        max_evaluations=None if counts is None else counts.evaluations,
-    )
+    vs = search_vdot(design, robots, dim, budget=SearchBudget(vdot_share * budget, seed, counts))
     extra: tuple[tuple[str, NDArray[np.float64]], ...] = ()
     if vs.counterexample is not None:
         extra = (("vdot-counterexample", np.asarray(vs.counterexample.positions)),)
@@ -101,11 +95,9 @@ def falsify_paper(
         design,
         robots,
         dim,
-        budget=remaining,
-        seed=seed,
+        budget=SearchBudget(remaining, seed, counts),
         extra_starts=extra,
         max_runs=max_runs,
-        counts=counts,
     )
     converged = [o for o in obs if o.converged]
     observed = {

@@ -3,8 +3,9 @@
 Random configurations of several shapes (:func:`fuzzynsb.theory.simulation.start_configurations`)
 are scored by :math:`\\dot V` (:func:`fuzzynsb.theory.paper.vdot`), then the best are improved
 by local optimisation (L-BFGS-B, scipy) with the constraint
-:math:`\\sum\\lVert e_i\\rVert^2 \\ge \\kappa\\sigma^2` built in by rescaling. The budget is
-seconds, or a number of evaluations (:class:`~fuzzynsb.theory.results.Counts`).
+:math:`\\sum\\lVert e_i\\rVert^2 \\ge \\kappa\\sigma^2` built in by rescaling. The budget
+(:class:`~fuzzynsb.theory.results.SearchBudget`) is seconds, or a number of evaluations
+(:class:`~fuzzynsb.theory.results.Counts`).
 """
 
 from __future__ import annotations
@@ -17,10 +18,13 @@ from numpy.typing import NDArray
 
 from fuzzynsb.io.validate import dimension, robot_count
 from fuzzynsb.theory.paper import DesignLike, paper_bound, readings, sum_sq, vdot
-from fuzzynsb.theory.results import Counterexample, VdotSearch, positions_tuple
+from fuzzynsb.theory.results import Counterexample, SearchBudget, VdotSearch, positions_tuple
 from fuzzynsb.theory.simulation import simulation_dt, start_configurations
 
 __all__ = ["search_vdot"]
+
+#: The default budget of :func:`search_vdot`: five seconds, seed 0.
+_BUDGET = SearchBudget(5.0)
 
 
 def _scaled(x: NDArray[np.float64], floor: float) -> NDArray[np.float64]:
@@ -40,11 +44,9 @@ def search_vdot(
     robots: int,
     dim: int = 2,
     *,
-    budget: float = 5.0,
-    seed: int = 0,
+    budget: SearchBudget = _BUDGET,
     kappa: float = 1.01,
     vdot_margin: float = 0.0,
-    max_evaluations: int | None = None,
 ) -> VdotSearch:
     """Search (a): find :math:`\\sum\\lVert e\\rVert^2 > \\sigma^2` with :math:`\\dot V \\ge 0`.
 
@@ -60,17 +62,13 @@ def search_vdot(
     robots, dim:
         ``N >= 2`` and ``n``.
     budget:
-        Seconds (ignored when ``max_evaluations`` is given).
-    seed:
-        Random seed.
+        Seconds (default 5) or, with ``budget.counts``, ``counts.evaluations`` evaluations
+        of :math:`\\dot V` (then the search never reads the clock, so its answer does not
+        depend on the machine's load); and the seed.
     kappa:
         Safety factor > 1 on the constraint, so a counterexample is strict.
     vdot_margin:
         A configuration counts only when :math:`\\dot V \\ge` this (default 0).
-    max_evaluations:
-        A budget in :math:`\\dot V` evaluations instead of seconds: the search then never
-        reads the clock, so its answer does not depend on the machine's load.
-
     Returns
     -------
     VdotSearch
@@ -80,7 +78,9 @@ def search_vdot(
     from scipy.optimize import minimize
 
     t0 = time.perf_counter()
-    rng = np.random.default_rng([seed, robots, dim, 1])
+    seconds, counts = budget.seconds, budget.counts
+    max_evaluations = None if counts is None else counts.evaluations
+    rng = np.random.default_rng([budget.seed, robots, dim, 1])
     bound = paper_bound(design, robots)
     sigma = bound.sigma
     d = float(design.distance)
@@ -107,7 +107,7 @@ def search_vdot(
     def spent(share: float) -> bool:
         if max_evaluations is not None:
             return evals >= share * max_evaluations
-        return time.perf_counter() - t0 >= share * budget
+        return time.perf_counter() - t0 >= share * seconds
 
     # random phase: ~30% of the budget
     gen = start_configurations(robots, dim, d, rng)
@@ -131,7 +131,7 @@ def search_vdot(
             return -score(z.reshape(shape))
 
         if max_evaluations is None:
-            short = budget - (time.perf_counter() - t0) <= 1
+            short = seconds - (time.perf_counter() - t0) <= 1
             maxfun = 4000
         else:
             short, maxfun = False, max(min(4000, max_evaluations - evals), 1)

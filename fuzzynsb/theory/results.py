@@ -6,7 +6,8 @@
   simulation, :class:`ReadingVerdict` -- the verdict on one reading,
   :class:`FalsificationResult` -- all of it for one swarm size;
 * :class:`Counts` -- a budget in evaluations, runs and steps instead of seconds, so a search
-  gives the same answer on a loaded machine.
+  gives the same answer on a loaded machine; :class:`SearchBudget` -- the seconds or counts
+  and the seed one search is given.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ __all__ = [
     "FalsifyStatus",
     "Observation",
     "ReadingVerdict",
+    "SearchBudget",
     "VdotSearch",
     "counterexample_scenario",
     "positions_tuple",
@@ -66,6 +68,26 @@ class Counts:
         integer(self.runs, key="runs", minimum=1)
         integer(self.steps, key="steps", minimum=1)
         integer(self.continued, key="continued", minimum=1)
+
+
+@dataclass(frozen=True)
+class SearchBudget:
+    """What one search may spend, and where its random numbers start.
+
+    Attributes
+    ----------
+    seconds:
+        Wall-clock seconds (ignored when ``counts`` is given).
+    seed:
+        Random seed.
+    counts:
+        A budget in counts instead of seconds: the search then never reads the clock, so its
+        answer does not depend on the machine's speed or load.
+    """
+
+    seconds: float
+    seed: int = 0
+    counts: Counts | None = None
 
 
 def positions_tuple(p: NDArray[np.float64]) -> tuple[tuple[float, ...], ...]:

@@ -4,7 +4,8 @@ Eq. (8) is integrated with :func:`fuzzynsb.swarm.dynamics.aggregate` from advers
 (:func:`start_configurations`: a box, a line, a ring, a sphere shell, a tight cluster, two
 far clusters) and then random ones, until the largest speed falls below the tolerance; each
 run is an :class:`~fuzzynsb.theory.results.Observation` with the three readings of its final
-state. The budget is seconds, or counts (:class:`~fuzzynsb.theory.results.Counts`).
+state. The budget (:class:`~fuzzynsb.theory.results.SearchBudget`) is seconds, or counts
+(:class:`~fuzzynsb.theory.results.Counts`).
 """
 
 from __future__ import annotations
@@ -20,9 +21,12 @@ from fuzzynsb.errors import SimulationError
 from fuzzynsb.io.validate import dimension, robot_count
 from fuzzynsb.swarm.dynamics import aggregate
 from fuzzynsb.theory.paper import READINGS, DesignLike, readings, vdot
-from fuzzynsb.theory.results import Counts, Observation
+from fuzzynsb.theory.results import Observation, SearchBudget
 
 __all__ = ["simulate_starts", "simulation_dt", "start_configurations"]
+
+#: The default budget of :func:`simulate_starts`: ten seconds, seed 0.
+_BUDGET = SearchBudget(10.0)
 
 
 def _lipschitz_scale(design: DesignLike) -> float:
@@ -94,15 +98,13 @@ def simulate_starts(
     robots: int,
     dim: int = 2,
     *,
-    budget: float = 10.0,
-    seed: int = 0,
+    budget: SearchBudget = _BUDGET,
     extra_starts: tuple[tuple[str, NDArray[np.float64]], ...] = (),
     tol: float = 1e-6,
     max_runs: int | None = None,
     patience: int = 25,
-    counts: Counts | None = None,
 ) -> tuple[Observation, ...]:
-    """Search (b): simulate eq. (8) from adversarial then random starts within ``budget`` s.
+    """Search (b): simulate eq. (8) from adversarial then random starts within ``budget``.
 
     Each run's step budget is sized from a measured step cost so that a run does not overrun
     the remaining time by much; runs that do not converge are kept but marked.
@@ -112,9 +114,10 @@ def simulate_starts(
     design, robots, dim:
         The problem.
     budget:
-        Seconds for all runs (ignored when ``counts`` is given).
-    seed:
-        Seed for the random starts.
+        Seconds for all runs (default 10), or with ``budget.counts`` a budget in runs and
+        steps (``counts.runs`` runs of ``counts.steps`` steps, an unsettled adversarial start
+        continued up to ``counts.continued`` times: the search then never reads the clock);
+        and the seed of the random starts.
     extra_starts:
         More ``(label, positions)`` starts tried right after the adversarial shapes.
     tol:
@@ -126,11 +129,6 @@ def simulate_starts(
         After the adversarial starts, stop once this many consecutive converged random runs
         have not raised any reading's maximum (relative 1e-9): more runs only repeat the same
         equilibria.
-    counts:
-        A budget in runs and steps instead of seconds (``counts.runs`` runs of
-        ``counts.steps`` steps, an unsettled adversarial start continued up to
-        ``counts.continued`` times): the search then never reads the clock.
-
     Notes
     -----
     An adversarial start that has not converged within its share of the budget is continued
@@ -144,10 +142,11 @@ def simulate_starts(
     """
     robot_count(robots)
     dimension(dim)
+    counts = budget.counts
     if counts is not None:
         max_runs = counts.runs if max_runs is None else min(max_runs, counts.runs)
     t0 = time.perf_counter()
-    rng = np.random.default_rng([seed, robots, dim, 2])
+    rng = np.random.default_rng([budget.seed, robots, dim, 2])
     d = float(design.distance)
     force = design.force
     dt = simulation_dt(design, robots)
@@ -173,7 +172,7 @@ def simulate_starts(
     longest = 2_000_000 if counts is None else counts.steps * counts.continued
     failed = 0
     while True:
-        remaining = budget - (time.perf_counter() - t0) if counts is None else math.inf
+        remaining = budget.seconds - (time.perf_counter() - t0) if counts is None else math.inf
         if remaining <= 0 or (max_runs is not None and len(out) >= max_runs and not queue):
             break
         if not queue and stale >= patience:

@@ -11,13 +11,15 @@ import yaml
 
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.lyapunov import search_vdot
-from fuzzynsb.theory.results import Counts, counterexample_scenario
+from fuzzynsb.theory.results import Counts, SearchBudget, counterexample_scenario
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 #: Search budgets in counts, not seconds: the same result on a loaded machine.
 SHORT = Counts(evaluations=100, runs=6, steps=1000, continued=1)
 SMALL_SWARM = Counts(evaluations=100, runs=6, steps=5000, continued=1)
+#: The Lyapunov search alone: 100 evaluations of V', seed 0.
+BUDGET_100 = SearchBudget(5.0, seed=0, counts=Counts(evaluations=100))
 
 
 def _vdot_ref(p: np.ndarray, design) -> float:  # type: ignore[no-untyped-def]
@@ -37,7 +39,7 @@ def result30(paper):  # type: ignore[no-untyped-def]
 
 
 def test_vdot_counterexample_rechecked(paper) -> None:  # type: ignore[no-untyped-def]
-    vs = search_vdot(paper, 30, 2, seed=0, max_evaluations=100)
+    vs = search_vdot(paper, 30, 2, budget=BUDGET_100)
     assert vs.status == "falsified"
     cx = vs.counterexample
     assert cx is not None
@@ -113,7 +115,7 @@ def test_count_budget_is_reproducible(paper, result30) -> None:  # type: ignore[
     ]
     assert again.observed == result30.observed
     assert all(o.steps <= SHORT.steps * SHORT.continued for o in again.observations)
-    one, two = (search_vdot(paper, 30, 2, seed=0, max_evaluations=100) for _ in range(2))
+    one, two = (search_vdot(paper, 30, 2, budget=BUDGET_100) for _ in range(2))
     assert (one.evaluations, one.best_vdot) == (two.evaluations, two.best_vdot)
     assert one.counterexample is not None and two.counterexample is not None
     assert one.counterexample.positions == two.counterexample.positions
