@@ -165,12 +165,45 @@ class DesignConstants:
 _NOT_PLAIN = frozenset({"conditions", "exact", "warnings"})
 
 
-def _slope_constants(
-    peaks: tuple[Fraction, ...], centers: tuple[Fraction, ...], nf: int
-) -> tuple[tuple[Fraction, ...], Fraction, Fraction, Fraction, Fraction]:
+#: The scalar constants of eqs. (5)-(7), in field order (floats in :class:`DesignConstants`).
+_SCALARS = (
+    "A_min",
+    "A_max",
+    "a_first",
+    "a_last",
+    "G_amin",
+    "G_amax",
+    "G_rmin",
+    "G_rmax",
+    "alpha",
+    "beta",
+)
+
+
+def _paper_constants(
+    peaks: tuple[Fraction, ...],
+    centers: tuple[Fraction, ...],
+    nf: int,
+    a_min: Fraction,
+    a_max: Fraction,
+    distance: Fraction,
+) -> dict[str, Any]:
+    """``slopes`` and the :data:`_SCALARS`, exact, from the sets and the extremes of ``F``."""
     slopes = tuple((centers[k + 1] - centers[k]) / (peaks[k + 1] - peaks[k]) for k in range(2 * nf))
     rep, att = slopes[:nf], slopes[nf:]
-    return slopes, min(att), max(att), min(rep), max(rep)
+    return {
+        "slopes": slopes,
+        "A_min": a_min,
+        "A_max": a_max,
+        "a_first": centers[0],
+        "a_last": centers[-1],
+        "G_amin": min(att),
+        "G_amax": max(att),
+        "G_rmin": min(rep),
+        "G_rmax": max(rep),
+        "alpha": min(min(att), abs(a_min)),
+        "beta": abs(a_min) * distance,
+    }
 
 
 def _exact(design: Design) -> tuple[ExactConstants, Conditions]:
@@ -202,23 +235,11 @@ def _exact(design: Design) -> tuple[ExactConstants, Conditions]:
             sum((membership_exact(t, x) for t in spec.input.terms), Fraction(0)) == 1 for x in pts
         )
     peaks, centers = spec.peaks_exact, spec.centers_exact
-    slopes, gamin, gamax, grmin, grmax = _slope_constants(peaks, centers, spec.nf)
-    alpha = min(gamin, abs(a_min))
     exact = ExactConstants(
         distance=d,
         peaks=peaks,
         centers=centers,
-        slopes=slopes,
-        A_min=a_min,
-        A_max=a_max,
-        a_first=centers[0],
-        a_last=centers[-1],
-        G_amin=gamin,
-        G_amax=gamax,
-        G_rmin=grmin,
-        G_rmax=grmax,
-        alpha=alpha,
-        beta=abs(a_min) * d,
+        **_paper_constants(peaks, centers, spec.nf, a_min, a_max, d),
     )
     del lo
     return exact, Conditions(zero, attraction, repulsion, monotone, pou, True)
@@ -261,45 +282,25 @@ def derive_constants(design: Design) -> DesignConstants:
     warnings = list(spec.warnings)
     if design.pieces is not None:
         ex, cond = _exact(design)
-        floats = {
-            k: float(getattr(ex, k))
-            for k in (
-                "A_min",
-                "A_max",
-                "a_first",
-                "a_last",
-                "G_amin",
-                "G_amax",
-                "G_rmin",
-                "G_rmax",
-                "alpha",
-                "beta",
-            )
-        }
-        slopes = tuple(float(s) for s in ex.slopes)
+        values = asdict(ex)
         status: Literal["exact", "numeric"] = "exact"
         exact: ExactConstants | None = ex
     else:
         warnings.append(f"constants computed numerically: {design.pieces_reason}")
         nums, cond = _numeric(design)
-        peaks, centers = spec.peaks_exact, spec.centers_exact
-        sl, gamin, gamax, grmin, grmax = _slope_constants(peaks, centers, spec.nf)
-        slopes = tuple(float(s) for s in sl)
-        a_min = nums["A_min"]
-        floats = {
-            "A_min": a_min,
-            "A_max": nums["A_max"],
-            "a_first": float(centers[0]),
-            "a_last": float(centers[-1]),
-            "G_amin": float(gamin),
-            "G_amax": float(gamax),
-            "G_rmin": float(grmin),
-            "G_rmax": float(grmax),
-            "alpha": min(float(gamin), abs(a_min)),
-            "beta": abs(a_min) * spec.distance,
-        }
+        values = _paper_constants(
+            spec.peaks_exact,
+            spec.centers_exact,
+            spec.nf,
+            # floats are exact rationals: each constant is rounded once, as float arithmetic does
+            Fraction(nums["A_min"]),
+            Fraction(nums["A_max"]),
+            Fraction(spec.distance),
+        )
         status = "numeric"
         exact = None
+    floats = {k: float(values[k]) for k in _SCALARS}
+    slopes = tuple(float(x) for x in values["slopes"])
     if not cond.monotone:
         warnings.append("F is not monotone (non-decreasing) on the input universe")
     if floats["G_amin"] <= 0:
