@@ -23,6 +23,7 @@ from pathlib import Path
 
 from fuzzynsb.fuzzy.design import load_design
 from fuzzynsb.theory.equilibria import find_equilibria
+from fuzzynsb.theory.results import SearchBudget
 from fuzzynsb.theory.simulation import simulate_starts
 
 __all__ = ["main"]
@@ -51,7 +52,11 @@ def main(argv: list[str] | None = None) -> int:
         t_eq = time.perf_counter() - t0
         t0 = time.perf_counter()
         obs = simulate_starts(
-            design, n, args.dim, budget=args.cap, seed=args.seed, max_runs=res.starts
+            design,
+            n,
+            args.dim,
+            budget=SearchBudget(args.cap, seed=args.seed),
+            max_runs=res.starts,
         )
         t_sim = time.perf_counter() - t0
         converged = [o for o in obs if o.converged]

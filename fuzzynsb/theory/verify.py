@@ -337,9 +337,7 @@ def verify_design(
     )
 
 
-def _eventual(
-    design: Design, cert: RadiusCertificate | None, vb: VdotBound
-) -> EventualCertificate:
+def _eventual(design: Design, cert: RadiusCertificate | None, vb: VdotBound) -> EventualCertificate:
     """The eventual radius, started from the checked :math:`R^*` (``cert``), or from the
     V-based statement where :math:`R^*` is not available."""
     return certify_eventual(design, cert if cert is not None else vb)
