@@ -48,31 +48,12 @@ from fuzzynsb.bounds.eventual import (
     start_radius,
     w_poly,
 )
+from fuzzynsb.bounds.polynomial import short_rational
 
 __all__ = ["certify_eventual"]
 
 FloatArray = NDArray[np.float64]
 _Q = Fraction
-
-
-def _rat_up(x: float, digits: int = 10) -> Fraction:
-    if x == 0:
-        return _Q(0)
-    if x < 0:
-        return -_rat_down(-x, digits)
-    m = digits - 1 - math.floor(math.log10(x))
-    scale = _Q(10) ** m
-    return _Q(math.ceil(_Q(x) * scale)) / scale
-
-
-def _rat_down(x: float, digits: int = 10) -> Fraction:
-    if x == 0:
-        return _Q(0)
-    if x < 0:
-        return -_rat_up(-x, digits)
-    m = digits - 1 - math.floor(math.log10(x))
-    scale = _Q(10) ** m
-    return _Q(math.floor(_Q(x) * scale)) / scale
 
 
 class _Model:
@@ -111,12 +92,14 @@ def _w_step(model: _Model, segs: Sequence[Segment], robots: int, r_from: Fractio
             best = (bound, float(a))
     if best is None:
         return None
-    a = _rat_down(best[1], 8)
+    a = short_rational(best[1], up=False, digits=8)
     if a <= 0:
         return None
     b_float = float(np.max(float(a) * s * s - phi))
     for slack in (1e-9, 1e-6, 1e-4, 1e-2, 1e-1):
-        b = _rat_up(max(b_float, 0.0) * (1 + slack) + slack * max(1.0, abs(b_float)), 10)
+        b = short_rational(
+            max(b_float, 0.0) * (1 + slack) + slack * max(1.0, abs(b_float)), up=True
+        )
         if b <= 0:
             continue
         if all(
@@ -207,9 +190,9 @@ def _try_cell(
         cell = RCell(
             r_lo,
             r_hi,
-            _rat_down(al - back * z / (robots - 1), 9),
-            _rat_down(ka, 9),
-            _rat_up(la, 9) if la > 0 else _Q(0),
+            short_rational(al - back * z / (robots - 1), up=False, digits=9),
+            short_rational(ka, up=False, digits=9),
+            short_rational(la, up=True, digits=9) if la > 0 else _Q(0),
             r_hi,
             (),
         )

@@ -70,6 +70,7 @@ from fuzzynsb.bounds.polynomial import (
     poly_sub,
     poly_trim,
     round_up,
+    short_rational,
 )
 from fuzzynsb.io.validate import integer, robot_count
 
@@ -280,24 +281,6 @@ class _FloatModel:
 # --------------------------------------------------------------------------- rational rounding
 
 
-def _rat_up(x: float, digits: int = 10) -> Fraction:
-    """A short rational ``>= x`` (about ``digits`` significant digits)."""
-    if x <= 0:
-        return -_rat_down(-x, digits)
-    m = digits - 1 - math.floor(math.log10(x))
-    scale = Fraction(10) ** m
-    return Fraction(math.ceil(Fraction(x) * scale)) / scale
-
-
-def _rat_down(x: float, digits: int = 10) -> Fraction:
-    """A short rational ``<= x``."""
-    if x <= 0:
-        return -_rat_up(-x, digits) if x < 0 else Fraction(0)
-    m = digits - 1 - math.floor(math.log10(x))
-    scale = Fraction(10) ** m
-    return Fraction(math.floor(Fraction(x) * scale)) / scale
-
-
 # --------------------------------------------------------------------------- public API
 
 
@@ -416,7 +399,7 @@ def certify_radius(
         return model.best_line(r, math.inf, n, dim)[0]
 
     if r0 is not None:
-        r_fixed = _rat_up(float(r0))
+        r_fixed = short_rational(float(r0), up=True)
         cell = _exact_cell(model, segs, r_fixed, None, n, dim)
         if cell is None:
             return _not_proved(
@@ -447,7 +430,9 @@ def certify_radius(
                 lo = mid
         cell = None
         for k in range(40):
-            cell = _exact_cell(model, segs, _rat_up(hi * (1.0 + rel_tol * 4.0**k)), None, n, dim)
+            cell = _exact_cell(
+                model, segs, short_rational(hi * (1.0 + rel_tol * 4.0**k), up=True), None, n, dim
+            )
             if cell is not None:
                 break
         if cell is None:
@@ -475,7 +460,7 @@ def certify_radius(
                     lo2 = mid
             new = None
             for k in range(30):
-                ra = _rat_up(hi2 * (1.0 + rel_tol * 4.0**k))
+                ra = short_rational(hi2 * (1.0 + rel_tol * 4.0**k), up=True)
                 if ra >= r_b:
                     break
                 new = _exact_cell(model, segs, ra, r_b, n, dim)
@@ -528,9 +513,9 @@ def _exact_cell(
     mu, alpha, kappa = model.best_line(fa, fb, robots, dim)
     if not mu > 0:
         return None
-    kap = _rat_down(kappa, 12) if kappa > 0 else Fraction(0)
+    kap = short_rational(kappa, up=False, digits=12) if kappa > 0 else Fraction(0)
     for theta in (0.5, 0.9):
-        al = _rat_down(alpha - theta * mu / (robots - 1), 12)
+        al = short_rational(alpha - theta * mu / (robots - 1), up=False, digits=12)
         margin = (robots - 1) * al + robots * kap
         if margin <= 0:
             continue

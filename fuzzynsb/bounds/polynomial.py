@@ -48,6 +48,7 @@ __all__ = [
     "poly_sub",
     "poly_trim",
     "round_up",
+    "short_rational",
     "sturm_positive",
     "sturm_sequence",
 ]
@@ -74,6 +75,25 @@ def round_up(x: Fraction) -> float:
 
 
 # --------------------------------------------------------------------------- polynomials
+
+
+def short_rational(x: float, *, up: bool, digits: int = 10) -> Fraction:
+    """A rational with about ``digits`` significant digits, ``>= x`` (``up``) or ``<= x``.
+
+    Used to turn a float found by a search into a short exact number; the comparison with
+    ``x`` is exact.
+
+    >>> short_rational(1 / 3, up=True, digits=3), short_rational(-1 / 3, up=True, digits=3)
+    (Fraction(167, 500), Fraction(-333, 1000))
+    """
+    if x == 0:
+        return Fraction(0)
+    if x < 0:
+        return -short_rational(-x, up=not up, digits=digits)
+    m = digits - 1 - math.floor(math.log10(x))
+    scale = Fraction(10) ** m
+    q = Fraction(x) * scale
+    return Fraction(math.ceil(q) if up else math.floor(q)) / scale
 
 
 def poly_trim(p: Sequence[Fraction]) -> Poly:
