@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -32,7 +33,6 @@ from fuzzynsb.theory.lyapunov import search_vdot
 from fuzzynsb.theory.paper import READINGS, DesignLike, Reading, paper_bound, reading_limit
 from fuzzynsb.theory.results import (
     Counterexample,
-    Counts,
     FalsificationResult,
     FalsifyStatus,
     ReadingVerdict,
@@ -43,17 +43,17 @@ from fuzzynsb.theory.simulation import simulate_starts
 
 __all__ = ["falsify_paper"]
 
+_BUDGET = SearchBudget(30.0)
+
 
 def falsify_paper(
     design: DesignLike,
     robots: int,
     dim: int = 2,
     *,
-    budget: float = 30.0,
-    seed: int = 0,
+    budget: SearchBudget = _BUDGET,
     vdot_share: float = 0.25,
     max_runs: int | None = None,
-    counts: Counts | None = None,
 ) -> FalsificationResult:
     """Look for counterexamples to the paper's :math:`\\sigma` under all three readings.
 
@@ -64,17 +64,14 @@ def falsify_paper(
     robots, dim:
         ``N >= 2`` and ``n`` in 1..3.
     budget:
-        Wall-clock seconds for both searches together (ignored when ``counts`` is given).
-    seed:
-        Random seed (the start shapes are tried in a fixed order, so a larger budget only adds
-        runs).
+        What both searches together may spend (seconds, or counts of evaluations, runs and
+        steps, so that the result does not depend on the machine's speed or load), and the
+        random seed. The start shapes are tried in a fixed order, so a larger budget only
+        adds runs.
     vdot_share:
         Fraction of the budget for the Lyapunov search (a).
     max_runs:
         Cap on the number of simulations (b).
-    counts:
-        A budget in evaluations, runs and steps instead of seconds: the result then does not
-        depend on the machine's speed or load.
 
     Returns
     -------
@@ -86,16 +83,17 @@ def falsify_paper(
     dimension(dim)
     t0 = time.perf_counter()
     sigma = paper_bound(design, robots).sigma
-    vs = search_vdot(design, robots, dim, budget=SearchBudget(vdot_share * budget, seed, counts))
+    seconds = budget.seconds
+    vs = search_vdot(design, robots, dim, budget=replace(budget, seconds=vdot_share * seconds))
     extra: tuple[tuple[str, NDArray[np.float64]], ...] = ()
     if vs.counterexample is not None:
         extra = (("vdot-counterexample", np.asarray(vs.counterexample.positions)),)
-    remaining = max(budget - (time.perf_counter() - t0), 0.05 * budget)
+    remaining = max(seconds - (time.perf_counter() - t0), 0.05 * seconds)
     obs = simulate_starts(
         design,
         robots,
         dim,
-        budget=SearchBudget(remaining, seed, counts),
+        budget=replace(budget, seconds=remaining),
         extra_starts=extra,
         max_runs=max_runs,
     )
@@ -144,13 +142,13 @@ def falsify_paper(
         robots=robots,
         dim=dim,
         sigma=sigma,
-        seed=seed,
-        budget=budget,
+        seed=budget.seed,
+        budget=seconds,
         status=status,
         readings=verdicts,
         vdot_search=vs,
         observations=obs,
         observed=observed,
         elapsed=time.perf_counter() - t0,
-        counts=counts,
+        counts=budget.counts,
     )

@@ -31,7 +31,7 @@ from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.theory import symbolic
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.paper import paper_constants
-from fuzzynsb.theory.results import Counterexample, Counts, FalsificationResult
+from fuzzynsb.theory.results import Counterexample, Counts, FalsificationResult, SearchBudget
 
 __all__ = [
     "LEMMAS",
@@ -224,9 +224,8 @@ def _check_eq18(ctx: LemmaContext) -> CheckResult:
 def _falsification(ctx: LemmaContext) -> FalsificationResult:
     if ctx.falsification is not None:
         return ctx.falsification
-    return falsify_paper(
-        ctx.design, ctx.robots, ctx.dim, budget=ctx.budget, seed=ctx.seed, counts=ctx.counts
-    )
+    search = SearchBudget(ctx.budget, ctx.seed, ctx.counts)
+    return falsify_paper(ctx.design, ctx.robots, ctx.dim, budget=search)
 
 
 def _check_paper_vdot(ctx: LemmaContext) -> CheckResult:

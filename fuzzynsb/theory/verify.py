@@ -43,7 +43,7 @@ from fuzzynsb.theory.equilibria import EquilibriumSearch, find_equilibria
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.lemmas import LemmaContext, LemmaResult, run_lemmas
 from fuzzynsb.theory.paper import Reading
-from fuzzynsb.theory.results import Counts, FalsificationResult
+from fuzzynsb.theory.results import Counts, FalsificationResult, SearchBudget
 
 __all__ = [
     "DEFAULT_ROBOTS",
@@ -277,7 +277,7 @@ def verify_design(
     cert = certify_radius(design, robots=robots, dim=dim)
     checked = bool(check_certificate(cert, design)) if cert.status == "proved" else False
     recheck = recheck_certificate(cert, design)
-    fal = falsify_paper(design, robots, dim, budget=budget, seed=seed, counts=counts)
+    fal = falsify_paper(design, robots, dim, budget=SearchBudget(budget, seed, counts))
     vb = vdot_sum_sq_bound(design, robots)
     eventual = _eventual(design, cert if checked else None, vb)
     equilibria = find_equilibria(

@@ -35,7 +35,7 @@ def _vdot_ref(p: np.ndarray, design) -> float:  # type: ignore[no-untyped-def]
 
 @pytest.fixture(scope="module")
 def result30(paper):  # type: ignore[no-untyped-def]
-    return falsify_paper(paper, 30, 2, seed=1, counts=SHORT)
+    return falsify_paper(paper, 30, 2, budget=SearchBudget(30.0, seed=1, counts=SHORT))
 
 
 def test_vdot_counterexample_rechecked(paper) -> None:  # type: ignore[no-untyped-def]
@@ -81,7 +81,7 @@ def test_simulation_counterexample_converged(result30) -> None:  # type: ignore[
 
 def test_small_swarm_not_falsified(paper) -> None:  # type: ignore[no-untyped-def]
     # N = 2: sigma = 50/sqrt(2) = 35.4, equilibrium at distance d = 10: nothing to find
-    res = falsify_paper(paper, 2, 2, seed=0, counts=SMALL_SWARM)
+    res = falsify_paper(paper, 2, 2, budget=SearchBudget(30.0, seed=0, counts=SMALL_SWARM))
     assert res.status == "not-falsified"
     assert all(v.counterexample is None for v in res.readings.values())
     assert res.observed["diameter"] == pytest.approx(10.0, abs=1e-3)
@@ -108,7 +108,7 @@ def test_scenario_replays(result30, tmp_path: Path) -> None:  # type: ignore[no-
 
 def test_count_budget_is_reproducible(paper, result30) -> None:  # type: ignore[no-untyped-def]
     """On counts the engine never reads the clock: a second run finds exactly the same."""
-    again = falsify_paper(paper, 30, 2, seed=1, counts=SHORT)
+    again = falsify_paper(paper, 30, 2, budget=SearchBudget(30.0, seed=1, counts=SHORT))
     assert again.counts == SHORT
     assert [(o.start, o.steps, o.converged) for o in again.observations] == [
         (o.start, o.steps, o.converged) for o in result30.observations
