@@ -67,6 +67,8 @@ from fuzzynsb.theory.hessian import (
     potential_hessian,
     stability,
 )
+from fuzzynsb.theory.paper import offsets
+from fuzzynsb.theory.results import positions_tuple
 
 __all__ = ["Equilibrium", "EquilibriumSearch", "find_equilibria"]
 
@@ -315,8 +317,7 @@ def _pair_key(p: FloatArray) -> FloatArray:
 
 
 def _collinear(p: FloatArray) -> bool:
-    q = p - p.mean(axis=0)
-    sv = np.linalg.svd(q, compute_uv=False)
+    sv = np.linalg.svd(offsets(p), compute_uv=False)
     return bool(sv.size < 2 or sv[1] <= 1e-9 * max(float(sv[0]), 1.0))
 
 
@@ -405,7 +406,7 @@ def find_equilibria(
             return False
         if any(np.max(np.abs(key - k)) <= _SAME * d for k, _ in found):
             return True
-        q = p - p.mean(axis=0)
+        q = offsets(p)
         st = stability(q, design, tol=tol)
         eq = Equilibrium(
             radius=swarm_shape(q).max_radius,
@@ -415,7 +416,7 @@ def find_equilibria(
             negative=st.negative,
             collinear=_collinear(q),
             label=label,
-            positions=tuple(tuple(float(x) for x in row) for row in q),
+            positions=positions_tuple(q),
         )
         found.append((key, eq))
         return True

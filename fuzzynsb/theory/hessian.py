@@ -109,9 +109,10 @@ def force_scale(design: Design) -> float:
 
 
 def force_slope(design: Design, u: FloatArray) -> FloatArray:
-    """:math:`F'(u)`, elementwise, the smaller one-sided slope at breakpoints (module notes).
+    """:math:`F'(u)`, elementwise, the smaller one-sided slope at breakpoints.
 
-    Zero outside the input universe (``F`` saturates there).
+    The module docstring says when an argument counts as on a breakpoint. Zero outside the
+    input universe (``F`` saturates there).
     """
     arr = np.asarray(u, dtype=np.float64)
     lo, hi = design.universe
