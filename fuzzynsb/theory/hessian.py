@@ -56,6 +56,7 @@ from numpy.typing import NDArray
 
 from fuzzynsb.fuzzy.design import Design
 from fuzzynsb.io.validate import positive_number
+from fuzzynsb.theory.paper import offsets
 
 __all__ = [
     "CoincidentRobotsError",
@@ -255,9 +256,8 @@ def rigid_basis(positions: FloatArray) -> FloatArray:
     Shape ``(N*n, k)``: ``n`` translations plus the rotations of the planes of the axes that
     do not vanish (none in 1-D; for a collinear swarm in 3-D the rotation about its axis does).
     """
-    p = np.asarray(positions, dtype=np.float64)
-    n_rob, dim = p.shape
-    q = p - p.mean(axis=0)
+    q = offsets(positions)
+    n_rob, dim = q.shape
     modes = []
     for k in range(dim):
         t = np.zeros((n_rob, dim))

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynsb.io.validate import dimension, robot_count
-from fuzzynsb.theory.paper import DesignLike, paper_bound, readings, sum_sq, vdot
+from fuzzynsb.theory.paper import DesignLike, offsets, paper_bound, readings, sum_sq, vdot
 from fuzzynsb.theory.results import Counterexample, SearchBudget, VdotSearch, positions_tuple
 from fuzzynsb.theory.simulation import simulation_dt, start_configurations
 
@@ -29,7 +29,7 @@ _BUDGET = SearchBudget(5.0)
 
 def _scaled(x: NDArray[np.float64], floor: float) -> NDArray[np.float64]:
     """Centre ``x`` and scale it up (never down) until ``sum_sq >= floor``."""
-    e: NDArray[np.float64] = np.asarray(x - x.mean(axis=0), dtype=np.float64)
+    e = offsets(x)
     ss = float(np.sum(e * e))
     if ss <= 0:
         e = e + np.eye(e.shape[0], e.shape[1]) * 1e-9
