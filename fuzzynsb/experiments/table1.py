@@ -35,7 +35,7 @@ from fuzzynsb.fuzzy.design import Design
 from fuzzynsb.fuzzy.transforms import scale_design
 from fuzzynsb.swarm.dynamics import swarm_shape
 from fuzzynsb.swarm.simulate import SimulationResult, simulate
-from fuzzynsb.theory.paper import diameter, paper_bound, reading_values
+from fuzzynsb.theory.paper import paper_bound, reading_values
 
 __all__ = [
     "TABLE1_COLUMNS",
@@ -300,8 +300,8 @@ def certify_row(design: Design, robots: int) -> RowCertificate:
 def _seed_run(result: SimulationResult, seed: int, sigma: float) -> SeedRun:
     p = result.final_positions
     shape = swarm_shape(p)
-    diam = diameter(p)
-    holds = {name: ok for name, (_, _, ok) in reading_values(p, sigma).items()}
+    values = reading_values(p, sigma)
+    holds = {name: ok for name, (_, _, ok) in values.items()}
     return SeedRun(
         seed=seed,
         steps=result.steps,
@@ -309,7 +309,7 @@ def _seed_run(result: SimulationResult, seed: int, sigma: float) -> SeedRun:
         nearest_radius=shape.nearest_radius,
         max_radius=shape.max_radius,
         sum_sq=shape.sum_sq,
-        diameter=diam,
+        diameter=values["diameter"][0],
         holds=holds,
     )
 
