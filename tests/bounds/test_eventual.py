@@ -316,3 +316,26 @@ def test_starts_from_the_v_bound_where_r_star_fails() -> None:
     assert "start" in explain_eventual(low, weak, vb)
     other = dataclasses.replace(vb, robots=11)
     assert "start" in explain_eventual(cert, weak, other)
+
+
+def test_cover_ends_and_empty_parts_are_rejected(
+    nf2_10: tuple[RadiusCertificate, EventualCertificate], nf2: Design
+) -> None:
+    """The cover must reach both ends (a cell or part cut off at an end leaves a gap there
+    that contiguity alone does not see), and a part must not be empty."""
+    start, cert = nf2_10
+    st0 = cert.stages[0]
+    top = max(st0.cells, key=lambda c: c.r_hi)
+    cells = tuple(c for c in st0.cells if c is not top)
+    no_top = dataclasses.replace(
+        cert, stages=(dataclasses.replace(st0, cells=cells), *cert.stages[1:])
+    )
+    assert explain_eventual(no_top, nf2, start) == ("cell-cover",)
+    cell = st0.cells[0]
+    j = 0
+    parts = sorted(cell.parts, key=lambda p: p.lo)
+    no_first = _replace_cell(cert, 0, j, parts=tuple(parts[1:]))
+    assert explain_eventual(no_first, nf2, start) == ("part-cover",)
+    empty = SPart(parts[1].lo, parts[1].lo, parts[1].kind)
+    with_empty = _replace_cell(cert, 0, j, parts=(parts[0], empty, *parts[1:]))
+    assert explain_eventual(with_empty, nf2, start) == ("part-cover",)
