@@ -123,11 +123,14 @@ def format_report(report: VerifyReport) -> str:
     if ev.status != "proved":
         lines.append(f"    reason: {ev.reason}")
     eq = report.equilibria
-    if eq.status == "found":
+    if eq is None:
+        lines.append("  widest equilibrium: not searched (N too large)")
+    elif eq.status == "found":
         stable = "stable" if eq.stable else "unstable"
         lines.append(
             f"  widest equilibrium found: max|e_i| = {_f(eq.worst_radius, 6)} ({stable}; "
-            f"{eq.found} distinct, widest stable {_f(eq.worst_stable_radius, 6)})"
+            f"{eq.found} distinct, widest stable {_f(eq.worst_stable_radius, 6)}"
+            f"{'; on the line only' if eq.dim != report.dim else ''})"
         )
     else:
         lines.append("  widest equilibrium found: none")
@@ -199,7 +202,7 @@ def _write_outputs(out: Path, rules: Path, design: Design, report: VerifyReport)
         "latex": list(report.recheck.latex),
     }
     eq = report.equilibria
-    if eq.status == "found":
+    if eq is not None and eq.status == "found":
         scen = replay_scenario(
             eq.worst_positions, rules=rel, dt=simulation_dt(design, report.robots), steps=2000
         )

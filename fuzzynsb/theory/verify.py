@@ -12,7 +12,10 @@ For one swarm size :func:`verify_design` runs, in order,
 4. the eventual radius (:func:`fuzzynsb.bounds.eventual_search.certify_eventual`), started
    from the checked :math:`R^*`, or from the V-based statement where :math:`R^*` fails;
 5. the search for the widest equilibrium (:func:`fuzzynsb.theory.equilibria.find_equilibria`):
-   the lower end of the bracket on where swarms end up, whose upper end is 4;
+   the lower end of the bracket on where swarms end up, whose upper end is 4 — in the full
+   dimension up to :data:`EQUILIBRIA_FULL_MAX` robots, on the line only (chains, the widest
+   equilibria found at every smaller size) up to :data:`EQUILIBRIA_CHAIN_MAX`, not at all
+   beyond (its least-squares solves grow like :math:`N^3`);
 6. the proof obligations of :mod:`fuzzynsb.theory.lemmas` (symbolic identities once, the rest per
    N), handed the results of 1-4 so that nothing is computed twice;
 
@@ -47,12 +50,19 @@ from fuzzynsb.theory.results import Counts, FalsificationResult, SearchBudget
 
 __all__ = [
     "DEFAULT_ROBOTS",
+    "EQUILIBRIA_CHAIN_MAX",
+    "EQUILIBRIA_FULL_MAX",
     "VerifyReport",
     "budget_share",
     "split_budget",
     "verify_design",
     "verify_sizes",
 ]
+
+#: Largest N for which the equilibrium search runs in the full dimension.
+EQUILIBRIA_FULL_MAX = 100
+#: Largest N for which chains on a line are searched (above, no equilibrium search).
+EQUILIBRIA_CHAIN_MAX = 300
 
 #: The table of ``fuzzynsb verify`` without ``--robots``.
 DEFAULT_ROBOTS: tuple[int, ...] = (2, 5, 10, 20, 30, 50, 100)
@@ -85,7 +95,8 @@ class VerifyReport:
         (:class:`fuzzynsb.bounds.eventual.EventualCertificate`, ``docs/eventual.rst``).
     equilibria:
         The widest equilibrium found (:class:`fuzzynsb.theory.equilibria.EquilibriumSearch`):
-        a measurement, the lower end of the bracket.
+        a measurement, the lower end of the bracket; ``None`` when ``N`` is too large for the
+        search (:data:`EQUILIBRIA_CHAIN_MAX`).
     bound, theorem:
         The smallest *certified* radius bound and the theorem it comes from (``None``/``""``
         if nothing is proved).
@@ -110,7 +121,7 @@ class VerifyReport:
     recheck: CertificateRecheck
     vbound: VdotBound
     eventual: EventualCertificate
-    equilibria: EquilibriumSearch
+    equilibria: EquilibriumSearch | None
     bound: float | None
     theorem: str
     tightness: float | None
@@ -127,7 +138,7 @@ class VerifyReport:
         """``eventual.bound / equilibria.worst_radius``: how far the certified eventual radius
         is from the widest equilibrium found (``None`` when either is missing)."""
         ev, eq = self.eventual.bound, self.equilibria
-        if ev is None or eq.status != "found" or not eq.worst_radius > 0:
+        if ev is None or eq is None or eq.status != "found" or not eq.worst_radius > 0:
             return None
         return float(ev) / eq.worst_radius
 
@@ -182,7 +193,17 @@ class VerifyReport:
                 ),
             },
             "eventual": self.eventual.to_dict(),
-            "equilibria": self.equilibria.as_dict(),
+            "equilibria": (
+                self.equilibria.as_dict()
+                if self.equilibria is not None
+                else {
+                    "status": "not-searched",
+                    "worst_radius": None,
+                    "stable": None,
+                    "found": 0,
+                    "reason": f"N > {EQUILIBRIA_CHAIN_MAX}: the search is not run",
+                }
+            ),
             "bracket": self.bracket,
             "observed": {k: _finite(v) for k, v in fal.observed.items()},
             "tightness": self.tightness,
@@ -280,9 +301,7 @@ def verify_design(
     fal = falsify_paper(design, robots, dim, budget=SearchBudget(budget, seed, counts))
     vb = vdot_sum_sq_bound(design, robots)
     eventual = _eventual(design, cert if checked else None, vb)
-    equilibria = find_equilibria(
-        design, robots=robots, dim=dim, starts=equilibrium_starts, seed=seed
-    )
+    equilibria = _equilibria(design, robots, dim, starts=equilibrium_starts, seed=seed)
     ctx = LemmaContext(
         design=design,
         robots=robots,
@@ -335,6 +354,17 @@ def verify_design(
         consistent=consistent,
         elapsed=time.perf_counter() - t0,
     )
+
+
+def _equilibria(
+    design: Design, robots: int, dim: int, *, starts: int, seed: int
+) -> EquilibriumSearch | None:
+    """The equilibrium search, in the full dimension or on the line only, by size."""
+    if robots <= EQUILIBRIA_FULL_MAX:
+        return find_equilibria(design, robots=robots, dim=dim, starts=starts, seed=seed)
+    if robots <= EQUILIBRIA_CHAIN_MAX:
+        return find_equilibria(design, robots=robots, dim=1, starts=0, seed=seed)
+    return None
 
 
 def _eventual(design: Design, cert: RadiusCertificate | None, vb: VdotBound) -> EventualCertificate:

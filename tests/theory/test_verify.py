@@ -139,3 +139,21 @@ def test_weak_attraction_falls_back_to_v_bound(
     assert obj["corrected"]["theorem"].startswith("V-based")
     assert Fraction(bound) ** 2 >= b and bound == pytest.approx(math.sqrt(b), rel=1e-12)
     assert code == 0
+
+
+def test_equilibrium_search_by_size(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Full dimension up to EQUILIBRIA_FULL_MAX, on the line only up to EQUILIBRIA_CHAIN_MAX,
+    then not searched (reported as such, no bracket)."""
+    import fuzzynsb.theory.verify as tv
+
+    design = load_design(EXAMPLES / "strong.yaml")
+    monkeypatch.setattr(tv, "EQUILIBRIA_FULL_MAX", 3)
+    monkeypatch.setattr(tv, "EQUILIBRIA_CHAIN_MAX", 4)
+    counts = Counts(20, 2, 2000, 1)
+    line = verify_design(design, 4, 2, counts=counts)
+    assert line.equilibria is not None and line.equilibria.dim == 1
+    assert line.to_dict()["equilibria"]["dim"] == 1 and line.bracket is not None
+    big = verify_design(design, 5, 2, counts=counts)
+    d = big.to_dict()
+    assert big.equilibria is None and d["equilibria"]["status"] == "not-searched"
+    assert d["bracket"] is None and d["eventual"]["status"] == "proved"
