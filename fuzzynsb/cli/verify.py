@@ -103,6 +103,10 @@ def format_report(report: VerifyReport) -> str:
     )
     if cert.status != "proved":
         lines.append(f"    reason: {cert.reason}")
+    at = report.entry
+    if at is not None and at.bound_exact is not None and at.inward_speed is not None:
+        r1, mu = _f(float(at.bound_exact), 6), _f(float(at.inward_speed), 4)
+        lines.append(f"    entry: from R(t0) > {r1}, R <= {r1} after at most (R(t0) - {r1}) / {mu}")
     vb = report.vbound
     if vb.bound_sum_sq is not None:
         lines.append(

@@ -50,6 +50,7 @@ from fuzzynsb.theory.results import Counts, FalsificationResult, SearchBudget
 
 __all__ = [
     "DEFAULT_ROBOTS",
+    "ENTRY_FACTOR",
     "EQUILIBRIA_CHAIN_MAX",
     "EQUILIBRIA_FULL_MAX",
     "VerifyReport",
@@ -63,6 +64,10 @@ __all__ = [
 EQUILIBRIA_FULL_MAX = 100
 #: Largest N for which chains on a line are searched (above, no equilibrium search).
 EQUILIBRIA_CHAIN_MAX = 300
+
+#: The all-time bound's entry statement is made for the radius ``ENTRY_FACTOR * R*``: there
+#: the certified inward speed is a usable number (at ``R*`` itself it is close to zero).
+ENTRY_FACTOR = Fraction(21, 20)
 
 #: The table of ``fuzzynsb verify`` without ``--robots``.
 DEFAULT_ROBOTS: tuple[int, ...] = (2, 5, 10, 20, 30, 50, 100)
@@ -84,6 +89,11 @@ class VerifyReport:
         The falsification engine's result (paper's :math:`\\sigma`, readings, simulations).
     certificate:
         The :class:`fuzzynsb.bounds.certificate.RadiusCertificate`.
+    entry:
+        The farthest-robot certificate at :math:`1.05 R^*` (:data:`ENTRY_FACTOR`), checked, or
+        ``None``: its inward speed :math:`\\mu` gives the entry time, a swarm with
+        :math:`R(t_0) > 1.05R^*` has :math:`R(t) \\le 1.05R^*` from
+        :math:`t_0 + (R(t_0) - 1.05R^*)/\\mu` on.
     certificate_checked:
         :func:`fuzzynsb.bounds.check.check_certificate`'s verdict.
     recheck:
@@ -118,6 +128,7 @@ class VerifyReport:
     falsification: FalsificationResult
     certificate: RadiusCertificate
     certificate_checked: bool
+    entry: RadiusCertificate | None
     recheck: CertificateRecheck
     vbound: VdotBound
     eventual: EventualCertificate
@@ -187,6 +198,7 @@ class VerifyReport:
                 "theorem": self.theorem,
                 "certificate": cert_dict,
                 "farthest_robot_bound": cert.bound if cert.status == "proved" else None,
+                "entry": _entry_dict(self.entry),
                 "vdot_sum_sq_bound": (None if vb.bound_sum_sq is None else float(vb.bound_sum_sq)),
                 "vdot_sum_sq_bound_exact": (
                     None if vb.bound_sum_sq is None else str(vb.bound_sum_sq)
@@ -297,6 +309,7 @@ def verify_design(
     t0 = time.perf_counter()
     cert = certify_radius(design, robots=robots, dim=dim)
     checked = bool(check_certificate(cert, design)) if cert.status == "proved" else False
+    entry = _entry(design, cert, robots, dim) if checked else None
     recheck = recheck_certificate(cert, design)
     fal = falsify_paper(design, robots, dim, budget=SearchBudget(budget, seed, counts))
     vb = vdot_sum_sq_bound(design, robots)
@@ -344,6 +357,7 @@ def verify_design(
         falsification=fal,
         certificate=cert,
         certificate_checked=checked,
+        entry=entry,
         recheck=recheck,
         vbound=vb,
         eventual=eventual,
@@ -354,6 +368,28 @@ def verify_design(
         consistent=consistent,
         elapsed=time.perf_counter() - t0,
     )
+
+
+def _entry(
+    design: Design, cert: RadiusCertificate, robots: int, dim: int
+) -> RadiusCertificate | None:
+    """The certificate at ``ENTRY_FACTOR * R*`` (``None`` unless proved and checked)."""
+    if cert.bound_exact is None:
+        return None
+    at = certify_radius(design, robots=robots, dim=dim, r0=float(cert.bound_exact * ENTRY_FACTOR))
+    ok = at.status == "proved" and at.inward_speed is not None and at.inward_speed > 0
+    return at if ok and check_certificate(at, design) else None
+
+
+def _entry_dict(at: RadiusCertificate | None) -> dict[str, object] | None:
+    if at is None or at.bound_exact is None or at.inward_speed is None:
+        return None
+    return {
+        "radius": float(at.bound_exact),
+        "inward_speed": float(at.inward_speed),
+        "statement": "R(t0) > radius implies R(t) <= radius for t >= t0 + (R(t0) - radius)"
+        " / inward_speed",
+    }
 
 
 def _equilibria(

@@ -157,3 +157,35 @@ def test_equilibrium_search_by_size(monkeypatch: pytest.MonkeyPatch) -> None:
     d = big.to_dict()
     assert big.equilibria is None and d["equilibria"]["status"] == "not-searched"
     assert d["bracket"] is None and d["eventual"]["status"] == "proved"
+
+
+def test_entry_time_holds_along_a_simulation() -> None:
+    """From R(t0) > r1 the swarm is inside r1 by (R(t0) - r1)/mu (plain Euler, written here)."""
+    import numpy as np
+
+    from fuzzynsb.bounds.check import check_certificate
+
+    design = load_design(EXAMPLES / "paper.yaml")
+    rep = verify_design(design, 10, 2, counts=Counts(20, 2, 2000, 1))
+    at = rep.entry
+    assert at is not None and at.bound_exact is not None and at.inward_speed is not None
+    assert check_certificate(at, design)
+    r1, mu = float(at.bound_exact), float(at.inward_speed)
+    entry = rep.to_dict()["corrected"]["entry"]
+    assert entry["radius"] == r1 and entry["inward_speed"] == mu
+    assert rep.certificate.bound is not None and r1 > rep.certificate.bound
+    rng = np.random.default_rng(3)
+    p = rng.normal(0.0, 1.0, (10, 2))
+    p *= 3 * r1 / np.max(np.linalg.norm(p - p.mean(axis=0), axis=1))
+    r0 = 3 * r1
+    d, dt = float(design.distance), 0.02
+    steps = math.ceil((r0 - r1) / mu / dt)
+    for _ in range(steps):
+        diff = p[None, :, :] - p[:, None, :]
+        s = np.linalg.norm(diff, axis=2)
+        np.fill_diagonal(s, 1.0)
+        f = np.asarray(design.force(s - d), dtype=float)
+        np.fill_diagonal(f, 0.0)
+        p = p + dt * np.einsum("ij,ijk->ik", f / s, diff)
+    radius = float(np.max(np.linalg.norm(p - p.mean(axis=0), axis=1)))
+    assert radius <= r1 + 1e-2 * d
