@@ -155,7 +155,8 @@ def format_report(report: VerifyReport) -> str:
 def _table(reports: list[VerifyReport]) -> str:
     head = (
         f"{'N':>5} {'sigma':>9} {'sum_sq':>13} {'max_radius':>13} {'diameter':>13} "
-        f"{'R*':>9} {'status':>10} {'observed':>9} {'R*/obs':>7}"
+        f"{'R*':>9} {'status':>10} {'observed':>9} {'R*/obs':>7} "
+        f"{'eventual':>9} {'widest eq':>9} {'bracket':>7}"
     )
     rows = [head]
     for r in reports:
@@ -164,7 +165,10 @@ def _table(reports: list[VerifyReport]) -> str:
             f"{r.robots:>5} {_f(r.sigma, 5):>9} {rd['sum_sq'].status:>13} "
             f"{rd['max_radius'].status:>13} {rd['diameter'].status:>13} "
             f"{_f(r.bound, 5):>9} {r.status:>10} "
-            f"{_f(r.falsification.observed['max_radius'], 5):>9} {_f(r.tightness, 3):>7}"
+            f"{_f(r.falsification.observed['max_radius'], 5):>9} {_f(r.tightness, 3):>7} "
+            f"{_f(None if r.eventual.bound is None else float(r.eventual.bound), 5):>9} "
+            f"{_f(None if r.equilibria is None else r.equilibria.worst_radius, 5):>9} "
+            f"{_f(r.bracket, 3):>7}"
         )
     return "\n".join(rows)
 
