@@ -39,8 +39,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--dim", type=int, help="dimension n of the swarm (default 2)")
     p.add_argument(
         "--objective",
-        choices=("corrected", "paper"),
-        help="minimise the certified R* (corrected, default) or the paper's sigma (paper)",
+        choices=("corrected", "eventual", "paper"),
+        help="minimise the certified R* (corrected, default), the certified eventual radius "
+        "over the designs the R* programme proposes (eventual), or the paper's sigma (paper)",
     )
     p.add_argument(
         "--max-force",
@@ -81,10 +82,11 @@ def _num(x: float | None, *, none: str = "-") -> str:
     return none if x is None else f"{x:.6g}"
 
 
-def _column(s: DesignSummary) -> list[str]:
+def _column(s: DesignSummary, *, eventual: bool = False) -> list[str]:
     return [
         _num(s.bound, none="not proved"),
         s.status + (" (re-checked)" if s.checked else ""),
+        *([_num(s.eventual, none="not proved")] if eventual else []),
         _num(s.sigma, none="undefined (alpha <= 0)"),
         _num(s.A_min),
         _num(s.A_max),
@@ -97,11 +99,11 @@ def _column(s: DesignSummary) -> list[str]:
 def format_report(result: OptimizeResult, *, rules: str, output: str | None) -> str:
     """The human-readable report printed by ``fuzzynsb optimize``."""
     r = result
-    what = (
-        "minimise the certified farthest-robot radius R*"
-        if r.objective == "corrected"
-        else "minimise the paper's sigma (for comparison only)"
-    )
+    what = {
+        "corrected": "minimise the certified farthest-robot radius R*",
+        "eventual": "minimise the certified eventual radius (limsup of the farthest radius)",
+        "paper": "minimise the paper's sigma (for comparison only)",
+    }[r.objective]
     c = r.constraints
     dflt = set(c.defaults)
 
@@ -118,9 +120,11 @@ def format_report(result: OptimizeResult, *, rules: str, output: str | None) -> 
         f"  the input {'satisfies' if r.input_feasible else 'VIOLATES'} the constraints",
         "",
     ]
+    ev = r.objective == "eventual"
     labels = [
         "R* (certified)",
         "certificate",
+        *(["eventual radius"] if ev else []),
         "paper's sigma",
         "A_min",
         "A_max",
@@ -128,8 +132,8 @@ def format_report(result: OptimizeResult, *, rules: str, output: str | None) -> 
         "alpha",
         "centres a_k",
     ]
-    before = _column(r.before)
-    after = _column(r.after) if r.after is not None else ["-"] * len(labels)
+    before = _column(r.before, eventual=ev)
+    after = _column(r.after, eventual=ev) if r.after is not None else ["-"] * len(labels)
     width = max(14, *(len(x) for x in before[:-1]))
     lines.append(f"  {'':<16}{'before':<{width + 2}}after")
     for lab, b, a in zip(labels, before, after, strict=True):
@@ -319,6 +323,8 @@ def run(args: argparse.Namespace) -> int:
     # for the corrected objective a returned design must carry a certified R*; the paper's
     # sigma is never certified, so there a returned design is enough
     proved = result.after is not None and result.after.status == "proved"
+    if result.objective == "eventual":
+        proved = proved and result.after is not None and result.after.eventual is not None
     if result.status in ("improved", "input-kept") and (proved or result.objective == "paper"):
         return 0
     print(

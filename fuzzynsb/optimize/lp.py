@@ -19,7 +19,14 @@ import numpy as np
 from fuzzynsb.errors import OptimizationError
 from fuzzynsb.optimize.model import FloatArray, LinearModel, force_weights
 
-__all__ = ["SolveLog", "feasible", "find_conflict", "minimise_paper_sigma", "minimise_radius"]
+__all__ = [
+    "SolveLog",
+    "designs_at",
+    "feasible",
+    "find_conflict",
+    "minimise_paper_sigma",
+    "minimise_radius",
+]
 
 
 @dataclass
@@ -157,6 +164,18 @@ def minimise_radius(
     mu_hi, _ = _margin_lp(model, hi, log)
     _, a_hi = _margin_lp(model, hi, log, keep=0.5 * mu_hi)
     return a_hi, hi, lo
+
+
+def designs_at(
+    model: LinearModel, radii: tuple[float, ...], log: SolveLog
+) -> list[tuple[float, FloatArray]]:
+    """The margin-maximising centres at each radius where the sampled margin is positive."""
+    out = []
+    for r in radii:
+        mu, a = _margin_lp(model, r, log)
+        if mu > 1e-9:
+            out.append((r, a))
+    return out
 
 
 def minimise_paper_sigma(model: LinearModel, log: SolveLog) -> FloatArray:

@@ -21,10 +21,11 @@ __all__ = [
     "options_from_spec",
 ]
 
-Objective = Literal["corrected", "paper"]
+Objective = Literal["corrected", "eventual", "paper"]
 
-#: Objectives: the certified radius (default) or the paper's sigma (comparison only).
-OBJECTIVES: tuple[str, ...] = ("corrected", "paper")
+#: Objectives: the certified all-time radius R* (default), the certified eventual radius
+#: (among the designs the R* programme proposes), or the paper's sigma (comparison only).
+OBJECTIVES: tuple[str, ...] = ("corrected", "eventual", "paper")
 
 #: Constraint groups, by the name used in reports and infeasibility messages.
 CONSTRAINT_NAMES: dict[str, str] = {

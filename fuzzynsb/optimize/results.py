@@ -8,6 +8,7 @@ from typing import Any, Literal
 
 from fuzzynsb.bounds.certificate import RadiusCertificate
 from fuzzynsb.bounds.check import check_certificate
+from fuzzynsb.bounds.eventual_search import certify_eventual
 from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.fuzzy.constants import derive_constants, fraction_str
 from fuzzynsb.fuzzy.design import Design
@@ -43,6 +44,9 @@ class DesignSummary:
         The output centres :math:`a_k` as exact strings.
     certificate:
         The certificate itself.
+    eventual:
+        The certified eventual radius (:mod:`fuzzynsb.bounds.eventual`), computed only when
+        asked for (``objective="eventual"``); ``None`` otherwise or when not proved.
     """
 
     status: str
@@ -56,6 +60,7 @@ class DesignSummary:
     alpha: float
     centers: tuple[str, ...]
     certificate: RadiusCertificate = field(repr=False, compare=False)
+    eventual: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready mapping (the certificate summarised by status, theorem and reason)."""
@@ -72,6 +77,7 @@ class DesignSummary:
             "G_amin": self.G_amin,
             "alpha": self.alpha,
             "centers": list(self.centers),
+            "eventual": self.eventual,
         }
 
 
@@ -90,16 +96,21 @@ def certified_bound(design: Design, *, robots: int, dim: int = 2) -> float | Non
     return float(cert.bound)
 
 
-def summarize(design: Design, *, robots: int, dim: int = 2) -> DesignSummary:
+def summarize(
+    design: Design, *, robots: int, dim: int = 2, eventual: bool = False
+) -> DesignSummary:
     """Certify ``design`` (:func:`~fuzzynsb.bounds.farthest.certify_radius` and
     :func:`~fuzzynsb.bounds.check.check_certificate`, the path of ``fuzzynsb verify``) and
-    collect the paper's constants and :math:`\\sigma`."""
+    collect the paper's constants and :math:`\\sigma`; with ``eventual``, also the certified
+    eventual radius (:func:`~fuzzynsb.bounds.eventual_search.certify_eventual`, started from
+    the checked :math:`R^*`)."""
     cert = certify_radius(design, robots=robots, dim=dim)
     checked = cert.status == "proved" and check_certificate(cert, design)
     c = derive_constants(design)
     pb = paper_bound(design, robots)
     sigma = pb.sigma if pb.status == "defined" and math.isfinite(pb.sigma) else None
     proved = cert.status == "proved" and checked
+    ev = certify_eventual(design, cert) if eventual and proved else None
     return DesignSummary(
         status="proved" if proved else "not-proved",
         bound=cert.bound if proved else None,
@@ -112,6 +123,7 @@ def summarize(design: Design, *, robots: int, dim: int = 2) -> DesignSummary:
         alpha=c.alpha,
         centers=tuple(fraction_str(x) for x in design.spec.centers_exact),
         certificate=cert,
+        eventual=None if ev is None or ev.bound is None else float(ev.bound),
     )
 
 

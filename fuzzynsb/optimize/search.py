@@ -30,6 +30,12 @@ and certified by :func:`fuzzynsb.bounds.farthest.certify_radius` plus
 :math:`R^*`; if it is not below the input's certified :math:`R^*` (and the input satisfies
 the constraints), the input design is returned unchanged.
 
+``objective="eventual"`` minimises the certified eventual radius
+(:mod:`fuzzynsb.bounds.eventual`) over a family of designs: the R* optimum above and the
+margin-maximising designs of the same programme at :data:`EVENTUAL_RADII` times its radius;
+each is written, parsed back, checked and certified (R* and the eventual radius) like the
+result. It is a search over that family, not a global minimum of the eventual radius.
+
 ``objective="paper"`` minimises the paper's
 :math:`\sigma = d\sqrt{|A_{\min}|/(2N\alpha)}` (for comparison only), a linear-fractional
 programme solved exactly by the Charnes--Cooper transformation.
@@ -75,6 +81,7 @@ from fuzzynsb.optimize.constraints import (
 )
 from fuzzynsb.optimize.lp import (
     SolveLog,
+    designs_at,
     feasible,
     find_conflict,
     minimise_paper_sigma,
@@ -84,7 +91,7 @@ from fuzzynsb.optimize.model import FloatArray, LinearModel, round_centers
 from fuzzynsb.optimize.options import CONSTRAINT_NAMES, OBJECTIVES, Objective, OptimizeOptions
 from fuzzynsb.optimize.results import DesignSummary, OptimizeResult, Status, summarize
 
-__all__ = ["optimize_design"]
+__all__ = ["EVENTUAL_RADII", "optimize_design"]
 
 
 @dataclass(frozen=True)
@@ -112,7 +119,12 @@ class _Outcome:
 
 
 def _objective(s: DesignSummary, objective: Objective) -> float | None:
-    return s.bound if objective == "corrected" else s.sigma
+    return {"corrected": s.bound, "eventual": s.eventual, "paper": s.sigma}[objective]
+
+
+#: With ``objective="eventual"``: the radii (times the smallest certified R*) at which the R*
+#: programme's margin-maximising designs are also tried, the smallest eventual radius kept.
+EVENTUAL_RADII: tuple[float, ...] = (1.0, 1.1, 1.25, 1.5, 2.0)
 
 
 def _fmt(x: float | None) -> str:
@@ -158,11 +170,33 @@ def _snap(a: FloatArray, model: LinearModel, design: Design, cand: _Candidate) -
         parsed, parsed_design, text, checks = _materialise(a, model, design, digits)
         if not all(c.holds for c in checks):
             continue
-        summ = summarize(parsed_design, robots=opts.robots, dim=opts.dim)
+        summ = _summary(parsed_design, opts)
         val = _objective(summ, opts.objective)
         if summ.status == "proved" and val is not None and val <= ref * (1 + _SNAP_TOL):
             return _Candidate(parsed, parsed_design, text, summ, checks)
     return cand
+
+
+def _summary(design: Design, opts: OptimizeOptions) -> DesignSummary:
+    return summarize(
+        design, robots=opts.robots, dim=opts.dim, eventual=opts.objective == "eventual"
+    )
+
+
+def _widest_choice(
+    model: LinearModel, design: Design, best: _Candidate, radius: float, log: SolveLog
+) -> _Candidate:
+    """Among ``best`` and the R* programme's designs at :data:`EVENTUAL_RADII` times
+    ``radius``, the one with the smallest certified eventual radius (every candidate written,
+    parsed back, checked against the constraints and certified like the result)."""
+    for _, a in designs_at(model, tuple(f * radius for f in EVENTUAL_RADII), log):
+        parsed, parsed_design, text, checks = _materialise(a, model, design)
+        if not all(c.holds for c in checks):
+            continue
+        summ = _summary(parsed_design, model.options)
+        if summ.status == "proved" and _better("eventual", summ, best.summary):
+            best = _Candidate(parsed, parsed_design, text, summ, checks)
+    return best
 
 
 def _propose(
@@ -186,7 +220,7 @@ def _propose(
     for m in (model, LinearModel(design, cons, opts, slack=True)):
         # first without rounding headroom (clean numbers); if rounding to `digits` broke an
         # exact constraint, once more with the constraints tightened by four quanta
-        if opts.objective == "corrected":
+        if opts.objective in ("corrected", "eventual"):
             start = proposal if proposal is not None else (before.bound if input_ok else None)
             a, proposal, low = minimise_radius(m, start, log)
             if m is model:
@@ -213,11 +247,15 @@ def _propose(
         )
     parsed, parsed_design, text, checks = built
     step("certify result")
-    after = summarize(parsed_design, robots=opts.robots, dim=opts.dim)
+    after = _summary(parsed_design, opts)
     cand = _Candidate(parsed, parsed_design, text, after, checks)
     if after.status != "proved":
         return cand, "the proposed design could not be certified", proposal, lower
     cand = _snap(a, m, design, cand)
+    if opts.objective == "eventual" and proposal is not None:
+        step("eventual radius")
+        cand = _widest_choice(m, design, cand, proposal, log)
+    after = cand.summary
     if not _better(opts.objective, after, before):
         return cand, "the certified result is not better than the input", proposal, lower
     return cand, "", proposal, lower
@@ -233,7 +271,9 @@ def _decide(
     """Improved, input kept or not proved, with the message that explains it."""
     cand, kept_reason, proposal, lower = proposed
     input_ok = all(c.holds for c in input_checks)
-    what = "R*" if opts.objective == "corrected" else "the paper's sigma"
+    what = {"corrected": "R*", "eventual": "the eventual radius", "paper": "the paper's sigma"}[
+        opts.objective
+    ]
     if cand is not None and (not kept_reason or (not input_ok and cand.summary.status == "proved")):
         old, new = _objective(before, opts.objective), _objective(cand.summary, opts.objective)
         if not kept_reason:
@@ -298,7 +338,7 @@ def optimize_design(
     check_optimisable(design)
     cons: Constraints = resolve_constraints(design, opts)
     step("certify input")
-    before = summarize(design, robots=opts.robots, dim=opts.dim)
+    before = _summary(design, opts)
     input_checks = check_constraints(design, cons)
     model = LinearModel(design, cons, opts, slack=False)
     log = SolveLog(solver=opts.solver)

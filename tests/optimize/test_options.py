@@ -50,7 +50,7 @@ def test_same_number_rules_as_the_rest_of_the_file(tmp_path: Path) -> None:
         ("optimize:\n  digits: 16\n", "optimize.digits", "from 4 to 15"),
         ("optimize:\n  samples: 2.5\n", "optimize.samples", "got 2.5"),
         ("optimize:\n  solver: ''\n", "optimize.solver", "cvxpy"),
-        ("optimize:\n  objective: 3\n", "optimize.objective", "corrected, paper"),
+        ("optimize:\n  objective: 3\n", "optimize.objective", "corrected, eventual, paper"),
         ("optimize: [1, 2]\n", "optimize", "mapping"),
     ],
 )

@@ -422,3 +422,42 @@ def test_bad_command_line_values_are_exit_2(
     code, out, err = _run(capsys, "optimize", str(EXAMPLES / "nf2.yaml"), *args)
     assert code == 2 and out == ""
     assert f"error: {key}:" in err and "Traceback" not in err
+
+
+def test_eventual_objective_is_certified_independently() -> None:
+    """``objective="eventual"``: the returned design's eventual radius, recomputed from its
+    written text with the exact checker, is the reported one and is below the input's."""
+    from fuzzynsb.bounds.eventual import check_eventual
+    from fuzzynsb.bounds.eventual_search import certify_eventual
+    from fuzzynsb.fuzzy.rules import parse_rules
+    from fuzzynsb.io.yamldoc import parse_yaml_text
+
+    design = load_design(EXAMPLES / "paper.yaml")
+    res = optimize_design(design, options=OptimizeOptions(robots=10, objective="eventual"))
+    assert res.status == "improved" and res.after is not None and res.yaml is not None
+    assert res.before.eventual is not None and res.after.eventual is not None
+    assert res.after.eventual < res.before.eventual
+    back = build_design(
+        parse_rules(parse_yaml_text(res.yaml, Path("best.yaml"), error=RuleFileError))
+    )
+    start = certify_radius(back, robots=10)
+    assert start.status == "proved" and check_certificate(start, back)
+    ev = certify_eventual(back, start)
+    assert ev.status == "proved" and ev.bound is not None and check_eventual(ev, back, start)
+    assert float(ev.bound) == res.after.eventual
+    assert res.to_dict()["after"]["eventual"] == res.after.eventual
+
+
+def test_cli_eventual_objective(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "best.yaml"
+    code, text, _ = _run(
+        capsys, "optimize", str(EXAMPLES / "nf2.yaml"), "--robots", "10", "--objective",
+        "eventual", "-o", str(out), "--json",
+    )  # fmt: skip
+    assert code == 0 and out.exists()
+    obj = json.loads(text)
+    assert obj["objective"] == "eventual"
+    assert obj["after"]["eventual"] is not None
+    assert (
+        obj["before"]["eventual"] is None or obj["after"]["eventual"] <= obj["before"]["eventual"]
+    )
