@@ -112,7 +112,7 @@ def _w_step(model: _Model, segs: Sequence[Segment], robots: int, r_from: Fractio
 
 def _lp_cell(
     model: _Model, robots: int, w_bound: float, r_lo: float, r_hi: float
-) -> tuple[float, float, float, float, float] | None:
+) -> tuple[float, float, float, float] | None:
     """Float LP: maximise ``min(Phi(r_lo), Phi(r_hi))`` over the minorant (alpha, kappa, lam)."""
     from scipy.optimize import linprog
 
@@ -145,7 +145,7 @@ def _lp_cell(
     if res.status != 0 or res.x[3] <= 0:
         return None
     al, ka, la, z = (float(v) for v in res.x)
-    return al, ka, la, z, scale
+    return al, ka, la, z
 
 
 def _cover_parts(
@@ -184,7 +184,7 @@ def _try_cell(
     lp = _lp_cell(model, robots, float(w_bound), float(r_lo), float(r_hi))
     if lp is None:
         return None
-    al, ka, la, z, _ = lp
+    al, ka, la, z = lp
     pieces = clip_segments(segs, 2 * r_hi)
     for back in (0.3, 0.6, 0.9):
         cell = RCell(

@@ -25,6 +25,7 @@ from fuzzynsb.bounds.eventual import (
 from fuzzynsb.bounds.eventual_search import certify_eventual
 from fuzzynsb.bounds.farthest import RadiusCertificate, certify_radius
 from fuzzynsb.fuzzy.design import Design, load_design
+from tests.reference import euler, radius
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -44,28 +45,6 @@ def paper10(paper: Design) -> tuple[RadiusCertificate, EventualCertificate]:
 def nf2_10(nf2: Design) -> tuple[RadiusCertificate, EventualCertificate]:
     start = certify_radius(nf2, robots=10)
     return start, certify_eventual(nf2, start)
-
-
-def _euler(design: Design, p: np.ndarray, *, dt: float, steps: int) -> tuple[np.ndarray, bool]:
-    """Eq. (8) on all ordered pairs at once and explicit Euler (independent of the package's
-    integrator); returns the final positions and whether the largest speed fell below 1e-7 d."""
-    d = float(design.distance)
-    p = p.astype(float).copy()
-    for _ in range(steps):
-        diff = p[None, :, :] - p[:, None, :]  # p_j - p_i
-        s = np.linalg.norm(diff, axis=2)
-        np.fill_diagonal(s, 1.0)
-        f = np.asarray(design.force(s - d), dtype=float)
-        np.fill_diagonal(f, 0.0)
-        v = np.einsum("ij,ijk->ik", f / s, diff)
-        p += dt * v
-        if np.max(np.linalg.norm(v, axis=1)) < 1e-7 * d:
-            return p, True
-    return p, False
-
-
-def _radius(p: np.ndarray) -> float:
-    return float(np.max(np.linalg.norm(p - p.mean(axis=0), axis=1)))
 
 
 # --------------------------------------------------------------------------- results
@@ -132,9 +111,9 @@ def test_converged_swarms_end_inside_the_bound(
     two[n // 2 :, 0] = 25 + rng.normal(0, 0.5, n - n // 2)
     starts.append(two)
     for p0 in starts:
-        p, converged = _euler(paper, p0, dt=0.5, steps=20000)
+        p, converged = euler(paper, p0, dt=0.5, steps=20000)
         assert converged
-        assert _radius(p) <= float(cert.bound)
+        assert radius(p) <= float(cert.bound)
 
 
 # --------------------------------------------------------------------------- forged certificates

@@ -14,6 +14,7 @@ from fuzzynsb.cli import main
 from fuzzynsb.fuzzy.design import load_design
 from fuzzynsb.theory.results import Counts
 from fuzzynsb.theory.verify import split_budget, verify_design
+from tests.reference import euler, radius
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -179,13 +180,5 @@ def test_entry_time_holds_along_a_simulation() -> None:
     p *= 3 * r1 / np.max(np.linalg.norm(p - p.mean(axis=0), axis=1))
     r0 = 3 * r1
     d, dt = float(design.distance), 0.02
-    steps = math.ceil((r0 - r1) / mu / dt)
-    for _ in range(steps):
-        diff = p[None, :, :] - p[:, None, :]
-        s = np.linalg.norm(diff, axis=2)
-        np.fill_diagonal(s, 1.0)
-        f = np.asarray(design.force(s - d), dtype=float)
-        np.fill_diagonal(f, 0.0)
-        p = p + dt * np.einsum("ij,ijk->ik", f / s, diff)
-    radius = float(np.max(np.linalg.norm(p - p.mean(axis=0), axis=1)))
-    assert radius <= r1 + 1e-2 * d
+    p, _ = euler(design, p, dt=dt, steps=math.ceil((r0 - r1) / mu / dt), tol=0.0)
+    assert radius(p) <= r1 + 1e-2 * d

@@ -1,0 +1,34 @@
+"""Reference computations for the tests, written independently of the package's integrator."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+
+def euler(
+    design: Any, p: np.ndarray, *, dt: float, steps: int, tol: float = 1e-7
+) -> tuple[np.ndarray, bool]:
+    """Eq. (8) on all ordered pairs at once, explicit Euler for at most ``steps`` steps.
+
+    Returns the final positions and whether the largest speed fell below ``tol * d``.
+    """
+    d = float(design.distance)
+    p = p.astype(float).copy()
+    for _ in range(steps):
+        diff = p[None, :, :] - p[:, None, :]  # p_j - p_i
+        s = np.linalg.norm(diff, axis=2)
+        np.fill_diagonal(s, 1.0)
+        f = np.asarray(design.force(s - d), dtype=float)
+        np.fill_diagonal(f, 0.0)
+        v = np.einsum("ij,ijk->ik", f / s, diff)
+        p += dt * v
+        if np.max(np.linalg.norm(v, axis=1)) < tol * d:
+            return p, True
+    return p, False
+
+
+def radius(p: np.ndarray) -> float:
+    """The farthest robot's distance to the centroid."""
+    return float(np.max(np.linalg.norm(p - p.mean(axis=0), axis=1)))
