@@ -16,6 +16,7 @@ bound is :func:`fuzzynsb.bounds.vbound.vdot_sum_sq_bound`.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, Literal
@@ -82,6 +83,31 @@ def _sum_sq_about_centroid(p: list[list[sp.Symbol]]) -> sp.Expr:
     )
 
 
+def _velocities(
+    F: Any, d: sp.Symbol, p: list[list[sp.Symbol]], dist: Callable[[int, int], sp.Expr]
+) -> list[list[sp.Expr]]:
+    """The right side of eq. (8), robot by robot, component by component.
+
+    Robot :math:`i` gets :math:`\\sum_{j\\ne i} F(s_{ij}-d)\\,(p_j-p_i)/s_{ij}`, with
+    ``dist(i, j)`` the expression used for :math:`s_{ij}`.
+    """
+    robots, dim = len(p), len(p[0])
+    return [
+        [
+            sum(
+                (
+                    F(dist(i, j) - d) * (p[j][k] - p[i][k]) / dist(i, j)
+                    for j in range(robots)
+                    if j != i
+                ),
+                sp.Integer(0),
+            )
+            for k in range(dim)
+        ]
+        for i in range(robots)
+    ]
+
+
 def centroid_invariance(robots: int, dim: int = 2) -> IdentityCheck:
     """Check eq. (10): :math:`\\sum_i \\dot p_i = 0` for eq. (8) with an undefined ``F``.
 
@@ -96,14 +122,8 @@ def centroid_invariance(robots: int, dim: int = 2) -> IdentityCheck:
     """
     F, d = _force_and_distance()
     p = _coords(robots, dim)
-    total = [sp.Integer(0)] * dim
-    for i in range(robots):
-        for j in range(robots):
-            if i == j:
-                continue
-            s = sp.sqrt(_sq_dist(p, min(i, j), max(i, j)))
-            for k in range(dim):
-                total[k] = total[k] + F(s - d) * (p[j][k] - p[i][k]) / s
+    vel = _velocities(F, d, p, lambda i, j: sp.sqrt(_sq_dist(p, min(i, j), max(i, j))))
+    total = [sum((v[k] for v in vel), sp.Integer(0)) for k in range(dim)]
     residual = [sp.simplify(sp.expand(t)) for t in total]
     ok = all(r == 0 for r in residual)
     tex = (
@@ -140,18 +160,11 @@ def vdot_identity(robots: int, dim: int = 2) -> IdentityCheck:
     def dist(i: int, j: int) -> sp.Symbol:
         return S[(min(i, j), max(i, j))]
 
-    vdot = sp.Integer(0)
-    for i in range(robots):
-        for k in range(dim):
-            vel = sum(
-                (
-                    F(dist(i, j) - d) * (p[j][k] - p[i][k]) / dist(i, j)
-                    for j in range(robots)
-                    if j != i
-                ),
-                sp.Integer(0),
-            )
-            vdot += sp.diff(V, p[i][k]) * vel
+    vel = _velocities(F, d, p, dist)
+    vdot = sum(
+        (sp.diff(V, p[i][k]) * vel[i][k] for i in range(robots) for k in range(dim)),
+        sp.Integer(0),
+    )
     rhs = -sp.Rational(1, 2) * sum(
         (F(dist(i, j) - d) * dist(i, j) for i in range(robots) for j in range(robots) if i != j),
         sp.Integer(0),
