@@ -40,8 +40,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "--objective",
         choices=("corrected", "eventual", "paper"),
-        help="minimise the certified R* (corrected, default), the certified eventual radius "
-        "over the designs the R* programme proposes (eventual), or the paper's sigma (paper)",
+        help="minimise the certified eventual radius over the designs the R* programme proposes "
+        "(eventual, default), the certified R* (corrected), or the paper's sigma (paper)",
     )
     p.add_argument(
         "--max-force",

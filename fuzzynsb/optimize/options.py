@@ -79,8 +79,10 @@ class OptimizeOptions:
     robots, dim:
         :math:`N` and the dimension :math:`n` the certified radius is for.
     objective:
-        ``"corrected"`` (minimise the certified :math:`R^*`) or ``"paper"`` (the paper's
-        :math:`\\sigma`, for comparison only).
+        ``"eventual"`` (default: the smallest certified eventual radius, ``docs/eventual.rst``,
+        among the designs the :math:`R^*` programme proposes), ``"corrected"`` (minimise the
+        certified :math:`R^*`) or ``"paper"`` (the paper's :math:`\\sigma`, for comparison
+        only).
     max_force:
         Bound on :math:`|A_{\\min}|` and :math:`A_{\\max}` (and on every :math:`|a_k|`);
         default: the input's :math:`\\max(|A_{\\min}|, A_{\\max})`.
@@ -104,7 +106,7 @@ class OptimizeOptions:
 
     robots: int = 30
     dim: int = 2
-    objective: Objective = "corrected"
+    objective: Objective = "eventual"
     max_force: float | None = None
     min_repulsion: float | None = None
     min_slope: float | None = None

@@ -10,7 +10,7 @@ The decision variables are the output centres :math:`a_k` (the input sets, hence
 so :math:`F(u)` is *linear* in :math:`a` for every fixed :math:`u` (the weights do not depend
 on :math:`a`), and so is :math:`g(s) = F(s-d)/s` for every fixed :math:`s`.
 
-``objective="corrected"`` (default). For a fixed radius :math:`R` the conditions of the
+``objective="corrected"``. For a fixed radius :math:`R` the conditions of the
 one-cell certificate of :mod:`fuzzynsb.bounds.farthest` (cell :math:`[R, \infty)`, supporting line
 :math:`\alpha + \kappa t/R`):
 
