@@ -91,7 +91,15 @@ def test_cli_paper_example_lowers_certified_radius(
 ) -> None:
     out = tmp_path / "best.yaml"
     code, text, _ = _run(
-        capsys, "optimize", str(EXAMPLES / "paper.yaml"), "--robots", "30", "-o", str(out)
+        capsys,
+        "optimize",
+        str(EXAMPLES / "paper.yaml"),
+        "--robots",
+        "30",
+        "--objective",
+        "corrected",
+        "-o",
+        str(out),
     )
     assert code == 0, text
     assert "improved" in text
@@ -231,7 +239,7 @@ def test_input_kept_when_nothing_better() -> None:
     # Nf = 1: F(-5) = a_1 / 2 <= -1/2 and |a_1| <= 1 force a_1 = -1; a_3 <= 1 is already
     # at its limit, so no admissible design has a smaller certified radius.
     des = build_design(partition_spec([-10, 0, 10], [-1, 0, 1], distance=10))
-    res = optimize_design(des, options=OptimizeOptions(robots=10))
+    res = optimize_design(des, options=OptimizeOptions(robots=10, objective="corrected"))
     assert res.status == "input-kept"
     assert res.spec is not None and res.spec.centers_exact == des.spec.centers_exact
     assert res.after is not None and res.after.bound == _certified(des, 10)
@@ -252,7 +260,7 @@ def test_simulated_radius_within_new_bound() -> None:
 
 def test_dim1_certified() -> None:
     des = load_design(EXAMPLES / "strong.yaml")
-    res = optimize_design(des, options=OptimizeOptions(robots=20, dim=1))
+    res = optimize_design(des, options=OptimizeOptions(robots=20, dim=1, objective="corrected"))
     assert res.after is not None and res.after.bound is not None
     assert res.design is not None
     assert res.after.bound == _certified(res.design, 20, dim=1)
@@ -262,7 +270,7 @@ def test_dim1_certified() -> None:
 @settings(max_examples=8)
 @given(designs(nf=st.integers(1, 3)), st.integers(2, 40))
 def test_property_never_worse_and_constraints_hold(design: Design, robots: int) -> None:
-    res = optimize_design(design, options=OptimizeOptions(robots=robots))
+    res = optimize_design(design, options=OptimizeOptions(robots=robots, objective="corrected"))
     assert res.status in ("improved", "input-kept")
     assert res.design is not None and res.after is not None
     before = certify_radius(design, robots=robots)
@@ -461,3 +469,11 @@ def test_cli_eventual_objective(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert (
         obj["before"]["eventual"] is None or obj["after"]["eventual"] <= obj["before"]["eventual"]
     )
+
+
+def test_default_objective_is_eventual(tmp_path: Path) -> None:
+    """Without ``objective`` (API, ``optimize:`` section, command line) the optimiser
+    minimises the certified eventual radius."""
+    assert OptimizeOptions().objective == "eventual"
+    p = _write(tmp_path, BASE + "optimize:\n  robots: 12\n")
+    assert OptimizeOptions(**options_from_spec(load_rules(p))).objective == "eventual"
