@@ -256,3 +256,23 @@ def test_slope_takes_the_smaller_side_at_breakpoints(paper: Design) -> None:
     u = np.array([-20.0, -10.0, -5.0, 0.0, 1e-13, 20.0, 50.0, 70.0])
     expected = [0.0, 0.0, 0.1, 0.02, 0.02, 0.02, 0.0, 0.0]
     np.testing.assert_allclose(force_slope(paper, u), expected, atol=1e-12)
+
+
+@pytest.mark.parametrize(("name", "dim"), [("paper", 2), ("weak", 3), ("wiggly", 3)])
+def test_no_gap_wider_than_d_in_any_projection(name: str, dim: int) -> None:
+    """Lemma G of docs/eventual.rst: at an equilibrium the sorted projections on any direction
+    have consecutive gaps at most ``d`` (the cut across a wider gap is attracted only). Checked
+    on every equilibrium found, in random directions and along the farthest robot."""
+    design = load_design(EXAMPLES / f"{name}.yaml")
+    res = find_equilibria(design, robots=7, dim=dim, **SMALL)
+    assert res.status == "found" and res.dim == dim
+    rng = np.random.default_rng(3)
+    for eq in res.equilibria:
+        p = np.array(eq.positions)
+        assert p.shape == (7, dim)
+        e = p - p.mean(axis=0)
+        far = e[int(np.argmax((e * e).sum(axis=1)))]
+        dirs = [far / np.linalg.norm(far), *rng.normal(size=(40, dim))]
+        for u in dirs:
+            x = np.sort(p @ (u / np.linalg.norm(u)))
+            assert float(np.max(np.diff(x))) <= design.distance * (1 + 1e-9), (eq.label, x)

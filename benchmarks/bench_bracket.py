@@ -1,0 +1,71 @@
+"""Benchmark: the bracket on the swarm's size, design x N x dimension.
+
+For each bundled design, swarm size ``N`` and dimension ``n`` it prints the certified upper
+end (the eventual radius of :func:`fuzzynsb.bounds.eventual_search.certify_eventual`, started
+from the checked all-time bound :math:`R^*` of :func:`fuzzynsb.bounds.farthest.certify_radius`
+or, where that is not proved, from the V-based bound), the lower end (the widest equilibrium
+:func:`fuzzynsb.theory.equilibria.find_equilibria` finds in dimension ``n``), their ratio and
+the seconds each took. These are the numbers of the table in ``docs/eventual.rst`` and the
+README. The eventual theorem holds in every dimension, so its bound depends on ``N`` only.
+
+Run from the repository root (several minutes for the full table)::
+
+    python benchmarks/bench_bracket.py [--designs paper weak] [--robots 2 5 10] [--dims 1 2 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from fuzzynsb.bounds.check import check_certificate
+from fuzzynsb.bounds.eventual_search import certify_eventual
+from fuzzynsb.bounds.farthest import certify_radius
+from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
+from fuzzynsb.fuzzy.design import load_design
+from fuzzynsb.theory.equilibria import find_equilibria
+
+__all__ = ["main"]
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+DESIGNS = ("paper", "strong", "nf2", "trapezoids", "wiggly", "weak")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print one line per design, ``N`` and dimension."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--designs", nargs="+", default=list(DESIGNS))
+    ap.add_argument("--robots", type=int, nargs="+", default=[2, 5, 10, 20, 30, 50, 100])
+    ap.add_argument("--dims", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    print(
+        f"{'design':>10} {'N':>4} {'dim':>3} {'R*':>9} {'eventual':>9} {'start':>6} "
+        f"{'worst eq':>9} {'stable':>6} {'ratio':>6} {'bound s':>7} {'search s':>8}"
+    )
+    for name in args.designs:
+        design = load_design(EXAMPLES / f"{name}.yaml")
+        for n in args.robots:
+            t0 = time.perf_counter()
+            cert = certify_radius(design, robots=n)
+            checked = cert.status == "proved" and check_certificate(cert, design)
+            ev = certify_eventual(design, cert if checked else vdot_sum_sq_bound(design, n))
+            t_bound = time.perf_counter() - t0
+            r_star = f"{cert.bound:9.3f}" if checked and cert.bound is not None else f"{'-':>9}"
+            bound = float(ev.bound) if ev.bound is not None else float("nan")
+            for dim in args.dims:
+                t0 = time.perf_counter()
+                eq = find_equilibria(design, robots=n, dim=dim, seed=args.seed)
+                t_eq = time.perf_counter() - t0
+                print(
+                    f"{name:>10} {n:>4} {dim:>3} {r_star} {bound:9.3f} "
+                    f"{'R*' if checked else 'V':>6} {eq.worst_radius:9.3f} {eq.stable!s:>6} "
+                    f"{bound / eq.worst_radius:6.2f} {t_bound:7.1f} {t_eq:8.1f}",
+                    flush=True,
+                )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
