@@ -229,7 +229,7 @@ def _r_step(
 
 
 def certify_eventual(
-    force: ExactForce, start: Start, *, max_stages: int = 4
+    force: ExactForce, start: Start, *, max_stages: int = 8
 ) -> EventualCertificate:
     """Search and certify an eventual radius for ``start.robots`` robots.
 
@@ -242,7 +242,8 @@ def certify_eventual(
         by :func:`fuzzynsb.bounds.check.check_certificate`) or a proved V-based statement
         (:func:`fuzzynsb.bounds.vbound.vdot_sum_sq_bound`).
     max_stages:
-        Rounds of the bootstrap at most.
+        Rounds of the bootstrap at most (the search also stops when a round lowers the
+        radius by less than 0.5 %; only the weak-attraction designs use more than four).
 
     Returns
     -------
