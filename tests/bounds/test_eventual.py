@@ -290,6 +290,7 @@ def test_starts_from_the_v_bound_where_r_star_fails() -> None:
     assert cert.status == "proved" and cert.bound is not None and cert.start is not None
     assert cert.start**2 > vb.bound_sum_sq
     assert cert.bound < cert.start
+    assert len(cert.stages) > 4  # the bootstrap keeps gaining here: more than four rounds
     assert check_eventual(cert, weak, vb)
     low = dataclasses.replace(cert, start=cert.start / 2)
     assert "start" in explain_eventual(low, weak, vb)
