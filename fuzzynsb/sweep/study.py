@@ -1,0 +1,131 @@
+"""A whole sweep: expand the grid, run what is missing, write the tables.
+
+:func:`run_sweep` is what ``fuzzynsb sweep`` does before its plots: the points of the spec
+(:func:`fuzzynsb.sweep.points.expand`), those not yet stored under ``out/points`` computed by
+:func:`fuzzynsb.sweep.runner.run_jobs`, then ``out/results.csv`` and ``out/results.jsonl``
+written atomically -- also when the run is interrupted, with the points that finished (and
+``status: missing`` for the others), before the interrupt is raised again.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from fuzzynsb.io.atomic import write_text
+from fuzzynsb.sweep.points import PointJob, expand
+from fuzzynsb.sweep.results import csv_text, jsonl_text, table
+from fuzzynsb.sweep.runner import RunSummary, run_jobs
+from fuzzynsb.sweep.spec import SweepSpec
+from fuzzynsb.sweep.store import PointStore
+from fuzzynsb.sweep.tasks import run_point
+
+__all__ = ["SweepResult", "run_sweep", "write_tables"]
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """A finished sweep.
+
+    Attributes
+    ----------
+    status:
+        ``"ok"`` (every point computed without error) or ``"failed"`` (some point failed; its
+        row has the error).
+    keys:
+        The grid keys (the first columns).
+    head, rows:
+        The results table (:func:`fuzzynsb.sweep.results.table`).
+    total, computed, reused, failed:
+        Points in all, computed now, found in the store, failed.
+    """
+
+    status: Literal["ok", "failed"]
+    keys: tuple[str, ...]
+    head: tuple[str, ...] = field(repr=False)
+    rows: tuple[dict[str, Any], ...] = field(repr=False)
+    total: int
+    computed: int
+    reused: int
+    failed: int
+
+    def summary(self) -> dict[str, Any]:
+        """``{"status", "points", "computed", "reused", "failed"}`` (``--json``)."""
+        return {
+            "status": self.status,
+            "points": self.total,
+            "computed": self.computed,
+            "reused": self.reused,
+            "failed": self.failed,
+        }
+
+
+def _keys(jobs: list[PointJob], spec: SweepSpec) -> tuple[str, ...]:
+    return tuple(k for k, _ in jobs[0].values) if jobs else tuple(a.key for a in spec.axes)
+
+
+def write_tables(
+    out: Path, spec: SweepSpec, jobs: list[PointJob], store: PointStore
+) -> tuple[list[str], list[dict[str, Any]]]:
+    """Write ``results.csv`` and ``results.jsonl`` from the rows in ``store``."""
+    head, rows = table(
+        _keys(jobs, spec), spec.task, [(dict(j.values), store.load(j.key)) for j in jobs]
+    )
+    write_text(out / "results.csv", csv_text(head, rows))
+    write_text(out / "results.jsonl", jsonl_text(head, rows))
+    return head, rows
+
+
+def run_sweep(
+    spec: SweepSpec,
+    out: str | Path,
+    *,
+    workers: int = 1,
+    scheduler: Any = None,
+    retry_failed: bool = False,
+    on_row: Callable[[Mapping[str, Any], bool], None] | None = None,
+) -> SweepResult:
+    """Run ``spec`` into the folder ``out`` (see the module docstring).
+
+    Parameters
+    ----------
+    spec:
+        The sweep (:func:`fuzzynsb.sweep.spec.load_sweep`).
+    out:
+        The output folder (created if needed; its ``points/`` are reused).
+    workers, scheduler, retry_failed, on_row:
+        As for :func:`fuzzynsb.sweep.runner.run_jobs`.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        After the tables of what finished are written.
+    """
+    folder = Path(out)
+    jobs = expand(spec)
+    store = PointStore(folder)
+    summary: RunSummary | None = None
+    try:
+        summary = run_jobs(
+            jobs,
+            run_point,
+            store=store,
+            workers=workers,
+            scheduler=scheduler,
+            retry_failed=retry_failed,
+            on_row=on_row,
+        )
+    finally:
+        head, rows = write_tables(folder, spec, jobs, store)
+    return SweepResult(
+        status="failed" if summary.failed else "ok",
+        keys=_keys(jobs, spec),
+        head=tuple(head),
+        rows=tuple(rows),
+        total=summary.total,
+        computed=summary.computed,
+        reused=summary.reused,
+        failed=summary.failed,
+    )
