@@ -91,6 +91,18 @@ COMMAND_TEXT: dict[str, CommandText] = {
             "certified; 2: invalid input or a solver failure."
         ),
     ),
+    "sweep": CommandText(
+        help="run a parameter study (SWEEP.yaml) locally or on a Dask cluster, resumably",
+        description=(
+            "Run a task (verify, certify or simulate) at every point of the grid of a "
+            "SWEEP.yaml (robots, dim, seed, budget, design and scenario keys), in local "
+            "processes or on a dask.distributed cluster (--scheduler). Each point's result is "
+            "stored under --out as it finishes, so a rerun computes only what is missing; "
+            "results.csv, results.jsonl and plots are written at the end. Exit 0: every point "
+            "computed; 1: some point failed (its row has the error); 2: invalid input; "
+            "130: interrupted (what finished is kept)."
+        ),
+    ),
 }
 
 

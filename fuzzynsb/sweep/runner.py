@@ -29,12 +29,15 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
+from fuzzynsb.errors import InputError
 from fuzzynsb.sweep.store import PointStore
 
-__all__ = ["LOCAL_ATTEMPTS", "Keyed", "RunSummary", "run_jobs"]
+__all__ = ["CONNECT_TIMEOUT", "LOCAL_ATTEMPTS", "Keyed", "RunSummary", "run_jobs"]
 
 #: Tries of one point on local processes before a dying worker counts as its failure.
 LOCAL_ATTEMPTS = 3
+#: Seconds to wait for a Dask scheduler to answer.
+CONNECT_TIMEOUT = 20
 
 Row = dict[str, Any]
 
@@ -122,13 +125,25 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
         proc.join(timeout=5)
 
 
+def _connect(client: Any, address: str) -> Any:
+    """A client of the scheduler at ``address``; an unreachable one is an input error."""
+    try:
+        return client(address, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError(
+            f"cannot reach the Dask scheduler {address!r}: {exc}",
+            key="--scheduler",
+            expected="the address of a running dask scheduler, such as tcp://HOST:8786",
+        ) from None
+
+
 def _dask(
     jobs: Sequence[Keyed], compute: Callable[[Any], Row], scheduler: Any
 ) -> Iterable[tuple[int, Row]]:
     """``(position, row)`` as each point finishes on the Dask cluster at ``scheduler``."""
     from distributed import Client, as_completed
 
-    client = scheduler if isinstance(scheduler, Client) else Client(scheduler)  # type: ignore[no-untyped-call]
+    client = scheduler if isinstance(scheduler, Client) else _connect(Client, str(scheduler))
     try:
         futures = {
             client.submit(compute, job, key=f"fuzzynsb-point-{job.key}", pure=False): i
@@ -144,11 +159,11 @@ def _dask(
                     yield i, fut.result()
                 fut.release()
         except BaseException:
-            client.cancel(list(futures))  # type: ignore[no-untyped-call]
+            client.cancel(list(futures))
             raise
     finally:
         if client is not scheduler:
-            client.close()  # type: ignore[no-untyped-call]
+            client.close()
 
 
 def run_jobs(
