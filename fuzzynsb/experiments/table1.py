@@ -21,7 +21,7 @@ paper prints (:data:`~fuzzynsb.experiments.data.PAPER_TABLE1`).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from fractions import Fraction
 from typing import Any, Literal
 
@@ -35,6 +35,8 @@ from fuzzynsb.fuzzy.design import Design
 from fuzzynsb.fuzzy.transforms import scale_design
 from fuzzynsb.swarm.dynamics import swarm_shape
 from fuzzynsb.swarm.simulate import SimulationResult, simulate
+from fuzzynsb.sweep.points import content_hash
+from fuzzynsb.sweep.runner import run_jobs
 from fuzzynsb.theory.paper import paper_bound, reading_values
 
 __all__ = [
@@ -314,6 +316,42 @@ def _seed_run(result: SimulationResult, seed: int, sigma: float) -> SeedRun:
     )
 
 
+@dataclass(frozen=True)
+class _Point:
+    """One computation of a Table 1 row: a seed's simulation, or (``seed`` ``None``) the
+    row's certificate; the unit :func:`fuzzynsb.sweep.runner.run_jobs` runs."""
+
+    key: str
+    design: Design = field(compare=False, repr=False)
+    robots: int
+    seed: int | None
+    options: ReproduceOptions
+    sigma: float
+
+
+def _compute(point: _Point) -> dict[str, Any]:
+    """The row of ``point``: ``{"key", "status", "result"}`` with a SeedRun or a certificate."""
+    des, opt = point.design, point.options
+    if point.seed is None:
+        return {"key": point.key, "status": "ok", "result": certify_row(des, point.robots)}
+    side = opt.box_factor * des.distance
+    sc = make_scenario(
+        des,
+        robots=point.robots,
+        seed=point.seed,
+        box=((0.0, 0.0), (side, side)),
+        dt=opt.dt,
+        steps=opt.table_steps,
+        tol=opt.tol,
+        save_every=max(opt.table_steps, 1),
+    )
+    return {
+        "key": point.key,
+        "status": "ok",
+        "result": _seed_run(simulate(sc), point.seed, point.sigma),
+    }
+
+
 def run_table1(
     design: Design,
     options: ReproduceOptions,
@@ -322,6 +360,9 @@ def run_table1(
     progress: Callable[[int], None] | None = None,
 ) -> Table1:
     """Run every Table 1 row (see the module docstring) and certify its :math:`R^*`.
+
+    The simulations and certificates are the points of a sweep
+    (:func:`fuzzynsb.sweep.runner.run_jobs`), run in this process in the order of the rows.
 
     Parameters
     ----------
@@ -335,50 +376,48 @@ def run_table1(
     progress:
         Called with ``1`` after each simulation.
     """
-    rows: list[Table1Row] = []
+    cells = []
+    points: list[_Point] = []
     for n in options.robots:
         for dist in options.distances:
             des = scale_design(design, dist, scale_output=scale_output)
             bound = paper_bound(des, n)
-            c = bound.constants
-            ex = c.exact
-            sigma = bound.sigma
-            side = options.box_factor * des.distance
-            runs = []
-            for seed in options.seeds:
-                sc = make_scenario(
-                    des,
-                    robots=n,
-                    seed=seed,
-                    box=((0.0, 0.0), (side, side)),
-                    dt=options.dt,
-                    steps=options.table_steps,
-                    tol=options.tol,
-                    save_every=max(options.table_steps, 1),
-                )
-                runs.append(_seed_run(simulate(sc), seed, sigma))
-                if progress is not None:
-                    progress(1)
-            cert = certify_row(des, n)
-            rows.append(
-                Table1Row(
-                    robots=n,
-                    distance=des.distance,
-                    alpha=float(ex["alpha"]) if ex else c.alpha,
-                    beta=float(ex["beta"]) if ex else c.beta,
-                    sigma=sigma,
-                    alpha_exact=ex["alpha"] if ex else None,
-                    beta_exact=ex["beta"] if ex else None,
-                    sigma_sq_exact=bound.sigma_sq_exact,
-                    runs=tuple(runs),
-                    certified=cert.bound,
-                    certified_exact=cert.bound_exact,
-                    certificate_status=cert.status,
-                    certificate_theorem=cert.theorem,
-                    certificate_reason=cert.reason,
-                    printed=printed_row(n, des.distance),
-                )
+            cells.append((n, des, bound))
+            for seed in (*options.seeds, None):
+                key = content_hash({"cell": [n, dist, seed], "options": options.to_dict()})
+                points.append(_Point(key, des, n, seed, options, bound.sigma))
+
+    def advance(row: Mapping[str, Any], _now: bool) -> None:
+        if progress is not None and isinstance(row["result"], SeedRun):
+            progress(1)
+
+    done = run_jobs(points, _compute, on_row=advance).rows
+    per_cell = len(options.seeds) + 1
+    rows: list[Table1Row] = []
+    for k, (n, des, bound) in enumerate(cells):
+        results = [r["result"] for r in done[k * per_cell : (k + 1) * per_cell] if r is not None]
+        runs, cert = results[:-1], results[-1]
+        c = bound.constants
+        ex = c.exact
+        rows.append(
+            Table1Row(
+                robots=n,
+                distance=des.distance,
+                alpha=float(ex["alpha"]) if ex else c.alpha,
+                beta=float(ex["beta"]) if ex else c.beta,
+                sigma=bound.sigma,
+                alpha_exact=ex["alpha"] if ex else None,
+                beta_exact=ex["beta"] if ex else None,
+                sigma_sq_exact=bound.sigma_sq_exact,
+                runs=tuple(runs),
+                certified=cert.bound,
+                certified_exact=cert.bound_exact,
+                certificate_status=cert.status,
+                certificate_theorem=cert.theorem,
+                certificate_reason=cert.reason,
+                printed=printed_row(n, des.distance),
             )
+        )
     table_status: Literal["ok", "not-proved", "violated"] = "ok"
     if any(r.dominated is False for r in rows):
         table_status = "violated"
