@@ -5,9 +5,10 @@ result is already stored, computes the rest with ``compute`` and stores each row
 arrives, so nothing that finished is lost:
 
 * ``workers=1`` and no scheduler: in this process, one after the other;
-* ``workers=K``: ``K`` local processes (:class:`concurrent.futures.ProcessPoolExecutor`, started
-  with ``spawn``). No server, no open port, nothing to install beyond the toolkit, and it starts
-  in a second; a worker that dies breaks the pool, which is started again for the points that
+* ``workers=K``: ``K`` local processes (:class:`concurrent.futures.ProcessPoolExecutor`,
+  started from a fork server that has imported the toolkit, or with ``spawn`` where there is
+  none). No server, no open port, nothing to install beyond the toolkit, and it starts in a
+  second; a worker that dies breaks the pool, which is started again for the points that
   were lost (each is tried three times before it is recorded as failed);
 * ``scheduler="tcp://HOST:PORT"``: an existing ``dask.distributed`` cluster (:class:`Client`).
   Dask reschedules the points of a worker that dies; a point that kills workers three times
@@ -27,6 +28,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
+from multiprocessing.context import BaseContext
 from typing import Any, Protocol
 
 from fuzzynsb.errors import InputError
@@ -36,6 +38,8 @@ __all__ = ["CONNECT_TIMEOUT", "LOCAL_ATTEMPTS", "Keyed", "RunSummary", "run_jobs
 
 #: Tries of one point on local processes before a dying worker counts as its failure.
 LOCAL_ATTEMPTS = 3
+#: Modules the local worker processes import before the first point.
+PRELOAD: tuple[str, ...] = ("fuzzynsb.sweep.tasks",)
 #: Seconds to wait for a Dask scheduler to answer.
 CONNECT_TIMEOUT = 20
 
@@ -89,7 +93,7 @@ def _local(
     """``(position, row)`` as each point finishes, on ``workers`` processes."""
     todo = dict(enumerate(jobs))
     attempts = dict.fromkeys(todo, 0)
-    ctx = multiprocessing.get_context("spawn")
+    ctx = _context()
     while todo:
         pool = ProcessPoolExecutor(
             max_workers=min(workers, len(todo)), mp_context=ctx, initializer=_ignore_sigint
@@ -113,6 +117,19 @@ def _local(
             _terminate(pool)
             raise
         pool.shutdown(wait=True)
+
+
+def _context() -> BaseContext:
+    """``forkserver`` with the tasks' modules preloaded where there is one, else ``spawn``.
+
+    Both start clean worker processes (no threads inherited from this one, unlike ``fork``);
+    the fork server imports the toolkit once, so a new pool starts in a fraction of a second.
+    """
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        ctx = multiprocessing.get_context("forkserver")
+        ctx.set_forkserver_preload(list(PRELOAD))
+        return ctx
+    return multiprocessing.get_context("spawn")
 
 
 def _terminate(pool: ProcessPoolExecutor) -> None:

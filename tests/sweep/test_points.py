@@ -16,7 +16,9 @@ def _sweep(tmp_path: Path, grid: str, rules: Path | None = None, extra: str = ""
 
 
 def test_cartesian_product_first_key_slowest(tmp_path: Path) -> None:
-    jobs = expand(load_sweep(_sweep(tmp_path, "  robots: [3, 4]\n  dim: [1, 2, 3]\n", extra="repeat: 2\n")))
+    jobs = expand(
+        load_sweep(_sweep(tmp_path, "  robots: [3, 4]\n  dim: [1, 2, 3]\n", extra="repeat: 2\n"))
+    )
     want = list(itertools.product([3, 4], [1, 2, 3], [0, 1]))
     assert [(j.robots, j.dim, j.seed) for j in jobs] == want
     assert [j.index for j in jobs] == list(range(12))

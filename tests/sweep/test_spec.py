@@ -52,9 +52,7 @@ def test_axes_in_file_order(tmp_path: Path, box_scenario: Path) -> None:
         ("bogus: 1\ngrid: {robots: [3]}\n", 3, "bogus", "unknown key"),
     ],
 )
-def test_bad_sweep_files(
-    tmp_path: Path, body: str, line: int, key: str, fragment: str
-) -> None:
+def test_bad_sweep_files(tmp_path: Path, body: str, line: int, key: str, fragment: str) -> None:
     f = write(tmp_path / "s.yaml", f"task: certify\nrules: {STRONG}\n" + body)
     with pytest.raises(InputError) as info:
         load_sweep(f)

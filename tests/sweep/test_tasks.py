@@ -70,7 +70,8 @@ def test_design_edit_changes_the_force(tmp_path: Path) -> None:
     )
     same, weaker = (run_point(j)["result"] for j in expand(load_sweep(f)))
     base = write(
-        tmp_path / "b.yaml", f"task: certify\nrules: {EXAMPLES / 'strong.yaml'}\ngrid: {{robots: [4]}}\n"
+        tmp_path / "b.yaml",
+        f"task: certify\nrules: {EXAMPLES / 'strong.yaml'}\ngrid: {{robots: [4]}}\n",
     )
     assert same == run_point(expand(load_sweep(base))[0])["result"]
     # weaker attraction: a larger certified radius

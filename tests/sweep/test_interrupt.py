@@ -1,0 +1,71 @@
+"""Ctrl-C: a sweep stops promptly with exit 130 and keeps what finished; the rerun computes
+only the missing points, and its table equals an uninterrupted run's."""
+
+from __future__ import annotations
+
+import csv
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from fuzzynsb.cli import main
+from tests.sweep.conftest import EXAMPLES, write
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _table(path: Path) -> list[dict[str, str]]:
+    with open(path, newline="", encoding="utf-8") as fh:
+        return [{k: v for k, v in r.items() if k != "elapsed"} for r in csv.DictReader(fh)]
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_interrupt_then_rerun(
+    tmp_path: Path, workers: int, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scenario = write(
+        tmp_path / "box.yaml",
+        f"rules: {EXAMPLES / 'paper.yaml'}\n"
+        "robots: {count: 4, dim: 2, init: {box: [[0, 0], [30, 30]]}}\n"
+        "time: {dt: 0.05, steps: 600, tol: 0.0}\n",
+    )
+    sweep = write(
+        tmp_path / "s.yaml",
+        f"task: simulate\nscenario: {scenario}\nrepeat: 2\ngrid:\n  robots: [3, 4, 5, 6]\n",
+    )
+    out = tmp_path / "out"
+    code = "import sys; from fuzzynsb.cli import main; sys.exit(main(sys.argv[1:]))"
+    args = [sys.executable, "-c", code, "sweep", str(sweep), "--out", str(out)]
+    proc = subprocess.Popen(
+        [*args, "--workers", str(workers)],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 120
+    while len(list((out / "points").glob("*.json"))) < 2:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err
+    kept = len(list((out / "points").glob("*.json")))
+    assert 2 <= kept < 8
+    partial = _table(out / "results.csv")
+    assert sum(r["status"] == "ok" for r in partial) == kept
+    assert sum(r["status"] == "missing" for r in partial) == 8 - kept
+
+    assert main(["sweep", str(sweep), "--out", str(out), "--workers", "1", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert (summary["computed"], summary["reused"], summary["failed"]) == (8 - kept, kept, 0)
+    assert main(["sweep", str(sweep), "--out", str(tmp_path / "whole"), "--workers", "1"]) == 0
+    assert _table(out / "results.csv") == _table(tmp_path / "whole" / "results.csv")
+    assert (out / "radius.png").is_file()
