@@ -23,6 +23,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("swarm",),
     ("theory",),
     ("optimize",),
+    ("sweep",),
     ("experiments",),
     ("plotting",),
     ("cli",),

@@ -7,7 +7,7 @@ The main entry points are re-exported here, except :func:`fuzzynsb.experiments.r
 :mod:`~fuzzynsb.experiments.table1`, :mod:`~fuzzynsb.experiments.figures` and
 :mod:`~fuzzynsb.experiments.reproduce`.
 
-May import: everything below it (up to :mod:`fuzzynsb.optimize`), numpy.
+May import: everything below it (up to :mod:`fuzzynsb.sweep`), numpy.
 """
 
 from __future__ import annotations

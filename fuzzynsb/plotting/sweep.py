@@ -30,7 +30,7 @@ OBSERVED_COLUMNS: tuple[str, ...] = (
     "final_max_radius",
 )
 _SKIP = ("seed", "budget")
-_STYLE = {"bound": "-", "R_star": "-", "eventual": ":"}
+_STYLE = {"bound": "-", "R_star": "-", "eventual": ":", "equilibrium_radius": "-."}
 
 
 def _num(x: Any) -> float | None:
@@ -59,8 +59,8 @@ def radius_figure(
     *,
     x: str = "robots",
 ) -> Figure | None:
-    """Bounds (solid, the eventual one dotted) and measured radii (dashed) against ``x``,
-    one colour per design.
+    """Bounds (solid, the eventual one dotted) and measured radii (dashed; the widest
+    equilibrium dash-dot) against ``x``, one colour per design.
 
     Returns ``None`` when ``x`` is not a grid key or the table has no radius column.
 
@@ -72,6 +72,8 @@ def radius_figure(
     1
     """
     bounds, observed = plot_columns(head)
+    if "bound" in bounds and "R_star" in bounds:  # verify: the smaller of R* and sqrt(B)
+        bounds.remove("R_star")
     if x not in keys or not (bounds or observed):
         return None
     others = [k for k in keys if k != x and k not in _SKIP]
@@ -90,16 +92,19 @@ def radius_figure(
     ax = fig.subplots()
     colors = [f"C{i % 10}" for i in range(len(groups))]
     for (name, lines), color in zip(sorted(groups.items()), colors, strict=True):
-        label = ", ".join(name) or "design"
+        label: str | None = ", ".join(name) or "design"
         for col, pts in lines.items():
             xs = sorted(pts)
             style = _STYLE.get(col, "--")
-            ax.plot(
-                xs, [pts[k] for k in xs], style, marker=".", color=color, label=f"{label}: {col}"
-            )
+            ax.plot(xs, [pts[k] for k in xs], style, marker=".", color=color, label=label)
+            label = None  # one legend entry per design; the line styles are in the title
     ax.set_xlabel(x)
     ax.set_ylabel("radius")
-    ax.set_title("certified R* (solid), eventual radius (dotted), measured radii (dashed)")
+    ax.set_title(
+        "certified bound (solid), eventual radius (dotted),\n"
+        "observed radius (dashed), widest equilibrium found (dash-dot)",
+        fontsize="medium",
+    )
     ax.set_ylim(bottom=0)
     if groups:
         ax.legend(fontsize="small")

@@ -21,7 +21,7 @@ import hashlib
 import itertools
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -53,6 +53,9 @@ class PointJob:
         The grid values of this point, by grid key (``seed`` added by ``repeat``).
     rules, scenario:
         The design file and (``simulate``) the scenario file.
+    rules_text:
+        The design file's text (``verify``/``certify``): workers on other machines do not
+        need the file.
     design_edits:
         ``(key, text)`` changes of the rules document (``partition.a[4]``).
     distance:
@@ -79,6 +82,7 @@ class PointJob:
     seed: int | None = None
     budget: float = 5.0
     counts: Counts | None = None
+    rules_text: str | None = field(default=None, repr=False)
 
     @property
     def label(self) -> str:
@@ -181,6 +185,7 @@ def expand(spec: SweepSpec) -> list[PointJob]:
                 seed=opts.get("seed", 0 if spec.task != "simulate" else None),
                 budget=budget,
                 counts=counts,
+                rules_text=texts[where] if scenario is None else None,
             )
         )
     return jobs

@@ -84,7 +84,7 @@ def _ignore_sigint() -> None:  # pragma: no cover - runs in the worker processes
 
 
 def _failed(job: Keyed, error: str) -> Row:
-    return {"key": job.key, "status": "failed", "error": error, "result": None}
+    return {"key": job.key, "status": "failed", "error": error, "elapsed": None, "result": None}
 
 
 def _local(

@@ -22,6 +22,7 @@ import dataclasses
 import math
 import time
 import traceback
+from pathlib import Path
 from typing import Any
 
 from fuzzynsb.bounds.check import check_certificate
@@ -32,7 +33,7 @@ from fuzzynsb.errors import FuzzyNSBError, RuleFileError
 from fuzzynsb.fuzzy.design import Design, build_design
 from fuzzynsb.fuzzy.rules import parse_rules
 from fuzzynsb.fuzzy.transforms import scale_design
-from fuzzynsb.io.yamldoc import load_yaml
+from fuzzynsb.io.yamldoc import YamlDocument, load_yaml, parse_yaml_text
 from fuzzynsb.swarm.overrides import apply_overrides
 from fuzzynsb.swarm.scenario import load_scenario
 from fuzzynsb.swarm.simulate import simulate
@@ -93,6 +94,13 @@ def _fin(x: float | None) -> float | None:
     return None if x is None or not math.isfinite(float(x)) else float(x)
 
 
+def _rules_doc(job: PointJob, path: Path) -> YamlDocument:
+    """The rules document: from the text the job carries, else read from ``path``."""
+    if job.rules_text is not None and job.rules is not None and path == job.rules:
+        return parse_yaml_text(job.rules_text, path, error=RuleFileError)
+    return load_yaml(path, error=RuleFileError)
+
+
 def point_design(job: PointJob, base: Design | None = None) -> Design:
     """The design of ``job``: its rules file with the design edits, scaled to its distance.
 
@@ -105,7 +113,7 @@ def point_design(job: PointJob, base: Design | None = None) -> Design:
             path = base.spec.source
         else:
             path = job.rules
-        doc = load_yaml(path, error=RuleFileError)
+        doc = _rules_doc(job, path)
         data, _ = apply_overrides(doc.data, [f"{k}={t}" for k, t in job.design_edits])
         design = build_design(parse_rules(data, source=path))
     elif base is not None:
@@ -113,7 +121,7 @@ def point_design(job: PointJob, base: Design | None = None) -> Design:
     else:
         if job.rules is None:
             raise RuleFileError("the point names no rules file", expected="a rules file")
-        design = build_design(parse_rules(load_yaml(job.rules, error=RuleFileError)))
+        design = build_design(parse_rules(_rules_doc(job, job.rules)))
     if job.distance is not None:
         design = scale_design(design, job.distance)
     return design
