@@ -8,8 +8,8 @@ Run from the repository root::
 The sweep is CPU-bound: ``certify`` points (the certified radius, its exact check, the V-based
 bound and the eventual radius) of ``examples/strong.yaml`` for several swarm sizes. It is run
 into fresh folders three ways in the same process -- in this process (``--workers 1``), on two
-local worker processes (``--workers 2``) and, when ``distributed`` is installed, on a local
-Dask cluster of two worker processes -- and reports each wall-clock time, the speed-up over the
+local worker processes (``--workers 2``) and on a local Dask cluster of two worker processes
+(started before the clock starts) -- and reports each wall-clock time, the speed-up over the
 in-process run, the mean wall-clock seconds of one point inside its worker (``point s``), how
 many points were in progress on average (``busy``: their summed times over the wall-clock
 time), and whether the three tables agree (every column but the timings). The ideal
@@ -31,6 +31,8 @@ from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+
+from distributed import LocalCluster  # noqa: E402
 
 from fuzzynsb.sweep.spec import load_sweep  # noqa: E402
 from fuzzynsb.sweep.study import SweepResult, run_sweep  # noqa: E402
@@ -67,20 +69,10 @@ def main(argv: list[str] | None = None) -> int:
         t1, one = _timed(spec, folder / "one", workers=1)
         t2, two = _timed(spec, folder / "two", workers=2)
         rows = [("in process (1 worker)", t1, one), ("2 local processes", t2, two)]
-        try:
-            from distributed import LocalCluster
-        except ImportError:  # pragma: no cover - distributed is a dependency
-            LocalCluster = None
-        if LocalCluster is not None:
-            with LocalCluster(
-                n_workers=2,
-                threads_per_worker=1,
-                processes=True,
-                host="127.0.0.1",
-                dashboard_address=None,
-            ) as cluster:
-                t3, three = _timed(spec, folder / "dask", scheduler=cluster.scheduler_address)
-            rows.append(("Dask, 2 worker processes (cluster running)", t3, three))
+        two_workers = {"n_workers": 2, "threads_per_worker": 1}
+        with LocalCluster(host="127.0.0.1", dashboard_address=None, **two_workers) as cluster:
+            t3, three = _timed(spec, folder / "dask", scheduler=cluster.scheduler_address)
+        rows.append(("Dask, 2 worker processes (cluster running)", t3, three))
         same = all(_timeless(r) == _timeless(one) for _, _, r in rows)
         print(f"{'run':<44} {'seconds':>8} {'speed-up':>9} {'point s':>8} {'busy':>5}")
         for name, t, r in rows:

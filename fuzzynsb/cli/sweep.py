@@ -29,24 +29,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = add_command(sub, "sweep", run)
     p.add_argument("sweep", metavar="SWEEP.yaml", help="the parameter study")
     p.add_argument("--out", metavar="DIR", required=True, help="output folder (reused by reruns)")
-    p.add_argument(
-        "--workers",
-        metavar="K",
-        type=int,
-        default=None,
-        help="local worker processes (default: the number of cores; 1: this process)",
-    )
-    p.add_argument(
-        "--scheduler",
-        metavar="ADDRESS",
-        help="run on this dask.distributed scheduler, e.g. tcp://10.0.0.5:8786",
-    )
+    workers = "local worker processes (default: the number of cores; 1: this process)"
+    p.add_argument("--workers", metavar="K", type=int, help=workers)
+    dask = "run on this dask.distributed scheduler, e.g. tcp://10.0.0.5:8786"
+    p.add_argument("--scheduler", metavar="ADDRESS", help=dask)
     p.add_argument("--retry-failed", action="store_true", help="compute stored failed points again")
-    p.add_argument(
-        "--json",
-        action="store_true",
-        help="print a JSON summary (points, computed, reused, failed, files)",
-    )
+    summary = "print a JSON summary (points, computed, reused, failed, files)"
+    p.add_argument("--json", action="store_true", help=summary)
 
 
 def _numeric_axes(keys: Sequence[str], rows: Sequence[Mapping[str, Any]]) -> list[str]:

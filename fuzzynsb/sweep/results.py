@@ -19,7 +19,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -69,15 +68,11 @@ def table(
 
 
 def _cell(x: Any) -> str:
-    if x is None:
-        return ""
-    if isinstance(x, bool):
-        return "true" if x else "false"
-    if isinstance(x, float):
-        return repr(x) if math.isfinite(x) else str(x)
     if isinstance(x, (list, dict)):
         return json.dumps(x)
-    return str(x)
+    if x is None or isinstance(x, bool):  # JSON's spelling: empty, true, false
+        return "" if x is None else str(x).lower()
+    return repr(x) if isinstance(x, float) else str(x)
 
 
 def csv_text(head: Sequence[str], rows: Sequence[Mapping[str, Any]]) -> str:

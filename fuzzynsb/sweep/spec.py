@@ -99,6 +99,9 @@ class Axis:
 class SweepSpec:
     """A validated parameter study.
 
+    Built by :func:`parse_sweep` (every value checked), expanded by
+    :func:`fuzzynsb.sweep.points.expand`.
+
     Attributes
     ----------
     path:

@@ -9,7 +9,6 @@ written atomically -- also when the run is interrupted, with the points that fin
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -28,6 +27,8 @@ __all__ = ["SweepResult", "run_sweep", "write_tables"]
 @dataclass(frozen=True)
 class SweepResult:
     """A finished sweep.
+
+    What :func:`run_sweep` returns; the rows are also in ``results.csv``.
 
     Attributes
     ----------
@@ -53,13 +54,8 @@ class SweepResult:
 
     def summary(self) -> dict[str, Any]:
         """``{"status", "points", "computed", "reused", "failed"}`` (``--json``)."""
-        return {
-            "status": self.status,
-            "points": self.total,
-            "computed": self.computed,
-            "reused": self.reused,
-            "failed": self.failed,
-        }
+        counts = {name: getattr(self, name) for name in ("computed", "reused", "failed")}
+        return {"status": self.status, "points": self.total, **counts}
 
 
 def _keys(jobs: list[PointJob], spec: SweepSpec) -> tuple[str, ...]:
@@ -81,11 +77,7 @@ def write_tables(
 def run_sweep(
     spec: SweepSpec,
     out: str | Path,
-    *,
-    workers: int = 1,
-    scheduler: Any = None,
-    retry_failed: bool = False,
-    on_row: Callable[[Mapping[str, Any], bool], None] | None = None,
+    **options: Any,
 ) -> SweepResult:
     """Run ``spec`` into the folder ``out`` (see the module docstring).
 
@@ -95,8 +87,9 @@ def run_sweep(
         The sweep (:func:`fuzzynsb.sweep.spec.load_sweep`).
     out:
         The output folder (created if needed; its ``points/`` are reused).
-    workers, scheduler, retry_failed, on_row:
-        As for :func:`fuzzynsb.sweep.runner.run_jobs`.
+    options:
+        ``workers``, ``scheduler``, ``retry_failed``, ``on_row``: keyword arguments of
+        :func:`fuzzynsb.sweep.runner.run_jobs`.
 
     Raises
     ------
@@ -108,15 +101,7 @@ def run_sweep(
     store = PointStore(folder)
     summary: RunSummary | None = None
     try:
-        summary = run_jobs(
-            jobs,
-            run_point,
-            store=store,
-            workers=workers,
-            scheduler=scheduler,
-            retry_failed=retry_failed,
-            on_row=on_row,
-        )
+        summary = run_jobs(jobs, run_point, store=store, **options)
     finally:
         head, rows = write_tables(folder, spec, jobs, store)
     return SweepResult(

@@ -17,26 +17,23 @@ def write(path: Path, text: str) -> Path:
     return path
 
 
+def aggregation(path: Path, init: str, steps: int, seed: int = 1) -> Path:
+    """A pure-aggregation scenario of four robots in the plane (``init`` as in the file)."""
+    robots = f"{{count: 4, dim: 2, init: {init}, seed: {seed}}}"
+    time = f"{{dt: 0.05, steps: {steps}, tol: 0.0}}"
+    return write(path, f"rules: {EXAMPLES / 'paper.yaml'}\nrobots: {robots}\ntime: {time}\n")
+
+
 @pytest.fixture
 def scenario(tmp_path: Path) -> Path:
-    """Pure aggregation of four robots at :data:`POSITIONS`, 300 steps."""
-    return write(
-        tmp_path / "scenario.yaml",
-        f"rules: {EXAMPLES / 'paper.yaml'}\n"
-        f"robots: {{count: 4, dim: 2, init: {{positions: {POSITIONS}}}}}\n"
-        "time: {dt: 0.05, steps: 300, tol: 0.0}\n",
-    )
+    """Four robots at :data:`POSITIONS`, 300 steps."""
+    return aggregation(tmp_path / "scenario.yaml", f"{{positions: {POSITIONS}}}", 300)
 
 
 @pytest.fixture
 def box_scenario(tmp_path: Path) -> Path:
-    """Aggregation in a random box (seeded), 400 steps: for grids over robots and seeds."""
-    return write(
-        tmp_path / "box.yaml",
-        f"rules: {EXAMPLES / 'paper.yaml'}\n"
-        "robots: {count: 4, dim: 2, init: {box: [[0, 0], [30, 30]]}, seed: 1}\n"
-        "time: {dt: 0.05, steps: 400, tol: 0.0}\n",
-    )
+    """Four robots in a random box (seeded), 400 steps: for grids over robots and seeds."""
+    return aggregation(tmp_path / "box.yaml", "{box: [[0, 0], [30, 30]]}", 400)
 
 
 @pytest.fixture

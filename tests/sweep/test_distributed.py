@@ -15,19 +15,14 @@ distributed = pytest.importorskip("distributed")
 
 from fuzzynsb.sweep.spec import SweepSpec, load_sweep  # noqa: E402
 from fuzzynsb.sweep.study import SweepResult, run_sweep  # noqa: E402
-from tests.sweep.conftest import EXAMPLES, write  # noqa: E402
+from tests.sweep.conftest import aggregation, write  # noqa: E402
 from tests.sweep.test_runner import timeless  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def cluster() -> Iterator[Any]:
-    with distributed.LocalCluster(
-        n_workers=2,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address=None,
-    ) as c:
+    workers = {"n_workers": 2, "threads_per_worker": 1, "processes": True}
+    with distributed.LocalCluster(host="127.0.0.1", dashboard_address=None, **workers) as c:
         yield c
 
 
@@ -35,12 +30,7 @@ def cluster() -> Iterator[Any]:
 def study(tmp_path_factory: pytest.TempPathFactory) -> tuple[SweepSpec, SweepResult]:
     """Six simulate points (N = 3..5, two seeds, 1000 steps each) and their in-process run."""
     folder = tmp_path_factory.mktemp("study")
-    scenario = write(
-        folder / "box.yaml",
-        f"rules: {EXAMPLES / 'paper.yaml'}\n"
-        "robots: {count: 4, dim: 2, init: {box: [[0, 0], [30, 30]]}}\n"
-        "time: {dt: 0.05, steps: 1000, tol: 0.0}\n",
-    )
+    scenario = aggregation(folder / "box.yaml", "{box: [[0, 0], [30, 30]]}", 1000, seed=0)
     spec = load_sweep(
         write(
             folder / "s.yaml",

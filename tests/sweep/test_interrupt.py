@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from fuzzynsb.cli import main
-from tests.sweep.conftest import EXAMPLES, write
+from tests.sweep.conftest import aggregation, write
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -28,12 +28,7 @@ def _table(path: Path) -> list[dict[str, str]]:
 def test_interrupt_then_rerun(
     tmp_path: Path, workers: int, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    scenario = write(
-        tmp_path / "box.yaml",
-        f"rules: {EXAMPLES / 'paper.yaml'}\n"
-        "robots: {count: 4, dim: 2, init: {box: [[0, 0], [30, 30]]}}\n"
-        "time: {dt: 0.05, steps: 600, tol: 0.0}\n",
-    )
+    scenario = aggregation(tmp_path / "box.yaml", "{box: [[0, 0], [30, 30]]}", 600, seed=0)
     sweep = write(
         tmp_path / "s.yaml",
         f"task: simulate\nscenario: {scenario}\nrepeat: 2\ngrid:\n  robots: [3, 4, 5, 6]\n",
