@@ -72,6 +72,7 @@ def write_plots(
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``fuzzynsb sweep``."""
+    from fuzzynsb.errors import InputError
     from fuzzynsb.io.progress import Progress
     from fuzzynsb.io.validate import integer
     from fuzzynsb.sweep.points import expand
@@ -82,6 +83,8 @@ def run(args: argparse.Namespace) -> int:
     integer(workers, key="--workers", minimum=1)
     spec = load_sweep(args.sweep)
     out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise InputError("exists and is not a folder", key="--out", expected="an output folder")
     bar = Progress(len(expand(spec)), label="sweep", stream=sys.stderr)
     try:
         result = run_sweep(

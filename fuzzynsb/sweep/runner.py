@@ -239,12 +239,17 @@ def run_jobs(
     else:
         stream = ((k, compute(job)) for k, job in enumerate(todo))
     computed = 0
-    for k, row in stream:
-        if store is not None:
-            store.save(row)
-        rows[pending[k]] = row
-        computed += 1
-        if on_row is not None:
-            on_row(row, True)
+    try:
+        for k, row in stream:
+            if store is not None:
+                store.save(row)
+            rows[pending[k]] = row
+            computed += 1
+            if on_row is not None:
+                on_row(row, True)
+    finally:  # an interrupt between two rows still stops the workers now, not at exit
+        close = getattr(stream, "close", None)
+        if close is not None:
+            close()
     failed = sum(1 for r in rows if r is not None and r.get("status") == "failed")
     return RunSummary(rows=tuple(rows), computed=computed, reused=reused, failed=failed)
