@@ -86,3 +86,40 @@ def test_failing_point_is_a_row(tmp_path: Path, scenario: Path) -> None:
     assert bad["status"] == "failed" and bad["result"] is None
     assert bad["error"].startswith("ScenarioError: ")
     assert "robots.init.positions" in bad["error"]
+
+
+def test_rules_axis_replaces_the_scenarios_design(tmp_path: Path, scenario: Path) -> None:
+    f = write(
+        tmp_path / "s.yaml",
+        f"task: simulate\nscenario: {scenario}\ngrid:\n"
+        f"  rules: [{EXAMPLES / 'paper.yaml'}, {EXAMPLES / 'strong.yaml'}]\n",
+    )
+    rows = [run_point(j)["result"] for j in expand(load_sweep(f))]
+    for row, name in zip(rows, ("paper.yaml", "strong.yaml"), strict=True):
+        p, _ = euler(load_design(EXAMPLES / name), np.array(POSITIONS), dt=0.05, steps=300, tol=0.0)
+        assert row["final_max_radius"] == pytest.approx(radius(p), rel=1e-9)
+    assert rows[0]["final_max_radius"] != pytest.approx(rows[1]["final_max_radius"])
+
+
+def test_verify_point_agrees_with_certify(tmp_path: Path) -> None:
+    rules = EXAMPLES / "paper.yaml"
+    counts = "counts: {evaluations: 20, runs: 1, steps: 500, continued: 1}\n"
+    ver = write(
+        tmp_path / "v.yaml", f"task: verify\nrules: {rules}\n{counts}grid: {{robots: [3]}}\n"
+    )
+    cer = write(tmp_path / "c.yaml", f"task: certify\nrules: {rules}\ngrid: {{robots: [3]}}\n")
+    v = run_point(expand(load_sweep(ver))[0])
+    c = run_point(expand(load_sweep(cer))[0])["result"]
+    assert v["status"] == "ok", v["error"]
+    r = v["result"]
+    assert (r["R_star"], r["eventual"], r["sigma_paper"]) == (
+        c["R_star"],
+        c["eventual"],
+        c["sigma_paper"],
+    )
+    assert r["status"] == "proved" and r["consistent"] is True
+    assert r["observed_max_radius"] <= r["bound"]
+    assert {r[f"verdict_{k}"] for k in ("sum_sq", "max_radius", "diameter")} <= {
+        "falsified",
+        "not-falsified",
+    }
