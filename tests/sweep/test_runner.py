@@ -50,6 +50,13 @@ def test_rerun_reuses_and_retries(tmp_path: Path, box_scenario: Path) -> None:
     assert timeless(again.rows) == timeless(first.rows)
     retried = run_sweep(spec, tmp_path / "out", retry_failed=True)
     assert (retried.computed, retried.reused) == (8, 8)
+    # a point file cut short (a disk that filled up, a hand edit) is computed again
+    victim = next(r["key"] for r in first.rows if r["status"] == "ok")
+    path = PointStore(tmp_path / "out").path(victim)
+    path.write_text(path.read_text()[:20])
+    repaired = run_sweep(spec, tmp_path / "out")
+    assert (repaired.computed, repaired.reused) == (1, 15)
+    assert timeless(repaired.rows) == timeless(first.rows)
 
 
 @dataclass(frozen=True)
