@@ -19,6 +19,7 @@ PACKAGE = ROOT / "fuzzynsb"
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("errors", "io"),
     ("fuzzy",),
+    ("formats",),
     ("bounds",),
     ("swarm",),
     ("theory",),

@@ -30,7 +30,7 @@ from fuzzynsb.errors import EXIT_ERROR, FuzzyNSBError, exit_code
 __all__ = ["COMMANDS", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``--help`` lists them.
-COMMANDS: tuple[str, ...] = tuple(COMMAND_TEXT)
+COMMANDS: tuple[str, ...] = (*COMMAND_TEXT, "convert")
 
 
 class _Parser(argparse.ArgumentParser):

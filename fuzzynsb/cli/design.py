@@ -11,8 +11,9 @@ import json
 from typing import Any
 
 from fuzzynsb.cli.commands import add_command
+from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design
 from fuzzynsb.fuzzy.constants import DesignConstants, derive_constants, fraction_str
-from fuzzynsb.fuzzy.design import Design, load_design
+from fuzzynsb.fuzzy.design import Design
 
 __all__ = ["format_report", "register", "run"]
 
@@ -31,6 +32,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``design`` subcommand."""
     p = add_command(sub, "design", run)
     p.add_argument("rules", metavar="RULES.yaml", help="design file")
+    add_rules_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a report")
     p.add_argument(
         "--plot", metavar="OUT.png", help="draw input/output sets, F(u) and g(s) to this file"
@@ -111,7 +113,7 @@ def format_report(design: Design, c: DesignConstants) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``fuzzynsb design``."""
-    design = load_design(args.rules)
+    design = load_rules_design(args)
     c = derive_constants(design)
     if args.plot:
         from fuzzynsb.plotting.design import design_figure

@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from fuzzynsb.cli.commands import add_command
+from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design
 
 if TYPE_CHECKING:
     from fuzzynsb.fuzzy.design import Design
@@ -35,6 +36,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``optimize`` subcommand."""
     p = add_command(sub, "optimize", run)
     p.add_argument("rules", metavar="RULES.yaml", help="design file to start from")
+    add_rules_arguments(p)
     p.add_argument("--robots", "-N", type=int, help="number of robots N (default 30)")
     p.add_argument("--dim", type=int, help="dimension n of the swarm (default 2)")
     p.add_argument(
@@ -255,12 +257,12 @@ def _check_cli(values: dict[str, Any]) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run ``fuzzynsb optimize``."""
     from fuzzynsb.errors import OptimizationError
-    from fuzzynsb.fuzzy.design import load_design
+    from fuzzynsb.formats import design_text, format_of, load_design
     from fuzzynsb.io.atomic import write_text
     from fuzzynsb.io.validate import integer
     from fuzzynsb.optimize import OptimizeOptions, optimize_design, options_from_spec
 
-    design = load_design(args.rules)
+    design = load_rules_design(args)
     values = options_from_spec(design.spec)
     cli = _overrides(args)
     _check_cli(cli)
@@ -271,7 +273,10 @@ def run(args: argparse.Namespace) -> int:
     if args.output and result.yaml is not None and result.design is not None:
         from fuzzynsb.bounds import check_certificate
 
-        write_text(args.output, result.yaml)
+        fmt = format_of(args.output)  # the user's format: the writer by extension
+        write_text(
+            args.output, result.yaml if fmt == "yaml" else design_text(result.design.spec, fmt)
+        )
         back = load_design(args.output)
         if (
             back.pieces != result.design.pieces

@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from fuzzynsb.cli.commands import add_command
+from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design
 from fuzzynsb.io.validate import dimension, positive_number, robot_count
 
 if TYPE_CHECKING:  # the engine loads sympy and scipy: only when ``verify`` runs
@@ -41,6 +42,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``verify`` subcommand."""
     p = add_command(sub, "verify", run)
     p.add_argument("rules", metavar="RULES.yaml", help="design file")
+    add_rules_arguments(p)
     p.add_argument(
         "--robots",
         type=int,
@@ -229,11 +231,10 @@ def _write_outputs(out: Path, rules: Path, design: Design, report: VerifyReport)
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``fuzzynsb verify``."""
-    from fuzzynsb.fuzzy.design import load_design
     from fuzzynsb.theory.verify import DEFAULT_ROBOTS, verify_sizes
 
     rules = Path(args.rules)
-    design = load_design(rules)
+    design = load_rules_design(args)
     dim = dimension(args.dim, key="--dim")
     budget = positive_number(args.budget, key="--budget")
     sizes = tuple(args.robots) if args.robots else DEFAULT_ROBOTS

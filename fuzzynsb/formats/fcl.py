@@ -46,7 +46,6 @@ Examples
 
 from __future__ import annotations
 
-import itertools
 import re
 from dataclasses import dataclass
 from fractions import Fraction
@@ -65,6 +64,7 @@ from fuzzynsb.formats.common import (
     read_metadata,
     spec_numbers,
 )
+from fuzzynsb.formats.points import points_term, term_points
 from fuzzynsb.fuzzy.spec import Defuzzify, RuleSpec
 
 __all__ = ["FCL_SHAPES", "fcl_draft", "fcl_text", "parse_fcl"]
@@ -237,70 +237,6 @@ def _term(p: _Parser, block: _Block, construct: str) -> None:
             f"a point list, a number, or one of {known}",
         )
     p.expect(";", tname)
-
-
-def _shape_of_points(
-    src: Path | None,
-    term: DraftTerm,
-    pts: list[tuple[str, str]],
-    universe: tuple[Fraction, Fraction],
-) -> DraftTerm:
-    """The triangle or trapezoid a point list draws (IEC: flat beyond its first and last point)."""
-    xy = [(Fraction(x), Fraction(y)) for x, y in pts]
-    construct = f"TERM {term.name}"
-    refuse = fail(
-        src,
-        term.line,
-        construct,
-        f"the point list {pts} is not a triangle, a trapezoid or a shoulder",
-        "heights 0 and 1 only, rising then falling",
-    )
-    if len(xy) < 2 or any(b[0] < a[0] for a, b in itertools.pairwise(xy)):
-        raise fail(
-            src,
-            term.line,
-            construct,
-            "points not in increasing x",
-            "at least two points with increasing x",
-        )
-    # drop points on a straight line between their neighbours, and repeated flat ends
-    pruned: list[tuple[Fraction, Fraction]] = []
-    for pt in xy:
-        while len(pruned) >= 2:
-            (x0, y0), (x1, y1) = pruned[-2], pruned[-1]
-            if (y1 - y0) * (pt[0] - x1) == (pt[1] - y1) * (x1 - x0):
-                pruned.pop()
-            else:
-                break
-        pruned.append(pt)
-    while len(pruned) >= 2 and pruned[0][1] == pruned[1][1]:
-        pruned.pop(0)
-    while len(pruned) >= 2 and pruned[-1][1] == pruned[-2][1]:
-        pruned.pop()
-    xs = [x for x, _ in pruned]
-    ys = [y for _, y in pruned]
-    if any(b == a for a, b in itertools.pairwise(xs)) or any(y not in (0, 1) for y in ys):
-        raise refuse
-    lo, hi = universe
-    if ys == [0, 1, 0]:
-        shape, params = "trimf", xs
-    elif ys == [0, 1, 1, 0]:
-        shape, params = "trapmf", xs
-    elif ys == [1, 0]:  # left shoulder
-        b, c = xs
-        shape, params = ("trimf", [b, b, c]) if b <= lo else ("trapmf", [lo, lo, b, c])
-    elif ys == [0, 1]:  # right shoulder
-        a, b = xs
-        shape, params = ("trimf", [a, b, b]) if b >= hi else ("trapmf", [a, b, hi, hi])
-    elif ys == [1, 1, 0] or ys == [0, 1, 1]:  # pragma: no cover - pruned to a shoulder above
-        raise refuse
-    else:
-        raise refuse
-    return DraftTerm(term.name, shape, tuple(_frac_text(x) for x in params), term.line)  # type: ignore[arg-type]
-
-
-def _frac_text(x: Fraction) -> str:
-    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
 
 
 def _block(p: _Parser, kind: str, name: _Tok, blocks: dict[str, _Block]) -> None:
@@ -531,16 +467,15 @@ def _resolve_points(src: Path | None, block: _Block) -> None:
                 "no RANGE for gaussian terms",
                 "RANGE := (low .. high);",
             )
-        xs = [Fraction(x) for _, pts in block.points for x, _ in pts]
-        xs += [Fraction(x) for t in var.terms if t.shape in ("trimf", "trapmf") for x in t.params]
-        xs += [Fraction(t.params[0]) for t in var.terms if t.shape == "constant"]
+        # no RANGE: the span of the terms (jFuzzyLogic's rule)
+        xs = [x for _, pts in block.points for x, _ in pts]
+        xs += [x for t in var.terms if t.shape in ("trimf", "trapmf", "constant") for x in t.params]
         if not xs:
             raise fail(src, var.line, f"{var.name} RANGE", "no RANGE", "RANGE := (low .. high);")
-        var.universe = (_frac_text(min(xs)), _frac_text(max(xs)))
-    universe = (Fraction(var.universe[0]), Fraction(var.universe[1]))
+        var.universe = (min(xs, key=Fraction), max(xs, key=Fraction))
     for term, pts in block.points:
         k = var.terms.index(term)
-        var.terms[k] = _shape_of_points(src, term, pts, universe)
+        var.terms[k] = points_term(src, term, pts, var.universe)
 
 
 def parse_fcl(
@@ -548,30 +483,6 @@ def parse_fcl(
 ) -> RuleSpec:
     """Read and validate FCL text (``distance`` overrides the file's metadata comment)."""
     return draft_to_spec(fcl_draft(text, source=source), distance=distance)
-
-
-def _points(
-    spec_lo: Fraction, spec_hi: Fraction, shape: str, p: tuple[Fraction, ...]
-) -> str | None:
-    """The standard point list of a term, when it reads back as the same shape."""
-    fmt = number_text
-    if shape == "trimf":
-        a, b, c = p
-        if a < b < c:
-            return f"({fmt(a)}, 0) ({fmt(b)}, 1) ({fmt(c)}, 0)"
-        if a == b <= spec_lo:
-            return f"({fmt(b)}, 1) ({fmt(c)}, 0)"
-        if b == c >= spec_hi:
-            return f"({fmt(a)}, 0) ({fmt(b)}, 1)"
-    elif shape == "trapmf":
-        a, b, c, d = p
-        if a < b < c < d:
-            return f"({fmt(a)}, 0) ({fmt(b)}, 1) ({fmt(c)}, 1) ({fmt(d)}, 0)"
-        if a == b == spec_lo and b < c < d:
-            return f"({fmt(c)}, 1) ({fmt(d)}, 0)"
-        if a < b < c and c == d == spec_hi:
-            return f"({fmt(a)}, 0) ({fmt(b)}, 1)"
-    return None
 
 
 def fcl_text(spec: RuleSpec) -> str:
@@ -604,7 +515,7 @@ def fcl_text(spec: RuleSpec) -> str:
             if kind == "DEFUZZIFY" and singletons:
                 body = number_text(t.peak_exact)
             else:
-                body = _points(lo, hi, t.shape, t.exact) or (
+                body = term_points(lo, hi, t.shape, t.exact) or (
                     {"trimf": "TRIAN", "trapmf": "TRAPE", "gaussmf": "GAUSS"}[t.shape]
                     + " "
                     + " ".join(number_text(x) for x in t.exact)

@@ -43,7 +43,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynsb.errors import ScenarioError
-from fuzzynsb.fuzzy.design import Design, load_design
+from fuzzynsb.formats import load_design
+from fuzzynsb.fuzzy.design import Design
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, load_yaml
 from fuzzynsb.swarm.overrides import apply_overrides
@@ -66,7 +67,7 @@ DEFAULT_BOX_SIZE = 100.0
 #: Default number of saved frames (``time.save_every`` defaults to ``steps // this``).
 _DEFAULT_FRAMES = 200
 
-_TOP_KEYS = ("rules", "robots", "obstacles", "goal", "gains", "time")
+_TOP_KEYS = ("rules", "distance", "robots", "obstacles", "goal", "gains", "time")
 _ROBOT_KEYS = ("count", "dim", "init", "seed")
 _INIT_KEYS = ("box", "positions")
 _OBSTACLE_KEYS = ("at", "safe_distance")
@@ -457,7 +458,11 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
     rules_path = Path(rules_value)
     if not rules_path.is_absolute():
         rules_path = source.parent / rules_path
-    design = load_design(rules_path)
+    # a .fis/.fcl/.fll rules file by extension; `distance:` gives (or overrides) its d
+    d = top.get("distance")
+    design = load_design(
+        rules_path, distance=None if d is None else reader.number(("distance",), d, above=0)
+    )
     robots, robots_resolved = _robots(reader, top.get("robots"))
     obstacles = _obstacles(reader, top.get("obstacles"), robots.dim)
     goal = _goal(reader, top.get("goal"), robots.dim)

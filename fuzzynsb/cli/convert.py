@@ -1,0 +1,63 @@
+"""``fuzzynsb convert IN OUT``: a design from one format to another.
+
+The formats are ``yaml`` (``rules.yaml``), ``fis`` (MATLAB), ``fcl`` (IEC 61131-7) and ``fll``
+(fuzzylite), chosen by extension or by ``--format`` (input) and ``--to`` (output). The input
+is validated as ``fuzzynsb design`` would; the output is written atomically and read back, and
+the command fails if it does not give the same design. The desired distance ``d`` is written
+into a ``fuzzynsb:`` comment of a ``.fis``/``.fcl``/``.fll`` file, so a round trip keeps it.
+
+Exit codes: 0 written; 2 invalid input (or an output that does not read back the same).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design
+from fuzzynsb.errors import RuleFileError
+from fuzzynsb.formats import FORMATS, format_of, load_spec, write_design
+
+__all__ = ["DESCRIPTION", "HELP", "register", "run"]
+
+#: The line ``fuzzynsb --help`` shows.
+HELP = "convert a design between rules.yaml, MATLAB .fis, FCL and fuzzylite .fll"
+#: The paragraph opening ``fuzzynsb convert --help``.
+DESCRIPTION = (
+    "Read a design (rules.yaml, .fis, .fcl or .fll, by extension or --format), validate it "
+    "and write it in the format of OUT's extension (or --to). Centre-average designs are "
+    "written as zero-order Sugeno / singleton systems (eq. 3 exactly), centroid designs as "
+    "Mamdani min/max/centroid; the distance d goes into a 'fuzzynsb:' comment. Exit 0: "
+    "written; 2: invalid input."
+)
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the ``convert`` subcommand."""
+    p = sub.add_parser("convert", help=HELP, description=DESCRIPTION)
+    p.set_defaults(func=run)
+    p.add_argument("rules", metavar="IN", help="design file to read")
+    p.add_argument("output", metavar="OUT", help="file to write")
+    add_rules_arguments(p)
+    p.add_argument("--to", choices=FORMATS, help="format of OUT (default: by its extension)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``fuzzynsb convert``."""
+    design = load_rules_design(args)
+    fmt = format_of(args.output, args.to)
+    write_design(design.spec, args.output, format=fmt)
+    back = load_spec(args.output, format=fmt)
+    spec = design.spec
+    if (
+        back.input != spec.input
+        or back.rules != spec.rules
+        or back.distance_exact != spec.distance_exact
+        or back.centers_exact != spec.centers_exact
+        or back.defuzzify != spec.defuzzify
+        or (spec.defuzzify == "centroid" and back.output != spec.output)
+    ):
+        raise RuleFileError(
+            "the written file does not read back as the same design", file=args.output
+        )
+    print(f"{args.rules} ({format_of(args.rules, args.format)}) -> {args.output} ({fmt})")
+    return 0
