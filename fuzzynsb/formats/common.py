@@ -44,6 +44,7 @@ __all__ = [
     "Draft",
     "DraftTerm",
     "DraftVariable",
+    "PLACEHOLDER_NAME",
     "Metadata",
     "collect_exact",
     "draft_to_spec",
@@ -57,6 +58,9 @@ __all__ = [
 
 #: The shapes a draft term may have: fuzzynsb's own, and a constant (singleton) output.
 DraftShape = Literal["trimf", "trapmf", "gaussmf", "constant"]
+
+#: The system name a writer gives a design without a description (read back as none).
+PLACEHOLDER_NAME = "fuzzynsb"
 
 _META = re.compile(r"fuzzynsb:\s*(.*)$")
 
@@ -325,7 +329,7 @@ def draft_to_spec(draft: Draft, *, distance: Fraction | None = None) -> RuleSpec
     if draft.rules_line is not None:
         lines[("rules",)] = draft.rules_line
     data: dict[str, Any] = {"distance": d, "defuzzify": draft.defuzzify}
-    if draft.description:
+    if draft.description and draft.description != PLACEHOLDER_NAME:
         data["description"] = draft.description
     data.update(input=inp, output=out, rules=rules)
     doc = YamlDocument(path=draft.source or Path("<string>"), data=data, lines=lines)
@@ -333,10 +337,11 @@ def draft_to_spec(draft: Draft, *, distance: Fraction | None = None) -> RuleSpec
 
 
 def spec_numbers(spec: RuleSpec) -> list[Fraction]:
-    """Every number a writer writes for ``spec``: universes and term parameters."""
-    out: list[Fraction] = []
-    for var in (spec.input, spec.output):
-        out.extend(var.universe_exact)
-        for t in var.terms:
-            out.extend(t.exact)
+    """Every number a writer writes for ``spec``: universes, input sets, and the output sets
+    (their peaks only, for centre-average: the writers write singletons)."""
+    out: list[Fraction] = [*spec.input.universe_exact, *spec.output.universe_exact]
+    for t in spec.input.terms:
+        out.extend(t.exact)
+    for t in spec.output.terms:
+        out.extend([t.peak_exact] if spec.defuzzify == "center-average" else t.exact)
     return out

@@ -488,7 +488,7 @@ def parse_fcl(
 def fcl_text(spec: RuleSpec) -> str:
     """``spec`` as FCL: point lists where they are exact, ``TRIAN``/``TRAPE``/``GAUSS`` else."""
     singletons = spec.defuzzify == "center-average"
-    numbers = spec_numbers(spec) + [t.peak_exact for t in spec.output.terms]
+    numbers = spec_numbers(spec)
     meta = metadata_text(
         distance=spec.distance_exact,
         input_points=spec.input.points,

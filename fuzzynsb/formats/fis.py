@@ -300,7 +300,7 @@ def parse_fis(
 def fis_text(spec: RuleSpec) -> str:
     """``spec`` as a MATLAB ``.fis`` file (``Version=2.0``, integer rule lines)."""
     sugeno = spec.defuzzify == "center-average"
-    numbers = spec_numbers(spec) + [t.peak_exact for t in spec.output.terms]
+    numbers = spec_numbers(spec)
     meta = metadata_text(
         distance=spec.distance_exact,
         input_points=spec.input.points,

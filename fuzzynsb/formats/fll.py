@@ -251,7 +251,7 @@ def parse_fll(
 def fll_text(spec: RuleSpec) -> str:
     """``spec`` as FLL, as fuzzylite writes it (``Constant`` terms for centre-average)."""
     tsk = spec.defuzzify == "center-average"
-    numbers = spec_numbers(spec) + [t.peak_exact for t in spec.output.terms]
+    numbers = spec_numbers(spec)
     meta = metadata_text(
         distance=spec.distance_exact,
         input_points=spec.input.points,

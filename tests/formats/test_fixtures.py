@@ -1,0 +1,147 @@
+"""Files written the way MATLAB, fuzzylite and jFuzzyLogic write them, against ``rules.yaml``.
+
+Each fixture under ``data/`` is the same controller as one of the bundled ``examples/*.yaml``
+(typed by hand in that tool's style); the derived constants and ``F(u)`` must agree, exactly
+where the design is exact. Independent evaluators: scikit-fuzzy's own ``ControlSystem`` built
+from the file's numbers (typed again here, not read by fuzzynsb), a plain loop of eq. (3), and
+fuzzylite itself (when installed) on exported ``.fll`` files.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fuzzynsb.formats import design_text, load_design, load_spec
+from fuzzynsb.fuzzy.constants import derive_constants
+from fuzzynsb.fuzzy.design import build_design
+from fuzzynsb.fuzzy.rules import load_rules
+
+DATA = Path(__file__).resolve().parent / "data"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+#: fixture -> the bundled design it writes
+PAIRS = {
+    "paper_matlab.fis": "paper",
+    "paper_fuzzylite.fis": "paper",
+    "gaussian_mamdani.fis": "gaussian",
+    "paper_points.fcl": "paper",
+    "trapezoids_jfuzzylogic.fcl": "trapezoids",
+    "gaussian_fuzzylite.fcl": "gaussian",
+    "paper.fll": "paper",
+    "gaussian.fll": "gaussian",
+}
+
+
+@pytest.mark.parametrize("name", sorted(PAIRS))
+def test_fixture_matches_yaml(name: str) -> None:
+    spec = load_spec(DATA / name, distance=Fraction(10))
+    ref = load_rules(EXAMPLES / f"{PAIRS[name]}.yaml")
+    got, want = build_design(spec), build_design(ref)
+    assert derive_constants(got).to_dict() == derive_constants(want).to_dict()
+    assert spec.rules == ref.rules
+    assert got.exact == want.exact
+    u = np.linspace(-12.0, 55.0, 1341)
+    if want.exact:
+        assert got.pieces == want.pieces  # exact rational pieces, term by term
+        assert np.array_equal(got.force(u), want.force(u))
+        for x in (Fraction(-7, 3), Fraction(0), Fraction(13, 7), Fraction(40)):
+            assert got.force_exact(x) == want.force_exact(x)
+    else:
+        np.testing.assert_allclose(got.force(u), want.force(u), rtol=0, atol=1e-12)
+
+
+def test_fixture_needs_a_distance() -> None:
+    from fuzzynsb.errors import RuleFileError
+
+    with pytest.raises(RuleFileError, match="paper_matlab.fis: distance: .*--distance"):
+        load_spec(DATA / "paper_matlab.fis")
+
+
+def _mamdani_reference(u: np.ndarray) -> np.ndarray:
+    """gaussian_mamdani.fis rebuilt with scikit-fuzzy's ControlSystem from its numbers."""
+    import skfuzzy
+    from skfuzzy import control as ctrl
+
+    uin = ctrl.Antecedent(np.linspace(-10, 50, 601), "u")
+    fout = ctrl.Consequent(np.linspace(-1, 1, 201), "f")
+    # MATLAB's gaussmf parameters are [sigma mean]: the file's lines, swapped here by hand
+    for name, sigma, mean in (
+        ("NB", 2.5, -10),
+        ("NS", 2, -4),
+        ("ZE", 3, 0),
+        ("PS", 6, 12),
+        ("PB", 12.5, 50),
+    ):
+        uin[name] = skfuzzy.gaussmf(uin.universe, mean, sigma)
+    for name, sigma, mean in (
+        ("NB", 0.25, -1),
+        ("NS", 0.15, -0.4),
+        ("ZE", 0.1, 0),
+        ("PS", 0.15, 0.4),
+        ("PB", 0.25, 1),
+    ):
+        fout[name] = skfuzzy.gaussmf(fout.universe, mean, sigma)
+    rules = [ctrl.Rule(uin[n], fout[n]) for n in ("NB", "NS", "ZE", "PS", "PB")]
+    sim = ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules))
+    out = []
+    for x in u:
+        sim.input["u"] = float(x)
+        sim.compute()
+        out.append(sim.output["f"])
+    return np.array(out)
+
+
+def test_imported_mamdani_against_scikit_fuzzy_control_system() -> None:
+    design = load_design(DATA / "gaussian_mamdani.fis", distance=Fraction(10))
+    u = np.linspace(-10.0, 50.0, 97)
+    np.testing.assert_allclose(design.force(u), _mamdani_reference(u), rtol=0, atol=1e-9)
+
+
+def test_imported_sugeno_against_a_loop_of_eq3() -> None:
+    import skfuzzy
+
+    design = load_design(DATA / "paper_matlab.fis", distance=Fraction(10))
+    feet = {
+        "NB": [-10, -10, -6],
+        "NM": [-10, -6, -3],
+        "NS": [-6, -3, 0],
+        "ZE": [-3, 0, 10],
+        "PS": [0, 10, 25],
+        "PM": [10, 25, 50],
+        "PB": [25, 50, 50],
+    }
+    out = {"NB": -1, "NM": -0.6, "NS": -0.3, "ZE": 0, "PS": 0.2, "PM": 0.5, "PB": 1}
+    u = np.linspace(-10.0, 50.0, 601)
+    mu = {k: skfuzzy.trimf(u, v) for k, v in feet.items()}
+    want = sum(out[k] * mu[k] for k in feet) / sum(mu.values())
+    np.testing.assert_allclose(design.force(u), want, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("example", ["paper", "trapezoids", "wiggly", "gaussian", "nf2"])
+def test_exported_fll_evaluates_the_same_in_fuzzylite(example: str) -> None:
+    fl = pytest.importorskip("fuzzylite")
+    design = build_design(load_rules(EXAMPLES / f"{example}.yaml"))
+    engine = fl.FllImporter().from_string(design_text(design.spec, "fll"))
+    u = np.linspace(*design.universe, 241)
+    engine.input_variable("u").value = u
+    engine.process()
+    got = np.asarray(engine.output_variable("f").value, dtype=float)
+    # centre-average is eq. (3) in both; fuzzylite integrates the centroid with its own
+    # resolution, scikit-fuzzy sums on the discrete universe: close, not equal
+    tol = 1e-12 if design.spec.defuzzify == "center-average" else 1e-3
+    np.testing.assert_allclose(got, design.force(u), rtol=0, atol=tol)
+
+
+def test_bundled_fixture_fll_in_fuzzylite() -> None:
+    fl = pytest.importorskip("fuzzylite")
+    engine = fl.FllImporter().from_file(DATA / "paper.fll")
+    design = load_design(DATA / "paper.fll", distance=Fraction(10))
+    u = np.linspace(-10.0, 50.0, 121)
+    engine.input_variable("u").value = u
+    engine.process()
+    got = np.asarray(engine.output_variable("f").value, dtype=float)
+    np.testing.assert_allclose(got, design.force(u), rtol=0, atol=1e-12)
