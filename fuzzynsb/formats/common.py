@@ -41,10 +41,10 @@ from fuzzynsb.fuzzy.spec import (
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument
 
 __all__ = [
+    "PLACEHOLDER_NAME",
     "Draft",
     "DraftTerm",
     "DraftVariable",
-    "PLACEHOLDER_NAME",
     "Metadata",
     "collect_exact",
     "draft_to_spec",

@@ -167,7 +167,9 @@ def from_control_system(
         )
     (ant,), (con,) = ants, cons
     if defuzzify is None:
-        if con.defuzzify_method != "centroid" or con.accumulation_method is not np.fmax:
+        from skfuzzy.control import accumulation_max
+
+        if con.defuzzify_method != "centroid" or con.accumulation_method is not accumulation_max:
             raise InputError(
                 f"consequent defuzzify_method {con.defuzzify_method!r}",
                 key=str(con.label),

@@ -57,7 +57,7 @@ def test_fixture_matches_yaml(name: str) -> None:
 def test_fixture_needs_a_distance() -> None:
     from fuzzynsb.errors import RuleFileError
 
-    with pytest.raises(RuleFileError, match="paper_matlab.fis: distance: .*--distance"):
+    with pytest.raises(RuleFileError, match=r"paper_matlab\.fis: distance: .*--distance"):
         load_spec(DATA / "paper_matlab.fis")
 
 
