@@ -145,3 +145,14 @@ def test_bundled_fixture_fll_in_fuzzylite() -> None:
     engine.process()
     got = np.asarray(engine.output_variable("f").value, dtype=float)
     np.testing.assert_allclose(got, design.force(u), rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "name", ["paper.fis", "paper.fcl", "paper.fll", "gaussian.fis", "trapezoids.fcl"]
+)
+def test_bundled_examples_match_their_yaml(name: str) -> None:
+    # written by `fuzzynsb convert`: the distance is in the file's fuzzynsb: comment
+    got = load_design(EXAMPLES / name)
+    want = build_design(load_rules(EXAMPLES / f"{name.split('.')[0]}.yaml"))
+    assert derive_constants(got).to_dict() == derive_constants(want).to_dict()
+    assert got.pieces == want.pieces
