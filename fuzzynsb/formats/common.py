@@ -119,7 +119,11 @@ def metadata_text(
     output_points: int = DEFAULT_OUTPUT_POINTS,
     exact: dict[str, Fraction] | None = None,
 ) -> str:
-    """The one-line comment body ``fuzzynsb: distance=... [points] [exact=text:p/q,...]``."""
+    """The one-line comment body: ``fuzzynsb: distance=D``, then points and exact values.
+
+    Non-default ``input_points=N`` / ``output_points=N``, and ``exact=TEXT:P/Q,...`` for the
+    numbers written as a decimal ``TEXT`` that is not their exact value ``P/Q``.
+    """
     parts = [
         f"distance={distance.numerator}"
         if distance.denominator == 1
@@ -337,8 +341,11 @@ def draft_to_spec(draft: Draft, *, distance: Fraction | None = None) -> RuleSpec
 
 
 def spec_numbers(spec: RuleSpec) -> list[Fraction]:
-    """Every number a writer writes for ``spec``: universes, input sets, and the output sets
-    (their peaks only, for centre-average: the writers write singletons)."""
+    """Every number a writer writes for ``spec``.
+
+    The universes, the input sets, and the output sets (only their peaks for centre-average:
+    the writers write singletons).
+    """
     out: list[Fraction] = [*spec.input.universe_exact, *spec.output.universe_exact]
     for t in spec.input.terms:
         out.extend(t.exact)
