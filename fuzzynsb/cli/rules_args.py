@@ -21,7 +21,7 @@ import argparse
 from fuzzynsb.formats import FORMATS, load_design, parse_distance
 from fuzzynsb.fuzzy.design import Design
 
-__all__ = ["add_rules_arguments", "load_rules_design"]
+__all__ = ["add_rules_arguments", "load_rules_design", "scenario_distance"]
 
 
 def add_rules_arguments(parser: argparse.ArgumentParser) -> None:
@@ -44,3 +44,19 @@ def load_rules_design(args: argparse.Namespace) -> Design:
     """The design ``args.rules`` names, read with ``args.format`` and ``args.distance``."""
     distance = None if args.distance is None else parse_distance(args.distance)
     return load_design(args.rules, format=args.format, distance=distance)
+
+
+def scenario_distance(args: argparse.Namespace) -> dict[str, object]:
+    """``{"distance": d}`` for the replay scenarios a command writes, if ``--distance`` was given.
+
+    A scenario's ``distance:`` key overrides its rules file's ``d`` as ``--distance`` does, so
+    a replay of a ``.fis`` file without a ``fuzzynsb:`` comment loads.
+
+    >>> scenario_distance(argparse.Namespace(distance="15/2")), scenario_distance(
+    ...     argparse.Namespace(distance=None))
+    ({'distance': '15/2'}, {})
+    """
+    if args.distance is None:
+        return {}
+    d = parse_distance(args.distance)
+    return {"distance": int(d) if d.denominator == 1 else f"{d.numerator}/{d.denominator}"}

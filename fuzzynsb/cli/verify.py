@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from fuzzynsb.cli.commands import add_command
-from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design
+from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design, scenario_distance
 from fuzzynsb.io.validate import dimension, positive_number, robot_count
 
 if TYPE_CHECKING:  # the engine loads sympy and scipy: only when ``verify`` runs
@@ -175,7 +175,9 @@ def _table(reports: list[VerifyReport]) -> str:
     return "\n".join(rows)
 
 
-def _write_outputs(out: Path, rules: Path, design: Design, report: VerifyReport) -> list[Path]:
+def _write_outputs(
+    out: Path, rules: Path, design: Design, report: VerifyReport, extra: dict[str, object]
+) -> list[Path]:
     import yaml
 
     from fuzzynsb.io.atomic import write_json, write_text
@@ -193,6 +195,7 @@ def _write_outputs(out: Path, rules: Path, design: Design, report: VerifyReport)
         if cx is None:
             continue
         scen = counterexample_scenario(cx, rules=rel)
+        scen.update(extra)
         header = (
             f"# Counterexample to the paper's sigma = {cx.sigma:.6g} (reading {name}, "
             f"N = {cx.robots}, n = {cx.dim}).\n"
@@ -216,6 +219,7 @@ def _write_outputs(out: Path, rules: Path, design: Design, report: VerifyReport)
         scen = replay_scenario(
             eq.worst_positions, rules=rel, dt=simulation_dt(design, report.robots), steps=2000
         )
+        scen.update(extra)
         header = (
             f"# The widest equilibrium found: max|e_i| = {eq.worst_radius:.6g} "
             f"({'stable' if eq.stable else 'unstable'}; N = {eq.robots}, n = {eq.dim}).\n"
@@ -249,7 +253,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             print(format_report(rep), flush=True)
         if args.out:
-            _write_outputs(Path(args.out), rules, design, rep)
+            _write_outputs(Path(args.out), rules, design, rep, scenario_distance(args))
     if table and not args.json:
         print()
         print(_table(reports))

@@ -41,3 +41,19 @@ def test_optimize_writes_the_users_format(
     a, b = load_design(best_fis), load_yaml_design(best_yaml)
     assert a.pieces == b.pieces and a.distance_exact == b.distance_exact == 10
     assert load_spec(best_fis).centers_exact == b.spec.centers_exact
+
+
+def test_verify_replays_of_a_fis_without_distance_load(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from fuzzynsb.swarm.scenario import load_scenario
+
+    fis = Path(__file__).resolve().parent / "data" / "paper_matlab.fis"
+    out = tmp_path / "v"
+    argv = ["verify", str(fis), "--distance", "10", "--robots", "2", "--budget", "0.5"]
+    assert main([*argv, "--out", str(out), "--json"]) in (0, 1)
+    capsys.readouterr()
+    replays = sorted((out / "N2").glob("*.yaml"))
+    assert replays
+    for path in replays:  # the scenario carries distance: the .fis has none
+        assert load_scenario(path).design.distance_exact == 10
