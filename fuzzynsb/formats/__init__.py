@@ -3,7 +3,8 @@
 Every reader turns a file into the same validated :class:`~fuzzynsb.fuzzy.spec.RuleSpec` as a
 ``rules.yaml`` would give (through :func:`fuzzynsb.fuzzy.rules.parse_rules`, so the checks are
 the same ones), and every writer writes one back; :mod:`~fuzzynsb.formats.dispatch` chooses by
-extension. The readers share a draft of the design (:mod:`~fuzzynsb.formats.common`); one
+extension. The readers share a draft of the design (:mod:`~fuzzynsb.formats.draft`) and the
+``fuzzynsb:`` comment of written files (:mod:`~fuzzynsb.formats.metadata`); one
 module per format: :mod:`~fuzzynsb.formats.fis`, :mod:`~fuzzynsb.formats.fcl`,
 :mod:`~fuzzynsb.formats.fll`, :mod:`~fuzzynsb.formats.skfuzzy`. What each reads, refuses and
 maps to the paper's centre-average eq. (3) is in ``docs/formats.rst``.

@@ -52,32 +52,22 @@ from fractions import Fraction
 from pathlib import Path
 
 from fuzzynsb.errors import RuleFileError
-from fuzzynsb.formats.common import (
-    Draft,
-    DraftTerm,
-    DraftVariable,
-    collect_exact,
-    draft_to_spec,
-    fail,
-    metadata_text,
-    number_text,
-    read_metadata,
-    spec_numbers,
-)
+from fuzzynsb.formats.draft import PARAM_COUNT, Draft, DraftTerm, DraftVariable, draft_to_spec, fail
+from fuzzynsb.formats.metadata import number_text, read_metadata, spec_metadata
 from fuzzynsb.formats.points import points_term, term_points
 from fuzzynsb.fuzzy.spec import Defuzzify, RuleSpec
 
 __all__ = ["FCL_SHAPES", "fcl_draft", "fcl_text", "parse_fcl"]
 
-#: Shape keywords read (lower case), with fuzzynsb's shape and the parameter count.
-FCL_SHAPES: dict[str, tuple[str, int]] = {
-    "trian": ("trimf", 3),
-    "triangle": ("trimf", 3),
-    "trape": ("trapmf", 4),
-    "trapezoid": ("trapmf", 4),
-    "gauss": ("gaussmf", 2),
-    "gaussian": ("gaussmf", 2),
-    "constant": ("constant", 1),
+#: Shape keywords read (lower case), with fuzzynsb's shape.
+FCL_SHAPES: dict[str, str] = {
+    "trian": "trimf",
+    "triangle": "trimf",
+    "trape": "trapmf",
+    "trapezoid": "trapmf",
+    "gauss": "gaussmf",
+    "gaussian": "gaussmf",
+    "constant": "constant",
 }
 
 _TOKEN = re.compile(
@@ -219,7 +209,8 @@ def _term(p: _Parser, block: _Block, construct: str) -> None:
         block.var.terms.append(term)
         block.points.append((term, pts))
     elif head.kind == "id" and head.text.lower() in FCL_SHAPES:
-        shape, count = FCL_SHAPES[head.text.lower()]
+        shape = FCL_SHAPES[head.text.lower()]
+        count = PARAM_COUNT[shape]
         params = []
         while (tok := p.peek()) is not None and tok.kind == "num":
             params.append(p.number(tname))
@@ -326,7 +317,7 @@ def _rule(
 
 
 def fcl_draft(text: str, *, source: str | Path | None = None) -> Draft:
-    """Read FCL text into a :class:`~fuzzynsb.formats.common.Draft` (no validation yet)."""
+    """Read FCL text into a :class:`~fuzzynsb.formats.draft.Draft` (no validation yet)."""
     src = Path(source) if source is not None else None
     body, meta = _strip_comments(text)
     p = _Parser(_tokens(body, src), src)
@@ -419,14 +410,7 @@ def fcl_draft(text: str, *, source: str | Path | None = None) -> Draft:
             first, "RULEBLOCK", "no RULEBLOCK", "a RULEBLOCK with one rule per input term"
         )
     return Draft(
-        source=src,
-        input=inb.var,
-        output=outb.var,
-        rules=rules,
-        defuzzify=defuzzify,
-        description=name or None,
-        meta=read_metadata(meta),
-        rules_line=rules_line,
+        src, inb.var, outb.var, rules, defuzzify, name or None, read_metadata(meta), rules_line
     )
 
 
@@ -488,15 +472,8 @@ def parse_fcl(
 def fcl_text(spec: RuleSpec) -> str:
     """``spec`` as FCL: point lists where they are exact, ``TRIAN``/``TRAPE``/``GAUSS`` else."""
     singletons = spec.defuzzify == "center-average"
-    numbers = spec_numbers(spec)
-    meta = metadata_text(
-        distance=spec.distance_exact,
-        input_points=spec.input.points,
-        output_points=spec.output.points,
-        exact=collect_exact(numbers),
-    )
     out = [
-        f"(* {meta} *)",
+        f"(* {spec_metadata(spec)} *)",
         "FUNCTION_BLOCK fuzzynsb",
         "",
         "VAR_INPUT",

@@ -31,20 +31,17 @@ import re
 from fractions import Fraction
 from pathlib import Path
 
-from fuzzynsb.formats.common import (
+from fuzzynsb.formats.draft import (
+    PARAM_COUNT,
     Draft,
     DraftTerm,
     DraftVariable,
-    collect_exact,
     draft_to_spec,
     fail,
-    metadata_text,
-    number_text,
     parse_number,
-    read_metadata,
-    spec_numbers,
 )
-from fuzzynsb.fuzzy.spec import RuleSpec
+from fuzzynsb.formats.metadata import number_text, read_metadata, spec_metadata
+from fuzzynsb.fuzzy.spec import Defuzzify, RuleSpec
 
 __all__ = ["FIS_SHAPES", "fis_draft", "fis_text", "parse_fis"]
 
@@ -62,7 +59,7 @@ def _value(text: str) -> str:
 
 
 def fis_draft(text: str, *, source: str | Path | None = None) -> Draft:
-    """Read ``.fis`` text into a :class:`~fuzzynsb.formats.common.Draft` (no validation yet)."""
+    """Read ``.fis`` text into a :class:`~fuzzynsb.formats.draft.Draft` (no validation yet)."""
     src = Path(source) if source is not None else None
     sections: dict[str, tuple[int, dict[str, tuple[str, int]], list[tuple[str, int]]]] = {}
     current: str | None = None
@@ -139,7 +136,7 @@ def fis_draft(text: str, *, source: str | Path | None = None) -> Draft:
                 f"Sugeno with {defuzz!r}",
                 "wtaver (weighted average: eq. (3) of the paper)",
             )
-        defuzzify = "center-average"
+        defuzzify: Defuzzify = "center-average"
     elif kind.lower() == "mamdani":
         for key, want in (("ImpMethod", "min"), ("AggMethod", "max"), ("DefuzzMethod", "centroid")):
             v, at = get("System", key, want)
@@ -194,7 +191,7 @@ def fis_draft(text: str, *, source: str | Path | None = None) -> Draft:
                     src, line, f"[{section}] MF{idx}", f"membership function {shape!r}", allowed
                 )
             params = tuple(m.group(4).replace(",", " ").split())
-            want = {"trimf": 3, "trapmf": 4, "gaussmf": 2, "constant": 1}[shape]
+            want = PARAM_COUNT[shape]
             if len(params) != want:
                 raise fail(
                     src,
@@ -235,14 +232,14 @@ def fis_draft(text: str, *, source: str | Path | None = None) -> Draft:
         raise fail(src, rules_line, "[Rules]", "no rules", "one rule per input term")
     description, _ = get("System", "Name", "")
     return Draft(
-        source=src,
-        input=inp,
-        output=out,
-        rules=rules,
-        defuzzify=defuzzify,  # type: ignore[arg-type]
-        description=description or None,
-        meta=read_metadata(meta_comment),
-        rules_line=rules_line,
+        src,
+        inp,
+        out,
+        rules,
+        defuzzify,
+        description or None,
+        read_metadata(meta_comment),
+        rules_line,
     )
 
 
@@ -290,23 +287,10 @@ def _rule(
     return inp.terms[int(a) - 1].name, out.terms[int(b) - 1].name, no
 
 
-def parse_fis(
-    text: str, *, source: str | Path | None = None, distance: Fraction | None = None
-) -> RuleSpec:
-    """Read and validate ``.fis`` text (``distance`` overrides the file's metadata comment)."""
-    return draft_to_spec(fis_draft(text, source=source), distance=distance)
-
-
 def fis_text(spec: RuleSpec) -> str:
     """``spec`` as a MATLAB ``.fis`` file (``Version=2.0``, integer rule lines)."""
     sugeno = spec.defuzzify == "center-average"
-    numbers = spec_numbers(spec)
-    meta = metadata_text(
-        distance=spec.distance_exact,
-        input_points=spec.input.points,
-        output_points=spec.output.points,
-        exact=collect_exact(numbers),
-    )
+    meta = spec_metadata(spec)
     name = re.sub(r"[^\w .,=()-]", "", spec.description or "fuzzynsb")
     methods = (
         ("prod", "probor", "prod", "sum", "wtaver")
@@ -349,3 +333,10 @@ def fis_text(spec: RuleSpec) -> str:
     for a, b in spec.rules:
         lines.append(f"{spec.input.names.index(a) + 1}, {spec.output.names.index(b) + 1} (1) : 1")
     return "\n".join(lines) + "\n"
+
+
+def parse_fis(
+    text: str, *, source: str | Path | None = None, distance: Fraction | None = None
+) -> RuleSpec:
+    """Read and validate ``.fis`` text (``distance`` overrides the file's metadata comment)."""
+    return draft_to_spec(fis_draft(text, source=source), distance=distance)

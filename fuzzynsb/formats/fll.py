@@ -24,28 +24,18 @@ from __future__ import annotations
 from fractions import Fraction
 from pathlib import Path
 
-from fuzzynsb.formats.common import (
-    Draft,
-    DraftTerm,
-    DraftVariable,
-    collect_exact,
-    draft_to_spec,
-    fail,
-    metadata_text,
-    number_text,
-    read_metadata,
-    spec_numbers,
-)
+from fuzzynsb.formats.draft import PARAM_COUNT, Draft, DraftTerm, DraftVariable, draft_to_spec, fail
+from fuzzynsb.formats.metadata import number_text, read_metadata, spec_metadata
 from fuzzynsb.fuzzy.spec import Defuzzify, RuleSpec
 
 __all__ = ["FLL_SHAPES", "fll_draft", "fll_text", "parse_fll"]
 
-#: fuzzylite terms read, with fuzzynsb's shape and the parameter count.
-FLL_SHAPES: dict[str, tuple[str, int]] = {
-    "Triangle": ("trimf", 3),
-    "Trapezoid": ("trapmf", 4),
-    "Gaussian": ("gaussmf", 2),
-    "Constant": ("constant", 1),
+#: fuzzylite terms read, with fuzzynsb's shape.
+FLL_SHAPES = {
+    "Triangle": "trimf",
+    "Trapezoid": "trapmf",
+    "Gaussian": "gaussmf",
+    "Constant": "constant",
 }
 _SECTIONS = ("Engine", "InputVariable", "OutputVariable", "RuleBlock")
 _HEDGES = ("any", "extremely", "not", "seldom", "somewhat", "very")
@@ -68,7 +58,8 @@ def _term(src: Path | None, value: str, line: int, is_input: bool) -> DraftTerm:
     if shape not in FLL_SHAPES or (shape == "Constant" and is_input):
         allowed = "Triangle, Trapezoid, Gaussian" + ("" if is_input else " or Constant")
         raise fail(src, line, construct, f"unknown membership shape {shape!r}", allowed)
-    kind, count = FLL_SHAPES[shape]
+    kind = FLL_SHAPES[shape]
+    count = PARAM_COUNT[kind]
     if len(params) == count + 1 and kind != "constant":  # fuzzylite's optional height
         try:
             height = Fraction(params[-1])
@@ -114,7 +105,7 @@ def _rule(
 
 
 def fll_draft(text: str, *, source: str | Path | None = None) -> Draft:
-    """Read FLL text into a :class:`~fuzzynsb.formats.common.Draft` (no validation yet)."""
+    """Read FLL text into a :class:`~fuzzynsb.formats.draft.Draft` (no validation yet)."""
     src = Path(source) if source is not None else None
     meta = ""
     sections: list[tuple[str, str, int, list[tuple[str, str, int]]]] = []
@@ -191,16 +182,7 @@ def fll_draft(text: str, *, source: str | Path | None = None) -> Draft:
             rules_line = line0
             rules = [_rule(src, v, no, inp, out) for k, v, no in body if k == "rule"]
     defuzzify = _methods(src, settings, out)
-    return Draft(
-        source=src,
-        input=inp,
-        output=out,
-        rules=rules,
-        defuzzify=defuzzify,
-        description=description,
-        meta=read_metadata(meta),
-        rules_line=rules_line,
-    )
+    return Draft(src, inp, out, rules, defuzzify, description, read_metadata(meta), rules_line)
 
 
 def _methods(
@@ -241,23 +223,10 @@ def _methods(
     return "centroid"
 
 
-def parse_fll(
-    text: str, *, source: str | Path | None = None, distance: Fraction | None = None
-) -> RuleSpec:
-    """Read and validate FLL text (``distance`` overrides the file's metadata comment)."""
-    return draft_to_spec(fll_draft(text, source=source), distance=distance)
-
-
 def fll_text(spec: RuleSpec) -> str:
     """``spec`` as FLL, as fuzzylite writes it (``Constant`` terms for centre-average)."""
     tsk = spec.defuzzify == "center-average"
-    numbers = spec_numbers(spec)
-    meta = metadata_text(
-        distance=spec.distance_exact,
-        input_points=spec.input.points,
-        output_points=spec.output.points,
-        exact=collect_exact(numbers),
-    )
+    meta = spec_metadata(spec)
     desc = (spec.description or "").replace("#", "").replace("\n", " ")
     lines = [f"# {meta}", "Engine: fuzzynsb"]
     if desc:
@@ -298,3 +267,10 @@ def fll_text(spec: RuleSpec) -> str:
     ]
     lines += [f"  rule: if u is {a} then f is {b}" for a, b in spec.rules]
     return "\n".join(lines) + "\n"
+
+
+def parse_fll(
+    text: str, *, source: str | Path | None = None, distance: Fraction | None = None
+) -> RuleSpec:
+    """Read and validate FLL text (``distance`` overrides the file's metadata comment)."""
+    return draft_to_spec(fll_draft(text, source=source), distance=distance)

@@ -21,7 +21,8 @@ import itertools
 from fractions import Fraction
 from pathlib import Path
 
-from fuzzynsb.formats.common import DraftTerm, fail, number_text
+from fuzzynsb.formats.draft import DraftTerm, fail
+from fuzzynsb.formats.metadata import number_text
 
 __all__ = ["points_term", "term_points"]
 

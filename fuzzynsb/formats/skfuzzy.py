@@ -28,7 +28,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynsb.errors import InputError
-from fuzzynsb.formats.common import Draft, DraftTerm, DraftVariable, draft_to_spec
+from fuzzynsb.formats.draft import Draft, DraftTerm, DraftVariable, draft_to_spec
+from fuzzynsb.formats.metadata import Metadata
 from fuzzynsb.fuzzy.design import control_system
 from fuzzynsb.fuzzy.spec import Defuzzify, RuleSpec
 
@@ -201,6 +202,6 @@ def from_control_system(
         rules=rules,
         defuzzify=defuzzify,
     )
-    draft.meta = type(draft.meta)(input_points=len(ant.universe), output_points=len(con.universe))
+    draft.meta = Metadata(input_points=len(ant.universe), output_points=len(con.universe))
     d = distance if isinstance(distance, Fraction) else Fraction(str(distance))
     return draft_to_spec(draft, distance=d)

@@ -69,22 +69,19 @@ def _mamdani_reference(u: np.ndarray) -> np.ndarray:
     uin = ctrl.Antecedent(np.linspace(-10, 50, 601), "u")
     fout = ctrl.Consequent(np.linspace(-1, 1, 201), "f")
     # MATLAB's gaussmf parameters are [sigma mean]: the file's lines, swapped here by hand
-    for name, sigma, mean in (
-        ("NB", 2.5, -10),
-        ("NS", 2, -4),
-        ("ZE", 3, 0),
-        ("PS", 6, 12),
-        ("PB", 12.5, 50),
-    ):
-        uin[name] = skfuzzy.gaussmf(uin.universe, mean, sigma)
-    for name, sigma, mean in (
-        ("NB", 0.25, -1),
-        ("NS", 0.15, -0.4),
-        ("ZE", 0.1, 0),
-        ("PS", 0.15, 0.4),
-        ("PB", 0.25, 1),
-    ):
-        fout[name] = skfuzzy.gaussmf(fout.universe, mean, sigma)
+    sets = {
+        uin: {"NB": (-10, 2.5), "NS": (-4, 2), "ZE": (0, 3), "PS": (12, 6), "PB": (50, 12.5)},
+        fout: {
+            "NB": (-1, 0.25),
+            "NS": (-0.4, 0.15),
+            "ZE": (0, 0.1),
+            "PS": (0.4, 0.15),
+            "PB": (1, 0.25),
+        },
+    }
+    for var, table in sets.items():
+        for name, (mean, sigma) in table.items():
+            var[name] = skfuzzy.gaussmf(var.universe, mean, sigma)
     rules = [ctrl.Rule(uin[n], fout[n]) for n in ("NB", "NS", "ZE", "PS", "PB")]
     sim = ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules))
     out = []

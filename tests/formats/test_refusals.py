@@ -17,83 +17,37 @@ from fuzzynsb.formats import load_spec
 
 DATA = Path(__file__).resolve().parent / "data"
 
-#: (fixture, old text, new text, words the message must contain)
+#: fixture | old text | new text ("-": removed) | words the message must contain ...
+_TABLE = r"""
+paper_matlab.fis | NumInputs=1 | NumInputs=2 | NumInputs | one input
+paper_matlab.fis | MF7='PB':'constant',[1] | MF7='PB':'linear',[0.1 1] | first-order
+paper_matlab.fis | 7, 7 (1) : 1 | 7, 7 (1) : 2 | OR
+paper_matlab.fis | 7, 7 (1) : 1 | -7, 7 (1) : 1 | NOT
+paper_matlab.fis | 7, 7 (1) : 1 | 7, 7 (0.5) : 1 | weight 0.5
+paper_matlab.fis | MF6='PM':'trimf',[10 25 50] | MF6='PM':'gbellmf',[10 2 25] | gbellmf
+paper_matlab.fis | DefuzzMethod='wtaver' | DefuzzMethod='wtsum' | wtsum | wtaver
+gaussian_mamdani.fis | DefuzzMethod='centroid' | DefuzzMethod='bisector' | bisector
+gaussian_mamdani.fis | AggMethod='max' | AggMethod='sum' | AggMethod
+paper_matlab.fis | 7, 7 (1) : 1 | 6, 7 (1) : 1 | already has a rule
+paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS PB OR u IS PM THEN f IS PB; | OR
+paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS NOT PB THEN f IS PB; | NOT
+paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS very PB THEN f IS PB; | hedge
+paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS PB THEN f IS PB WITH 0.5; | weight
+paper_points.fcl | TERM PM := (10, 0) (25, 1) (50, 0); | TERM PM := sigm 2 25; | unknown membership shape 'sigm'
+paper_points.fcl | TERM PM := (10, 0) (25, 1) (50, 0); | TERM PM := (10, 0) (25, 0.5) (50, 0); | not a triangle
+paper_points.fcl | METHOD : COGS; | METHOD : COA; | COA
+paper_points.fcl |     u : REAL; |     u : REAL;\n    v : REAL; | second input
+paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | - | 'PB' has no rule
+paper.fll | term: PB Constant 1.000 | term: PB Linear 0.1 1.000 | Takagi-Sugeno
+paper.fll | rule: if u is PB then f is PB | rule: if u is PB or u is PM then f is PB | OR
+paper.fll | rule: if u is PB then f is PB | rule: if u is very PB then f is PB | hedge
+paper.fll | rule: if u is PB then f is PB | rule: if u is PB then f is PB with 0.5 | weight
+paper.fll | term: PM Triangle 10.000 25.000 50.000 | term: PM Bell 25 10 2 | Bell
+paper.fll | defuzzifier: WeightedAverage TakagiSugeno | defuzzifier: WeightedSum | WeightedSum
+"""
 CASES = [
-    ("paper_matlab.fis", "NumInputs=1", "NumInputs=2", ["NumInputs", "one input"]),
-    ("paper_matlab.fis", "MF7='PB':'constant',[1]", "MF7='PB':'linear',[0.1 1]", ["first-order"]),
-    ("paper_matlab.fis", "7, 7 (1) : 1", "7, 7 (1) : 2", ["OR"]),
-    ("paper_matlab.fis", "7, 7 (1) : 1", "-7, 7 (1) : 1", ["NOT"]),
-    ("paper_matlab.fis", "7, 7 (1) : 1", "7, 7 (0.5) : 1", ["weight 0.5"]),
-    (
-        "paper_matlab.fis",
-        "MF6='PM':'trimf',[10 25 50]",
-        "MF6='PM':'gbellmf',[10 2 25]",
-        ["gbellmf"],
-    ),
-    ("paper_matlab.fis", "DefuzzMethod='wtaver'", "DefuzzMethod='wtsum'", ["wtsum", "wtaver"]),
-    ("gaussian_mamdani.fis", "DefuzzMethod='centroid'", "DefuzzMethod='bisector'", ["bisector"]),
-    ("gaussian_mamdani.fis", "AggMethod='max'", "AggMethod='sum'", ["AggMethod"]),
-    ("paper_matlab.fis", "7, 7 (1) : 1", "6, 7 (1) : 1", ["already has a rule"]),
-    (
-        "paper_points.fcl",
-        "RULE 7 : IF u IS PB THEN f IS PB;",
-        "RULE 7 : IF u IS PB OR u IS PM THEN f IS PB;",
-        ["OR"],
-    ),
-    (
-        "paper_points.fcl",
-        "RULE 7 : IF u IS PB THEN f IS PB;",
-        "RULE 7 : IF u IS NOT PB THEN f IS PB;",
-        ["NOT"],
-    ),
-    (
-        "paper_points.fcl",
-        "RULE 7 : IF u IS PB THEN f IS PB;",
-        "RULE 7 : IF u IS very PB THEN f IS PB;",
-        ["hedge"],
-    ),
-    (
-        "paper_points.fcl",
-        "RULE 7 : IF u IS PB THEN f IS PB;",
-        "RULE 7 : IF u IS PB THEN f IS PB WITH 0.5;",
-        ["weight"],
-    ),
-    (
-        "paper_points.fcl",
-        "TERM PM := (10, 0) (25, 1) (50, 0);",
-        "TERM PM := sigm 2 25;",
-        ["unknown membership shape 'sigm'"],
-    ),
-    (
-        "paper_points.fcl",
-        "TERM PM := (10, 0) (25, 1) (50, 0);",
-        "TERM PM := (10, 0) (25, 0.5) (50, 0);",
-        ["not a triangle"],
-    ),
-    ("paper_points.fcl", "METHOD : COGS;", "METHOD : COA;", ["COA"]),
-    ("paper_points.fcl", "    u : REAL;", "    u : REAL;\n    v : REAL;", ["second input"]),
-    ("paper_points.fcl", "RULE 7 : IF u IS PB THEN f IS PB;", "", ["'PB' has no rule"]),
-    ("paper.fll", "term: PB Constant 1.000", "term: PB Linear 0.1 1.000", ["Takagi-Sugeno"]),
-    (
-        "paper.fll",
-        "rule: if u is PB then f is PB",
-        "rule: if u is PB or u is PM then f is PB",
-        ["OR"],
-    ),
-    ("paper.fll", "rule: if u is PB then f is PB", "rule: if u is very PB then f is PB", ["hedge"]),
-    (
-        "paper.fll",
-        "rule: if u is PB then f is PB",
-        "rule: if u is PB then f is PB with 0.5",
-        ["weight"],
-    ),
-    ("paper.fll", "term: PM Triangle 10.000 25.000 50.000", "term: PM Bell 25 10 2", ["Bell"]),
-    (
-        "paper.fll",
-        "defuzzifier: WeightedAverage TakagiSugeno",
-        "defuzzifier: WeightedSum",
-        ["WeightedSum"],
-    ),
+    (name, old.replace("\\n", "\n"), "" if new == "-" else new.replace("\\n", "\n"), words)
+    for name, old, new, *words in (line.split(" | ") for line in _TABLE.strip().splitlines())
 ]
 
 

@@ -1,68 +1,58 @@
-"""What every format shares: a parsed draft of a design, and its one way into a ``RuleSpec``.
+"""What every reader fills in: a draft of the design, and its one way into a ``RuleSpec``.
 
 Each reader (:mod:`~fuzzynsb.formats.fis`, :mod:`~fuzzynsb.formats.fcl`,
-:mod:`~fuzzynsb.formats.fll`) turns its text into a :class:`Draft` -- variables, terms, rules and
-the defuzzification, every item with the line it came from -- and :func:`draft_to_spec` hands
-it to :func:`fuzzynsb.fuzzy.rules.parse_rules` as the structure of ``rules.yaml``, so the
-design is validated by the same code as a YAML file and its errors name the line of the
-original file. The writers share :func:`number_text` and the metadata comment
-(:func:`metadata_text`, :func:`read_metadata`) that carries what the formats have no place for:
-the desired distance ``d``, the discretisation and the exact value of every number that no
-finite decimal writes.
+:mod:`~fuzzynsb.formats.fll`, :mod:`~fuzzynsb.formats.skfuzzy`) turns its input into a
+:class:`Draft` -- variables, terms, rules and the defuzzification, every item with the line it
+came from -- and :func:`draft_to_spec` hands it to :func:`fuzzynsb.fuzzy.rules.parse_rules` as
+the structure of ``rules.yaml``, so the design is validated by the same code as a YAML file and
+its errors name the line of the original file. Constant (singleton) outputs become triangles
+peaking at the constant: eq. (3) uses only the peak.
 
 Examples
 --------
->>> from fractions import Fraction
->>> number_text(Fraction(1, 4)), number_text(Fraction(-3)), number_text(Fraction(1, 3))
-('0.25', '-3', '0.3333333333333333')
->>> meta = metadata_text(distance=Fraction(10), exact={"0.3333333333333333": Fraction(1, 3)})
->>> meta
-'fuzzynsb: distance=10 exact=0.3333333333333333:1/3'
->>> read_metadata(meta).distance, read_metadata(meta).exact
-(Fraction(10, 1), {'0.3333333333333333': Fraction(1, 3)})
+>>> from pathlib import Path
+>>> parse_number("-0.25", source=None, line=3, construct="[Rules]")
+Fraction(-1, 4)
+>>> parse_number("1/3", source=Path("a.fis"), line=3, construct="[Rules]")
+Traceback (most recent call last):
+...
+fuzzynsb.errors.RuleFileError: a.fis:3: [Rules]: '1/3' is not a number (expected a finite number)
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 from typing import Any, Literal
 
 from fuzzynsb.errors import RuleFileError
+from fuzzynsb.formats.metadata import Metadata
+from fuzzynsb.fuzzy.membership import SHAPES
 from fuzzynsb.fuzzy.rules import parse_rules
-from fuzzynsb.fuzzy.spec import (
-    DEFAULT_INPUT_POINTS,
-    DEFAULT_OUTPUT_POINTS,
-    RuleSpec,
-)
+from fuzzynsb.fuzzy.spec import RuleSpec
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument
 
 __all__ = [
+    "PARAM_COUNT",
     "PLACEHOLDER_NAME",
     "Draft",
+    "DraftShape",
     "DraftTerm",
     "DraftVariable",
-    "Metadata",
-    "collect_exact",
     "draft_to_spec",
     "fail",
-    "metadata_text",
-    "number_text",
     "parse_number",
-    "read_metadata",
-    "spec_numbers",
 ]
 
-#: The shapes a draft term may have: fuzzynsb's own, and a constant (singleton) output.
 DraftShape = Literal["trimf", "trapmf", "gaussmf", "constant"]
+
+#: Number of parameters of each draft shape (fuzzynsb's order: scikit-fuzzy's).
+PARAM_COUNT: dict[str, int] = {**{k: len(v) for k, v in SHAPES.items()}, "constant": 1}
 
 #: The system name a writer gives a design without a description (read back as none).
 PLACEHOLDER_NAME = "fuzzynsb"
-
-_META = re.compile(r"fuzzynsb:\s*(.*)$")
 
 
 def fail(
@@ -83,101 +73,6 @@ def parse_number(text: str, *, source: Path | None, line: int | None, construct:
         raise fail(
             source, line, construct, f"{text.strip()!r} is not a number", "a finite number"
         ) from None
-
-
-def number_text(x: Fraction) -> str:
-    """The shortest decimal text of ``x`` as a float: exact when ``x`` is a short decimal."""
-    if x.denominator == 1:
-        return str(x.numerator)
-    return repr(float(x))
-
-
-def collect_exact(values: Iterable[Fraction]) -> dict[str, Fraction]:
-    """The numbers among ``values`` that :func:`number_text` does not write exactly."""
-    out: dict[str, Fraction] = {}
-    for x in values:
-        text = number_text(x)
-        if Fraction(text) != x:
-            out[text] = x
-    return out
-
-
-@dataclass(frozen=True)
-class Metadata:
-    """What the metadata comment carries (every field optional)."""
-
-    distance: Fraction | None = None
-    input_points: int | None = None
-    output_points: int | None = None
-    exact: dict[str, Fraction] = field(default_factory=dict)
-
-
-def metadata_text(
-    *,
-    distance: Fraction,
-    input_points: int = DEFAULT_INPUT_POINTS,
-    output_points: int = DEFAULT_OUTPUT_POINTS,
-    exact: dict[str, Fraction] | None = None,
-) -> str:
-    """The one-line comment body: ``fuzzynsb: distance=D``, then points and exact values.
-
-    Non-default ``input_points=N`` / ``output_points=N``, and ``exact=TEXT:P/Q,...`` for the
-    numbers written as a decimal ``TEXT`` that is not their exact value ``P/Q``.
-    """
-    parts = [
-        f"distance={distance.numerator}"
-        if distance.denominator == 1
-        else f"distance={distance.numerator}/{distance.denominator}"
-    ]
-    if input_points != DEFAULT_INPUT_POINTS:
-        parts.append(f"input_points={input_points}")
-    if output_points != DEFAULT_OUTPUT_POINTS:
-        parts.append(f"output_points={output_points}")
-    if exact:
-        parts.append(
-            "exact=" + ",".join(f"{k}:{v.numerator}/{v.denominator}" for k, v in exact.items())
-        )
-    return "fuzzynsb: " + " ".join(parts)
-
-
-def read_metadata(comment: str) -> Metadata:
-    """Read a metadata comment body (anything else: empty :class:`Metadata`).
-
-    A field that does not parse is ignored: the comment is a convenience, the file's own
-    content is what counts.
-    """
-    m = _META.search(comment)
-    if m is None:
-        return Metadata()
-    distance: Fraction | None = None
-    points: dict[str, int] = {}
-    exact: dict[str, Fraction] = {}
-    for item in m.group(1).split():
-        key, _, value = item.partition("=")
-        try:
-            if key == "distance":
-                distance = Fraction(value)
-            elif key in ("input_points", "output_points"):
-                points[key] = int(value)
-            elif key == "exact":
-                for pair in value.split(","):
-                    text, _, rational = pair.partition(":")
-                    # only a rational whose float is the written decimal: a stale entry (the
-                    # number was edited since) never applies
-                    q = Fraction(rational)
-                    if repr(float(q)) == text:
-                        exact[text] = q
-        except (ValueError, ZeroDivisionError):
-            continue
-    return Metadata(
-        distance=distance if distance is not None and distance > 0 else None,
-        input_points=points.get("input_points"),
-        output_points=points.get("output_points"),
-        exact=exact,
-    )
-
-
-# --------------------------------------------------------------------------- the draft
 
 
 @dataclass
@@ -338,17 +233,3 @@ def draft_to_spec(draft: Draft, *, distance: Fraction | None = None) -> RuleSpec
     data.update(input=inp, output=out, rules=rules)
     doc = YamlDocument(path=draft.source or Path("<string>"), data=data, lines=lines)
     return parse_rules(doc, source=draft.source)
-
-
-def spec_numbers(spec: RuleSpec) -> list[Fraction]:
-    """Every number a writer writes for ``spec``.
-
-    The universes, the input sets, and the output sets (only their peaks for centre-average:
-    the writers write singletons).
-    """
-    out: list[Fraction] = [*spec.input.universe_exact, *spec.output.universe_exact]
-    for t in spec.input.terms:
-        out.extend(t.exact)
-    for t in spec.output.terms:
-        out.extend([t.peak_exact] if spec.defuzzify == "center-average" else t.exact)
-    return out
