@@ -21,6 +21,8 @@ Examples
 >>> spec = partition_spec([-10, 0, 10], [-1, 0, 1], distance=10)
 >>> parse_design(design_text(spec, "fcl"), "fcl").centers_exact == spec.centers_exact
 True
+>>> parse_design(design_text(spec, "fll"), "fll", distance=7.5).distance_exact
+Fraction(15, 2)
 """
 
 from __future__ import annotations
@@ -97,6 +99,10 @@ def parse_distance(value: object, *, key: str = "--distance") -> Fraction:
     return Reader().number((key,), value, above=0)
 
 
+def _distance(value: float | Fraction | str | None) -> Fraction | None:
+    return None if value is None else parse_distance(value, key="distance")
+
+
 def _with_distance(doc: YamlDocument, distance: Fraction | None) -> YamlDocument:
     if distance is None or not isinstance(doc.data, Mapping):
         return doc
@@ -110,10 +116,11 @@ def parse_design(
     format: str,
     *,
     source: str | Path | None = None,
-    distance: Fraction | None = None,
+    distance: float | Fraction | str | None = None,
 ) -> RuleSpec:
     """Validate design ``text`` in ``format`` (``distance`` overrides the file's own)."""
     fmt = format_of(source or "", format)
+    distance = _distance(distance)
     if fmt == "yaml":
         doc = parse_yaml_text(text, Path(source or "<string>"), error=RuleFileError)
         return parse_rules(_with_distance(doc, distance), source=source)
@@ -121,7 +128,7 @@ def parse_design(
 
 
 def load_spec(
-    path: str | Path, *, format: str | None = None, distance: Fraction | None = None
+    path: str | Path, *, format: str | None = None, distance: float | Fraction | str | None = None
 ) -> RuleSpec:
     """Read and validate a design file of any format.
 
@@ -131,6 +138,7 @@ def load_spec(
         Naming the file, the line and the construct of the first problem.
     """
     fmt = format_of(path, format)
+    distance = _distance(distance)
     if fmt == "yaml":
         return parse_rules(_with_distance(load_yaml(path, error=RuleFileError), distance))
     return _PARSERS[fmt](_read(Path(path)), source=Path(path), distance=distance)
@@ -154,7 +162,7 @@ def _read(path: Path) -> str:
 
 
 def load_design(
-    path: str | Path, *, format: str | None = None, distance: Fraction | None = None
+    path: str | Path, *, format: str | None = None, distance: float | Fraction | str | None = None
 ) -> Design:
     """Read, validate and compile a design file of any format (see :func:`load_spec`)."""
     return build_design(load_spec(path, format=format, distance=distance))

@@ -215,7 +215,7 @@ def draft_to_spec(draft: Draft, *, distance: Fraction | None = None) -> RuleSpec
             None,
             "distance",
             "the format has no desired distance d and the file gives none",
-            "--distance D (or distance=D in a 'fuzzynsb:' comment)",
+            "--distance D (a scenario's distance: key; a 'fuzzynsb: distance=D' comment)",
         )
     lines: dict[KeyPath, int] = {}
     inp = _variable_data(draft, draft.input, "input", lines, draft.meta.input_points)
