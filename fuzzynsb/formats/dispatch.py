@@ -146,7 +146,7 @@ def load_spec(
 
 def _read(path: Path) -> str:
     try:
-        return path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8-sig")  # a BOM, as Windows editors write it
     except FileNotFoundError:
         raise RuleFileError(
             "file not found", file=path, expected="a readable design file"

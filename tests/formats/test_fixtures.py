@@ -153,3 +153,10 @@ def test_bundled_examples_match_their_yaml(name: str) -> None:
     want = build_design(load_rules(EXAMPLES / f"{name.split('.')[0]}.yaml"))
     assert derive_constants(got).to_dict() == derive_constants(want).to_dict()
     assert got.pieces == want.pieces
+
+
+@pytest.mark.parametrize("name", ["paper_matlab.fis", "paper_points.fcl", "paper.fll"])
+def test_windows_line_ends_and_bom(name: str, tmp_path: Path) -> None:
+    path = tmp_path / name
+    path.write_bytes(b"\xef\xbb\xbf" + (DATA / name).read_bytes().replace(b"\n", b"\r\n"))
+    assert load_spec(path, distance=10).input == load_spec(DATA / name, distance=10).input
