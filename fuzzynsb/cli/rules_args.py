@@ -6,12 +6,15 @@ have no desired distance ``d``: ``--distance D`` gives it (it overrides the file
 for every format, a ``rules.yaml`` included).
 
 >>> import argparse
+>>> from pathlib import Path
+>>> import fuzzynsb
+>>> paper = Path(fuzzynsb.__file__).resolve().parents[1] / "examples" / "paper.yaml"
 >>> p = argparse.ArgumentParser()
 >>> _ = p.add_argument("rules")
 >>> add_rules_arguments(p)
->>> args = p.parse_args(["examples/paper.yaml", "--distance", "12.5"])
+>>> args = p.parse_args([str(paper), "--distance", "7.5"])
 >>> load_rules_design(args).distance_exact
-Fraction(25, 2)
+Fraction(15, 2)
 """
 
 from __future__ import annotations
