@@ -12,9 +12,11 @@ import json
 from pathlib import Path
 
 import pytest
+import yaml
 from hypothesis import given
 
 from fuzzynsb.cli import main
+from fuzzynsb.errors import RuleFileError
 from fuzzynsb.formats import design_text, load_spec, parse_design
 from fuzzynsb.fuzzy.constants import derive_constants
 from fuzzynsb.fuzzy.design import Design, build_design
@@ -66,7 +68,7 @@ def test_round_trip_property(design: Design) -> None:
         once = parse_design(text, fmt)
         _same(build_design(once), design)
         # and back to rules.yaml
-        again = parse_rules(__import__("yaml").safe_load(spec_to_yaml(once)))
+        again = parse_rules(yaml.safe_load(spec_to_yaml(once)))
         _same(build_design(again), design)
         # a second export is the same text: nothing drifts
         assert design_text(once, fmt) == text
@@ -127,5 +129,5 @@ def test_scenario_rules_in_another_format(tmp_path: Path) -> None:
     scen.write_text(f"rules: {data / 'paper_points.fcl'}\ndistance: 10\nrobots: {{count: 3}}\n")
     assert load_scenario(scen).design.distance_exact == 10
     scen.write_text(f"rules: {data / 'paper_points.fcl'}\nrobots: {{count: 3}}\n")
-    with pytest.raises(Exception, match=r"paper_points.fcl: distance: .*--distance"):
+    with pytest.raises(RuleFileError, match=r"paper_points\.fcl: distance: .*--distance"):
         load_scenario(scen)
