@@ -53,7 +53,7 @@ from pathlib import Path
 
 from fuzzynsb.errors import RuleFileError
 from fuzzynsb.formats.draft import PARAM_COUNT, Draft, DraftTerm, DraftVariable, draft_to_spec, fail
-from fuzzynsb.formats.metadata import number_text, read_metadata, spec_metadata
+from fuzzynsb.formats.metadata import check_names, number_text, read_metadata, spec_metadata
 from fuzzynsb.formats.points import points_term, term_points
 from fuzzynsb.fuzzy.spec import Defuzzify, RuleSpec
 
@@ -471,6 +471,7 @@ def parse_fcl(
 
 def fcl_text(spec: RuleSpec) -> str:
     """``spec`` as FCL: point lists where they are exact, ``TRIAN``/``TRAPE``/``GAUSS`` else."""
+    check_names(spec, "FCL")
     singletons = spec.defuzzify == "center-average"
     out = [
         f"(* {spec_metadata(spec)} *)",

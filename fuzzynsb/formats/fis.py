@@ -40,7 +40,7 @@ from fuzzynsb.formats.draft import (
     fail,
     parse_number,
 )
-from fuzzynsb.formats.metadata import number_text, read_metadata, spec_metadata
+from fuzzynsb.formats.metadata import check_names, number_text, read_metadata, spec_metadata
 from fuzzynsb.fuzzy.spec import Defuzzify, RuleSpec
 
 __all__ = ["FIS_SHAPES", "fis_draft", "fis_text", "parse_fis"]
@@ -289,6 +289,7 @@ def _rule(
 
 def fis_text(spec: RuleSpec) -> str:
     """``spec`` as a MATLAB ``.fis`` file (``Version=2.0``, integer rule lines)."""
+    check_names(spec, ".fis")
     sugeno = spec.defuzzify == "center-average"
     meta = spec_metadata(spec)
     name = re.sub(r"[^\w .,=()-]", "", spec.description or "fuzzynsb")

@@ -25,7 +25,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from fuzzynsb.formats.draft import PARAM_COUNT, Draft, DraftTerm, DraftVariable, draft_to_spec, fail
-from fuzzynsb.formats.metadata import number_text, read_metadata, spec_metadata
+from fuzzynsb.formats.metadata import check_names, number_text, read_metadata, spec_metadata
 from fuzzynsb.fuzzy.spec import Defuzzify, RuleSpec
 
 __all__ = ["FLL_SHAPES", "fll_draft", "fll_text", "parse_fll"]
@@ -225,6 +225,7 @@ def _methods(
 
 def fll_text(spec: RuleSpec) -> str:
     """``spec`` as FLL, as fuzzylite writes it (``Constant`` terms for centre-average)."""
+    check_names(spec, "FLL")
     tsk = spec.defuzzify == "center-average"
     meta = spec_metadata(spec)
     desc = (spec.description or "").replace("#", "").replace("\n", " ")

@@ -25,10 +25,12 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+from fuzzynsb.errors import RuleFileError
 from fuzzynsb.fuzzy.spec import DEFAULT_INPUT_POINTS, DEFAULT_OUTPUT_POINTS, RuleSpec
 
 __all__ = [
     "Metadata",
+    "check_names",
     "collect_exact",
     "metadata_text",
     "number_text",
@@ -154,3 +156,26 @@ def spec_metadata(spec: RuleSpec) -> str:
         output_points=spec.output.points,
         exact=collect_exact(spec_numbers(spec)),
     )
+
+
+_NAME = re.compile(r"[A-Za-z_]\w*")
+
+
+def check_names(spec: RuleSpec, fmt: str) -> None:
+    """Raise if a term name of ``spec`` cannot be written in ``fmt`` (an identifier is needed).
+
+    Raises
+    ------
+    RuleFileError
+        Naming the term and the format.
+    """
+    for var in (spec.input, spec.output):
+        for t in var.terms:
+            if _NAME.fullmatch(t.name) is None:
+                raise RuleFileError(
+                    f"term name {t.name!r} cannot be written in {fmt}",
+                    file=spec.source,
+                    line=t.line,
+                    key=t.name,
+                    expected="term names that are identifiers (letters, digits, _)",
+                )

@@ -57,3 +57,18 @@ def test_verify_replays_of_a_fis_without_distance_load(
     assert replays
     for path in replays:  # the scenario carries distance: the .fis has none
         assert load_scenario(path).design.distance_exact == 10
+
+
+@pytest.mark.parametrize("ext", ["fis", "fcl", "fll"])
+def test_names_that_the_format_cannot_hold(
+    ext: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    src = tmp_path / "odd.yaml"
+    text = (EXAMPLES / "paper.yaml").read_text()
+    src.write_text(text.replace("PM:", "'P M':").replace("[PM, PM]", "['P M', 'P M']"))
+    assert main(["design", str(src)]) == 0  # a valid rules.yaml
+    out = tmp_path / f"odd.{ext}"
+    capsys.readouterr()
+    assert main(["convert", str(src), str(out)]) == 2
+    assert "term name 'P M' cannot be written" in capsys.readouterr().err
+    assert not out.exists()
