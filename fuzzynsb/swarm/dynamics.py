@@ -1,4 +1,4 @@
-"""Pure swarm aggregation, eq. (8) of the paper, vectorised and chunked over pairs.
+"""Pure swarm aggregation, eq. (8) of the paper: the pair field, compiled or chunked numpy.
 
 The aggregation dynamics are
 
@@ -7,12 +7,16 @@ The aggregation dynamics are
     \\dot p_i = \\sum_{j \\ne i} F(s_{ij} - d)\\, \\frac{p_j - p_i}{s_{ij}},
     \\qquad s_{ij} = \\lVert p_j - p_i \\rVert,
 
-with ``F`` the fuzzy force and ``d = sigma_s*`` the desired distance. The pair terms are
-antisymmetric, so each unordered pair ``i < j`` is evaluated once and added to robot ``i`` and
-subtracted from robot ``j``. Pairs are processed for a block (``chunk``) of robots ``i`` at a time
-against the robots ``j >= i``, so memory is :math:`O(\\text{chunk} \\cdot N)` instead of
-:math:`O(N^2)`, and no Python loop runs over robots or pairs. Block results are accumulated in
-block order, so the result does not depend on the number of threads.
+with ``F`` the fuzzy force and ``d = sigma_s*`` the desired distance. When ``F`` is a design's
+force with an exact piecewise form (``design.force`` with :attr:`~fuzzynsb.fuzzy.design.Design.pieces`,
+1-3 dimensions), :func:`pair_field` runs the compiled kernel of :mod:`fuzzynsb.swarm.kernel`
+(memory :math:`O(N)`, parallel over robots, bit-identical for any number of threads). Any other
+force (centroid designs, gaussian sets, a plain function) takes the numpy path
+(:func:`numpy_pair_field`): the pair terms are antisymmetric, so each unordered pair ``i < j``
+is evaluated once and added to robot ``i`` and subtracted from robot ``j``; pairs are processed
+for a block (``chunk``) of robots ``i`` at a time against the robots ``j >= i``, so memory is
+:math:`O(\\text{chunk} \\cdot N)` instead of :math:`O(N^2)`. The two paths agree to rounding
+(``tests/swarm/test_kernel.py``).
 
 Coincident robots
 -----------------
@@ -24,7 +28,8 @@ still invariant, and with the usual repulsive ``F(-d) < 0`` the lower-indexed ro
 towards :math:`-e_1` and the higher-indexed one towards :math:`+e_1`: coincident robots separate
 instead of staying glued together, and no NaN is ever produced. Nearly coincident pairs (closer
 than :math:`10^{-6}` of the swarm's extent) are summed with exact differences instead of the
-faster matrix-product form, to avoid cancellation.
+faster matrix-product form of the numpy path, to avoid cancellation (the compiled kernel always
+uses exact differences).
 
 Examples
 --------
@@ -42,15 +47,14 @@ array([[ 1.,  0.],
 from __future__ import annotations
 
 import math
-import os
-from collections.abc import Callable, Iterator
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynsb.errors import InputError, SimulationError
+from fuzzynsb.swarm import kernel
 
 __all__ = [
     "AggregationRun",
@@ -61,6 +65,7 @@ __all__ = [
     "default_chunk",
     "euler",
     "min_pair_distance",
+    "numpy_pair_field",
     "pair_field",
     "swarm_shape",
 ]
@@ -70,10 +75,6 @@ ForceFunction = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 
 #: Number of pair entries processed per chunk by default (2**17 float64 = 1 MiB per buffer).
 _CHUNK_ELEMENTS = 1 << 17
-
-#: Blocks needed before the default uses threads, and the default largest number of threads.
-_THREAD_MIN_BLOCKS = 16
-_MAX_WORKERS = 2
 
 #: Pairs closer than this fraction of the swarm's extent are summed with exact differences.
 _NEAR = 1e-6
@@ -126,16 +127,6 @@ def _check_chunk(chunk: int | None, n: int) -> int:
     return int(chunk)
 
 
-def _workers(workers: int | None, blocks: int) -> int:
-    if workers is None:
-        if blocks < _THREAD_MIN_BLOCKS:
-            return 1
-        return max(1, min(os.cpu_count() or 1, _MAX_WORKERS, blocks))
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise InputError(f"workers must be a positive integer, got {workers!r}", key="workers")
-    return min(workers, max(blocks, 1))
-
-
 def pair_field(
     positions: NDArray[np.float64],
     force: ForceFunction,
@@ -144,24 +135,26 @@ def pair_field(
     chunk: int | None = None,
     workers: int | None = None,
 ) -> tuple[NDArray[np.float64], float]:
-    """Right side of eq. (8) and the smallest pair distance, in one chunked pass.
+    """Right side of eq. (8) and the smallest pair distance, in one pass.
 
     Parameters
     ----------
     positions:
         Robot positions, shape ``(N, n)``.
     force:
-        Vectorised force law ``F(u)`` of the distance error ``u = s - d``.
+        Vectorised force law ``F(u)`` of the distance error ``u = s - d``. A design's
+        ``design.force`` with exact pieces runs the compiled kernel
+        (:func:`fuzzynsb.swarm.kernel.field`, memory :math:`O(N)`) for ``n <= 3`` and finite
+        positions; anything else runs :func:`numpy_pair_field`.
     distance:
         Desired distance ``d > 0``.
     chunk:
-        Robots per block (default :func:`default_chunk`); memory is about
-        ``8 * chunk * N`` bytes per temporary buffer (a few buffers per worker).
+        Robots per block of the numpy path (default :func:`default_chunk`); its memory is
+        about ``8 * chunk * N`` bytes per temporary buffer (a few buffers). The kernel does
+        not use it.
     workers:
-        Threads evaluating blocks concurrently (numpy releases the GIL in its kernels). Default:
-        one thread for fewer than 16 blocks, else ``min(os.cpu_count(), 2)``. ``force`` must
-        then be thread-safe (pure numpy functions are); pass ``1`` to disable. Blocks are
-        independent, so the result does not depend on ``workers``.
+        Threads of the compiled kernel (default: numba's, ``NUMBA_NUM_THREADS``); the result
+        does not depend on it. The numpy path runs in the calling thread.
 
     Returns
     -------
@@ -174,6 +167,33 @@ def pair_field(
     --------
     >>> import numpy as np
     >>> v, smin = pair_field(np.array([[0.0], [3.0], [7.0]]), lambda u: u, 5.0)
+    >>> np.round(v.ravel(), 12).tolist(), smin
+    ([0.0, 1.0, -1.0], 3.0)
+    """
+    p = _as_positions(positions)
+    d = _check_distance(distance)
+    c = _check_chunk(chunk, p.shape[0])
+    if workers is not None:
+        kernel.check_threads(workers)
+    table = kernel.force_table(force)
+    if table is not None and 1 <= p.shape[1] <= 3 and p.shape[0] >= 2 and np.all(np.isfinite(p)):
+        return kernel.field(p, table, d, workers=workers)
+    return numpy_pair_field(p, force, d, chunk=c)
+
+
+def numpy_pair_field(
+    positions: NDArray[np.float64],
+    force: ForceFunction,
+    distance: float,
+    *,
+    chunk: int | None = None,
+) -> tuple[NDArray[np.float64], float]:
+    """:func:`pair_field` in chunked numpy, for any vectorised ``force`` (one thread).
+
+    Each unordered pair is evaluated once; memory is :math:`O(\\text{chunk} \\cdot N)`.
+
+    >>> import numpy as np
+    >>> v, smin = numpy_pair_field(np.array([[0.0], [3.0], [7.0]]), lambda u: u, 5.0)
     >>> np.round(v.ravel(), 12).tolist(), smin
     ([0.0, 1.0, -1.0], 3.0)
     """
@@ -242,22 +262,11 @@ def pair_field(
         col_part[:rows] += row_part
         return col_part, row_min, float(row_min.min()) if rows else math.inf
 
-    starts = range(0, n_rob, c)
-    n_workers = _workers(workers, len(starts))
-    results: Iterator[tuple[NDArray[np.float64], NDArray[np.float64], float]]
-    if n_workers == 1:
-        results = map(block, starts)
-    else:
-        pool = ThreadPoolExecutor(max_workers=n_workers)
-        results = pool.map(block, starts)
     overall_min = math.inf
-    try:
-        for lo, (part, _, smin) in zip(starts, results, strict=True):
-            out[lo:] += part  # accumulated in block order: independent of the thread count
-            overall_min = min(overall_min, smin)
-    finally:
-        if n_workers != 1:
-            pool.shutdown()
+    for lo in range(0, n_rob, c):
+        part, _, smin = block(lo)
+        out[lo:] += part  # accumulated in block order
+        overall_min = min(overall_min, smin)
     return out, overall_min
 
 
@@ -314,6 +323,8 @@ def min_pair_distance(positions: NDArray[np.float64], *, chunk: int | None = Non
     if n_rob < 2:
         return math.inf
     c = min(_check_chunk(chunk, n_rob), n_rob)
+    if 1 <= p.shape[1] <= 3 and np.all(np.isfinite(p)):
+        return kernel.pair_extremes(p)[0]  # compiled, memory O(N)
     best = math.inf
     for lo in range(0, n_rob, c):
         hi = min(lo + c, n_rob)
