@@ -8,8 +8,9 @@ The aggregation dynamics are
     \\qquad s_{ij} = \\lVert p_j - p_i \\rVert,
 
 with ``F`` the fuzzy force and ``d = sigma_s*`` the desired distance. When ``F`` is a design's
-force with an exact piecewise form (``design.force`` with :attr:`~fuzzynsb.fuzzy.design.Design.pieces`,
-1-3 dimensions), :func:`pair_field` runs the compiled kernel of :mod:`fuzzynsb.swarm.kernel`
+force with an exact piecewise form (``design.force``, with
+:attr:`~fuzzynsb.fuzzy.design.Design.pieces`; 1-3 dimensions), :func:`pair_field` runs the
+compiled kernel of :mod:`fuzzynsb.swarm.kernel`
 (memory :math:`O(N)`, parallel over robots, bit-identical for any number of threads). Any other
 force (centroid designs, gaussian sets, a plain function) takes the numpy path
 (:func:`numpy_pair_field`): the pair terms are antisymmetric, so each unordered pair ``i < j``

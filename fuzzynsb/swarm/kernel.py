@@ -59,6 +59,7 @@ from fuzzynsb.errors import InputError
 from fuzzynsb.fuzzy.design import Design, Piece
 
 __all__ = [
+    "BLOCK",
     "PARALLEL_PAIRS",
     "ROW_PAIRS",
     "ForceTable",
@@ -335,7 +336,7 @@ def max_threads() -> int:
     """Largest thread count the kernels may use (numba's ``NUMBA_NUM_THREADS``)."""
     import numba
 
-    return int(numba.config.NUMBA_NUM_THREADS)
+    return int(getattr(numba.config, "NUMBA_NUM_THREADS"))  # noqa: B009 (untyped config)
 
 
 def check_threads(count: object) -> int:
@@ -427,27 +428,43 @@ def field(
 
 
 def pair_energy(
-    positions: FloatArray, table: ForceTable, distance: float, *, workers: int | None = None
+    positions: FloatArray,
+    force: ForceTable | Callable[[FloatArray], Any],
+    distance: float,
+    *,
+    workers: int | None = None,
 ) -> float:
-    """:math:`\\sum_{i<j} F(s_{ij} - d)\\, s_{ij}` (so :math:`\\dot V` is minus this), compiled.
+    """:math:`\\sum_{i<j} F(s_{ij} - d)\\, s_{ij}` (so :math:`\\dot V` is minus this).
 
-    Memory :math:`O(N)`; the sum is in a fixed order (independent of ``workers``).
+    ``force`` is a :class:`ForceTable`, a design's ``force`` (compiled when it has a table) or
+    any vectorised ``F`` (blocks of rows in numpy, :data:`BLOCK` pair entries at a time).
+    Memory :math:`O(N)` (compiled) or :math:`O(\\text{BLOCK})`; the order of the sum is fixed
+    (independent of ``workers``).
 
     >>> import numpy as np
     >>> from fuzzynsb.fuzzy.design import build_design
     >>> from fuzzynsb.fuzzy.rules import partition_spec
-    >>> t = force_table(build_design(partition_spec([-10, 0, 10], [-1, 0, 1], distance=10)))
-    >>> round(pair_energy(np.array([[0.0], [4.0], [20.0]]), t, 10.0), 12)  # -2.4 + 20 + 9.6
-    27.2
+    >>> design = build_design(partition_spec([-10, 0, 10], [-1, 0, 1], distance=10))
+    >>> p = np.array([[0.0], [4.0], [20.0]])  # -2.4 + 20 + 9.6
+    >>> round(pair_energy(p, design.force, 10.0), 12), round(pair_energy(p, np.tanh, 10.0), 6)
+    (27.2, 31.999852)
     """
-    x, y, z = _columns(positions)
-    n = x.shape[0]
-    half = (n + 1) // 2
-    out = np.zeros(max(half, 1), dtype=np.float64)
+    p = np.asarray(positions, dtype=np.float64)
+    if p.ndim == 1:
+        p = p[:, None]
+    table = force if isinstance(force, ForceTable) else force_table(force)
+    n = p.shape[0]
     if n < 2:
         return 0.0
-    if not np.all(np.isfinite(np.asarray(positions, dtype=np.float64))):
+    if table is None or p.shape[1] > 3:
+        if isinstance(force, ForceTable):  # pragma: no cover - a table always has n <= 3 here
+            raise InputError("positions have more than 3 columns", key="positions")
+        return _numpy_energy(p, force, float(distance))
+    if not np.all(np.isfinite(p)):
         return math.nan
+    x, y, z = _columns(p)
+    half = (n + 1) // 2
+    out = np.zeros(half, dtype=np.float64)
     kernel = _kernel("energy", n * n)
     t = table
     with threads(workers):
@@ -456,21 +473,54 @@ def pair_energy(
     return float(math.fsum(out.tolist()))
 
 
-def pair_extremes(positions: FloatArray, *, workers: int | None = None) -> tuple[float, float]:
-    """Smallest and largest distance between two distinct robots, compiled, memory :math:`O(N)`.
+#: Pair entries per block of the numpy fallbacks (2**17 float64 = 1 MiB per buffer).
+BLOCK = 1 << 17
 
-    ``(inf, 0.0)`` for fewer than two robots.
+
+def _numpy_energy(p: FloatArray, force: Callable[[FloatArray], Any], d: float) -> float:
+    n = p.shape[0]
+    rows = max(1, BLOCK // n)
+    total = []
+    for lo in range(0, n - 1, rows):
+        hi = min(lo + rows, n - 1)
+        diff = p[None, lo + 1 :, :] - p[lo:hi, None, :]  # robot lo + r against lo + 1 + c
+        s = np.sqrt(np.einsum("rck,rck->rc", diff, diff))
+        later = np.arange(lo + 1, n)[None, :] > np.arange(lo, hi)[:, None]
+        f = np.asarray(force(s - d), dtype=np.float64)
+        total.append(float(np.sum(np.where(later, f * s, 0.0))))
+    return float(math.fsum(total))
+
+
+def pair_extremes(positions: FloatArray, *, workers: int | None = None) -> tuple[float, float]:
+    """Smallest and largest distance between two distinct robots, memory :math:`O(N)`.
+
+    Compiled for 1-3 columns, else in numpy blocks; ``(inf, 0.0)`` for fewer than two robots,
+    ``(nan, nan)`` for non-finite positions.
 
     >>> import numpy as np
     >>> pair_extremes(np.array([[0.0, 0.0], [3.0, 4.0], [1.0, 1.0]]))
     (1.4142135623730951, 5.0)
     """
-    x, y, z = _columns(positions)
-    n = x.shape[0]
+    p = np.asarray(positions, dtype=np.float64)
+    if p.ndim == 1:
+        p = p[:, None]
+    n = p.shape[0]
     if n < 2:
         return math.inf, 0.0
-    if not np.all(np.isfinite(np.asarray(positions, dtype=np.float64))):
+    if not np.all(np.isfinite(p)):
         return math.nan, math.nan
+    if p.shape[1] > 3:
+        near, far = math.inf, 0.0
+        rows = max(1, BLOCK // n)
+        for lo in range(0, n, rows):
+            hi = min(lo + rows, n)
+            diff = p[None, :, :] - p[lo:hi, None, :]
+            s2 = np.einsum("rck,rck->rc", diff, diff)
+            far = max(far, float(s2.max()))
+            s2[np.arange(hi - lo), np.arange(lo, hi)] = math.inf
+            near = min(near, float(s2.min()))
+        return math.sqrt(near), math.sqrt(far)
+    x, y, z = _columns(p)
     nearest = np.empty(n, dtype=np.float64)
     farthest = np.empty(n, dtype=np.float64)
     kernel = _kernel("extremes", n * n)

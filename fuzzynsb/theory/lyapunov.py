@@ -26,6 +26,9 @@ __all__ = ["search_vdot"]
 #: The default budget of :func:`search_vdot`: five seconds, seed 0.
 _BUDGET = SearchBudget(5.0)
 
+#: Swarms above this size need only 3 random configurations within the time budget.
+_LARGE = 2000
+
 
 def _scaled(x: NDArray[np.float64], floor: float) -> NDArray[np.float64]:
     """Centre ``x`` and scale it up (never down) until ``sum_sq >= floor``."""
@@ -112,7 +115,9 @@ def search_vdot(
     # random phase: ~30% of the budget
     gen = start_configurations(robots, dim, d, rng)
     scales = [0.02, 0.1, 0.3, 1.0, 3.0]
-    while not spent(0.3) or evals < 20:
+    # at least 20 random configurations, or 3 when a large swarm's evaluations eat the budget
+    least = 20 if max_evaluations is not None or robots <= _LARGE else 3
+    while not spent(0.3) or evals < least:
         label, x = next(gen)
         x = x * scales[evals % len(scales)]
         v = score(x)

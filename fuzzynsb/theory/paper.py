@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fuzzynsb.fuzzy.constants import derive_constants
 from fuzzynsb.fuzzy.design import Design
+from fuzzynsb.swarm.kernel import pair_energy, pair_extremes
 
 __all__ = [
     "READINGS",
@@ -283,20 +284,12 @@ def max_radius(positions: ArrayLike) -> float:
 
 
 def diameter(positions: ArrayLike) -> float:
-    """:math:`\\max_{i,j} \\lVert p_i - p_j \\rVert` (chunked, memory :math:`O(N \\cdot 1024)`).
+    """:math:`\\max_{i,j} \\lVert p_i - p_j \\rVert` (:func:`~fuzzynsb.swarm.kernel.pair_extremes`).
 
     >>> diameter([[0.0, 0.0], [3.0, 4.0], [1.0, 1.0]])
     5.0
     """
-    p = np.asarray(positions, dtype=np.float64)
-    if p.ndim == 1:
-        p = p[:, None]
-    best = 0.0
-    for start in range(0, p.shape[0], 1024):
-        block = p[start : start + 1024]
-        diff = block[:, None, :] - p[None, :, :]
-        best = max(best, float(np.max(np.sum(diff * diff, axis=2))))
-    return math.sqrt(best)
+    return pair_extremes(np.asarray(positions, dtype=np.float64))[1]
 
 
 #: A reading of the paper's "restricted area".
@@ -350,7 +343,8 @@ def vdot(
     """:math:`\\dot V = -\\tfrac12 \\sum_i \\sum_{j \\ne i} F(s_{ij} - d)\\, s_{ij}`.
 
     The closed form of eq. (14) (proved in :mod:`fuzzynsb.theory.symbolic`), evaluated over pairs
-    :math:`i < j` so each pair counts once.
+    :math:`i < j` so each pair counts once, by :func:`fuzzynsb.swarm.kernel.pair_energy`
+    (compiled for a design's force, memory :math:`O(N)`).
 
     Parameters
     ----------
@@ -366,10 +360,4 @@ def vdot(
     >>> round(vdot([[0.0], [4.0]], lambda u: 0.1 * np.asarray(u), 10.0), 12)
     2.4
     """
-    p = np.asarray(positions, dtype=np.float64)
-    if p.ndim == 1:
-        p = p[:, None]
-    iu, ju = np.triu_indices(p.shape[0], k=1)
-    s = np.linalg.norm(p[ju] - p[iu], axis=1)
-    f = np.asarray(force(s - distance), dtype=np.float64)
-    return float(-np.sum(f * s))
+    return -pair_energy(np.asarray(positions, dtype=np.float64), force, distance)

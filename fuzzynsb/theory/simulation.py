@@ -28,6 +28,9 @@ __all__ = ["simulate_starts", "simulation_dt", "start_configurations"]
 #: The default budget of :func:`simulate_starts`: ten seconds, seed 0.
 _BUDGET = SearchBudget(10.0)
 
+#: Above this many robots the step-cost probe is one step instead of twenty.
+_PROBE_ROBOTS = 1000
+
 
 def _lipschitz_scale(design: DesignLike) -> float:
     """Largest |slope| of F and largest |F|/(d/2): a stiffness scale per neighbour."""
@@ -165,10 +168,11 @@ def simulate_starts(
     best: dict[str, float] = {name: -math.inf for name in READINGS}
     stale = 0
     per_step = 1e-7
-    if counts is None:  # measure the cost of a step
+    if counts is None:  # measure the cost of a step (a short probe for large swarms)
+        probe_steps = 20 if robots <= _PROBE_ROBOTS else 1
         probe = time.perf_counter()
-        aggregate(queue[0][1], force, d, dt=dt, max_steps=20, tol=0.0)
-        per_step = max((time.perf_counter() - probe) / 20.0, 1e-7)
+        aggregate(queue[0][1], force, d, dt=dt, max_steps=probe_steps, tol=0.0)
+        per_step = max((time.perf_counter() - probe) / (probe_steps + 1), 1e-7)
     longest = 2_000_000 if counts is None else counts.steps * counts.continued
     failed = 0
     while True:
@@ -191,7 +195,10 @@ def simulate_starts(
             label, x0 = next(starts)
             cur, done, slot = x0, 0, -1
         if counts is None:
-            steps = int(min(400_000, max(200, share * remaining / per_step)))
+            fit = remaining / per_step  # steps that fit in what is left
+            if fit < 2:
+                break
+            steps = int(min(400_000, max(min(200.0, fit), share * remaining / per_step)))
         else:
             steps = counts.steps
         t_run = time.perf_counter()
