@@ -1,9 +1,11 @@
-"""Benchmark one simulation step against the straightforward per-robot loop.
+"""Benchmark the pair field (compiled kernel, numpy path, reference loop) and one simulation step.
 
 Run from the repository root::
 
-    python benchmarks/bench_step.py            # sections 1-4 (about 20 s)
+    python benchmarks/bench_step.py            # sections 1-4 and 6 (a few minutes)
     python benchmarks/bench_step.py --quick    # skip N = 20,000
+    python benchmarks/bench_step.py --simulate # 7: a 20,000-robot, 10-step simulate, both paths
+    python benchmarks/bench_step.py --big      # 8: 100,000 robots, one step, peak memory
     python benchmarks/bench_step.py --overlap  # only the overlapping-discs experiment (~1 min)
 
 It measures, in the same process:
@@ -12,27 +14,36 @@ It measures, in the same process:
    (:func:`fuzzynsb.swarm.nsb.nsb_velocity`) against the paper's algorithm as it reads -- a Python
    loop over robots and pairs, one ``numpy.linalg.pinv`` per robot (kept only here, as the
    baseline); target: at least 100x faster;
-2. pure aggregation (eq. 8) at N = 5,000: ordered pair interactions per second (N (N - 1) per
-   evaluation; target 5e7/s) and the peak memory of one evaluation;
-3. N = 20,000 in 2-D: peak memory of one full NSB velocity evaluation (target <= 2 GiB).
-
-With ``--overlap`` it also runs the experiment behind the pseudo-inverse cut-off of
-:mod:`fuzzynsb.swarm.nsb` (``docs/nsb.rst``): 150 random runs of 8 robots passing two overlapping
-safe
-discs, with the old cut-off ``1e-3`` and the default, counting runs that had to stop (a robot
-would jump farther than ``d`` in one step), the largest step and entries deeper than one step.
+2. the pair field of eq. (8), ordered pair interactions per second (N (N - 1) per evaluation)
+   at N = 1,000, 5,000, 20,000 (2-D) and 5,000 (3-D), with 1 and 2 threads: the compiled kernel
+   (:func:`fuzzynsb.swarm.kernel.field`), the numpy path
+   (:func:`fuzzynsb.swarm.dynamics.numpy_pair_field`, one thread) and a plain reference loop
+   (below) compiled by numba with the same options, and the ratios;
+3. N = 20,000 in 2-D: peak memory of one full NSB velocity evaluation (target <= 2 GiB);
+4. N = 20,000, a 2-step ``simulate()``;
+6. the kernels' compile time: first call in a fresh process with an empty cache (cold), then
+   in another fresh process with that cache (cached).
 
 Peak memory is reported twice: the peak of Python/numpy allocations during the call
-(``tracemalloc``) and the process's maximum resident set size (``resource.getrusage``), which
-includes the interpreter and libraries.
+(``tracemalloc``, which does not see the compiled kernels' buffers) and the process's maximum
+resident set size (``resource.getrusage``), which includes the interpreter and libraries.
+
+With ``--overlap`` it runs the experiment behind the pseudo-inverse cut-off of
+:mod:`fuzzynsb.swarm.nsb` (``docs/nsb.rst``): 150 random runs of 8 robots passing two overlapping
+safe discs, with the old cut-off ``1e-3`` and the default, counting runs that had to stop (a robot
+would jump farther than ``d`` in one step), the largest step and entries deeper than one step.
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import math
+import os
 import resource
+import subprocess
 import sys
+import tempfile
 import time
 import tracemalloc
 from collections.abc import Callable
@@ -46,10 +57,11 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from fuzzynsb.fuzzy.design import load_design  # noqa: E402
-from fuzzynsb.swarm.dynamics import pair_field  # noqa: E402
+from fuzzynsb.swarm import kernel  # noqa: E402
+from fuzzynsb.swarm.dynamics import numpy_pair_field  # noqa: E402
 from fuzzynsb.swarm.nsb import DEFAULT_RCOND, NULL_RCOND, nsb_velocity  # noqa: E402
 
-__all__ = ["loop_nsb_step", "main"]
+__all__ = ["loop_nsb_step", "main", "reference_loop"]
 
 Force = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 
@@ -167,17 +179,182 @@ def overlap_experiment(runs: int = 150) -> int:
     return 0
 
 
+def _reference_source() -> str:
+    return """
+def reference_loop(p, d, lo, hi, edges, coef):
+    # eq. (8) as it reads: robot i, every j != i, F by its pieces, accumulated in place
+    n, dim = p.shape
+    out = np.zeros((n, dim))
+    for i in prange(n):
+        for j in range(n):
+            if j != i:
+                s = 0.0
+                for k in range(dim):
+                    s += (p[j, k] - p[i, k]) ** 2
+                s = math.sqrt(s)
+                u = min(max(s - d, lo), hi)
+                m = 0
+                while m < edges.shape[0] and edges[m] < u:
+                    m += 1
+                f = (coef[m, 0] * u + coef[m, 1]) / (coef[m, 2] * u + coef[m, 3])
+                for k in range(dim):
+                    out[i, k] += f * (p[j, k] - p[i, k]) / s
+    return out
+"""
+
+
+def reference_loop() -> Callable[..., NDArray[np.float64]]:
+    """The plain reference loop, compiled by numba with the kernels' options."""
+    import numba
+
+    scope: dict[str, Any] = {"np": np, "math": math, "prange": numba.prange}
+    exec(_reference_source(), scope)  # a plain function for numba to compile
+    jit = numba.njit(parallel=True, fastmath=kernel._FASTMATH)
+    fn: Callable[..., NDArray[np.float64]] = jit(scope["reference_loop"])
+    return fn
+
+
+def pair_rates(design: Any, quick: bool) -> None:
+    """Section 2: ordered pairs per second of the kernel, numpy path and reference loop."""
+    import numba
+
+    table = kernel.force_table(design.force)
+    if table is None:
+        raise SystemExit("the design has no exact pieces")
+    d = design.distance
+    ref = reference_loop()
+    rng = np.random.default_rng(2)
+    cases = [(1000, 2), (5000, 2), (20000, 2), (5000, 3)]
+    if quick:
+        cases = [c for c in cases if c[0] < 20000]
+    load = os.getloadavg()[0]
+    print(f"[2] pair field, ordered pairs per second (load average {load:.1f} on "
+          f"{os.cpu_count()} cores)")  # fmt: skip
+    print("        N  n  threads      kernel   numpy path   reference  kernel/ref  kernel/numpy")
+    for n_rob, dim in cases:
+        side = 1.5 * d * n_rob ** (1.0 / dim)
+        p = rng.uniform(0, side, (n_rob, dim))
+        pairs = n_rob * (n_rob - 1)
+        ref(p[:50], d, table.lo, table.hi, table.edges, table.coef)  # compile outside the timing
+        t_np = _best(functools.partial(numpy_pair_field, p, design.force, d), 2)
+        for threads in (1, 2):
+            numba.set_num_threads(min(threads, kernel.max_threads()))
+            t_k = _best(functools.partial(kernel.field, p, table, d), 3)
+            t_r = _best(
+                functools.partial(ref, p, d, table.lo, table.hi, table.edges, table.coef), 2
+            )
+            v, _ = kernel.field(p, table, d)
+            diff = float(np.abs(v - ref(p, d, table.lo, table.hi, table.edges, table.coef)).max())
+            print(f"    {n_rob:5d}  {dim}  {threads:7d}  {pairs / t_k:10.3g}   {pairs / t_np:10.3g}"
+                  f"  {pairs / t_r:10.3g}  {t_r / t_k:10.2f}  {t_np / t_k:12.2f}"
+                  f"   (max |kernel - ref| {diff:.1e})")  # fmt: skip
+    numba.set_num_threads(kernel.max_threads())
+
+
+def compile_times() -> None:
+    """Section 6: first call of the kernels in fresh processes, cold and cached."""
+    code = (
+        "import time, numpy as np\n"
+        "t = time.perf_counter()\n"
+        "from fuzzynsb.fuzzy.design import load_design\n"
+        "from fuzzynsb.swarm.dynamics import pair_field\n"
+        f"d = load_design({str(ROOT / 'examples' / 'paper.yaml')!r})\n"
+        "t1 = time.perf_counter()\n"
+        "pair_field(np.random.default_rng(0).uniform(0, 100, (600, 2)), d.force, 10.0)\n"
+        "print(f'{t1 - t:.2f} {time.perf_counter() - t1:.2f}')\n"
+    )
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache, PYTHONPATH=str(ROOT))
+        print("[6] first pair_field call in a fresh process (import s, first call s)")
+        for label in ("cold (empty cache)", "cached"):
+            out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                                 text=True, check=True)  # fmt: skip
+            imp, first = out.stdout.split()
+            print(f"    {label:20s} import {imp} s, first call {first} s")
+
+
+def _scenario(n_rob: int, steps: int) -> Any:
+    from fuzzynsb.swarm.scenario import load_scenario
+
+    side = 3000 * (n_rob / 20000) ** 0.5
+    return load_scenario(
+        ROOT / "examples" / "aggregation.yaml",
+        overrides=[
+            f"robots.count={n_rob}",
+            f"robots.init.box=[[0, 0], [{side:g}, {side:g}]]",
+            f"time.steps={steps}",
+            "time.dt=1.0e-4",
+            f"time.save_every={steps}",
+        ],
+    )
+
+
+def simulate_20000() -> int:
+    """Section 7: a 20,000-robot, 10-step simulate, numpy path first, then the kernel."""
+    from fuzzynsb.swarm.simulate import simulate
+
+    sc = _scenario(20000, 10)
+    print(f"[7] N = 20000, 2-D, simulate() 10 steps (load average {os.getloadavg()[0]:.1f})")
+    real = kernel.force_table
+    kernel.force_table = lambda force: None  # the numpy path
+    try:
+        t = time.perf_counter()
+        slow = simulate(sc)
+        t_np = time.perf_counter() - t
+    finally:
+        kernel.force_table = real
+    print(f"    numpy path {t_np:8.2f} s   max RSS so far {_rss_mib():8.1f} MiB")
+    simulate(_scenario(50, 1))  # load the compiled kernels outside the timing
+    t = time.perf_counter()
+    fast = simulate(sc)
+    t_k = time.perf_counter() - t
+    diff = float(np.abs(fast.final_positions - slow.final_positions).max())
+    print(f"    kernel     {t_k:8.2f} s   ratio {t_np / t_k:.1f} x   max |difference| {diff:.1e}")
+    print(f"    process max RSS {_rss_mib():8.1f} MiB")
+    return 0
+
+
+def big_step() -> int:
+    """Section 8: 100,000 robots, one pair field and one simulate step, peak memory."""
+    from fuzzynsb.swarm.simulate import simulate
+
+    design = load_design(ROOT / "examples" / "paper.yaml")
+    simulate(_scenario(50, 1))
+    print(f"[8] N = 100000, 2-D (load average {os.getloadavg()[0]:.1f}); RSS after imports "
+          f"{_rss_mib():.1f} MiB")  # fmt: skip
+    sc = _scenario(100000, 1)
+    p = sc.initial_positions()
+    t = time.perf_counter()
+    kernel.field(p, kernel.force_table(design.force), design.distance)  # type: ignore[arg-type]
+    print(f"    one pair field  {time.perf_counter() - t:8.2f} s "
+          f"({100000 * 99999:.3g} ordered pairs)")  # fmt: skip
+    t = time.perf_counter()
+    run = simulate(sc)
+    print(f"    simulate, {run.steps} step {time.perf_counter() - t:8.2f} s")
+    print(f"    process max RSS {_rss_mib():8.1f} MiB")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark and print its figures."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip N = 20,000")
     ap.add_argument("--overlap", action="store_true", help="only the overlapping-discs experiment")
+    ap.add_argument("--simulate", action="store_true", help="only the 20,000-robot simulate")
+    ap.add_argument("--big", action="store_true", help="only 100,000 robots for one step")
     args = ap.parse_args(argv)
     if args.overlap:
         return overlap_experiment()
+    if args.simulate:
+        return simulate_20000()
+    if args.big:
+        return big_step()
     design = load_design(ROOT / "examples" / "paper.yaml")
     force: Force = design.force
     d = design.distance
+    table = kernel.force_table(force)
+    if table is None:  # pragma: no cover - paper.yaml has exact pieces
+        raise SystemExit("paper.yaml has no exact pieces")
     u_pts, a_pts = np.array(design.peaks), np.array(design.centers)
 
     def force_scalar(u: float) -> float:
@@ -209,28 +386,19 @@ def main(argv: list[str] | None = None) -> int:
     print(f"    speed-up        {t_loop / t_vec:10.0f} x   (target >= 100 x)")
     print(f"    max |difference| {np.abs(v_vec - v_loop).max():.2e}")
 
-    # 2. pure aggregation, N = 5,000
-    n_rob = 5000
-    p = rng.uniform(0, 500, (n_rob, 2))
-    pairs = n_rob * (n_rob - 1)
-    t_agg = _best(lambda: pair_field(p, force, d), 3)
-    t_agg1 = _best(lambda: pair_field(p, force, d, workers=1), 3)
-    peak = _peak(lambda: pair_field(p, force, d))
-    sub = p[:150]
+    # 2. the pair field: kernel, numpy path, reference loop
+    pair_rates(design, args.quick)
+    sub = rng.uniform(0, 500, (150, 2))
     t_sub_loop = _best(
         lambda: loop_nsb_step(sub, force_scalar, d, np.zeros((0, 2)), np.zeros(0), sub[0], 1e300,
                               0.0, 0.0),
         1,
     )  # fmt: skip
-    loop_rate = 150 * 149 / t_sub_loop
-    print(f"[2] pure aggregation, N = {n_rob}")
-    print(f"    one evaluation  {t_agg:10.3f} s  ({pairs:.3g} ordered pairs)")
-    print(f"    pair interactions per second {pairs / t_agg:.3g}  (target >= 5e7)")
-    print(f"    ... with one thread          {pairs / t_agg1:.3g}")
-    print(f"    unordered pairs per second   {pairs / 2 / t_agg:.3g}  (each evaluated once)")
-    print(f"    per-robot loop (N = 150)     {loop_rate:.3g} pairs/s -> ratio "
-          f"{pairs / t_agg / loop_rate:.0f} x")  # fmt: skip
-    print(f"    peak traced memory {peak / 2**20:8.1f} MiB")
+    print(f"    per-robot Python loop (N = 150) {150 * 149 / t_sub_loop:.3g} pairs/s")
+    p = rng.uniform(0, 500, (5000, 2))
+    peak = _peak(lambda: kernel.field(p, table, d))
+    print(f"    N = 5000 kernel: peak traced memory {peak / 2**20:8.2f} MiB")
+    compile_times()
 
     # 3. N = 20,000 memory
     if not args.quick:

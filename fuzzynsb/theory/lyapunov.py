@@ -26,7 +26,7 @@ __all__ = ["search_vdot"]
 #: The default budget of :func:`search_vdot`: five seconds, seed 0.
 _BUDGET = SearchBudget(5.0)
 
-#: Swarms above this size need only 3 random configurations within the time budget.
+#: Swarms above this size need only 6 random configurations within the time budget.
 _LARGE = 2000
 
 
@@ -115,8 +115,9 @@ def search_vdot(
     # random phase: ~30% of the budget
     gen = start_configurations(robots, dim, d, rng)
     scales = [0.02, 0.1, 0.3, 1.0, 3.0]
-    # at least 20 random configurations, or 3 when a large swarm's evaluations eat the budget
-    least = 20 if max_evaluations is not None or robots <= _LARGE else 3
+    # at least 20 random configurations; for a large swarm on a time budget, each start shape
+    # of start_configurations once
+    least = 20 if max_evaluations is not None or robots <= _LARGE else 6
     while not spent(0.3) or evals < least:
         label, x = next(gen)
         x = x * scales[evals % len(scales)]
@@ -129,6 +130,13 @@ def search_vdot(
     # local phase, only when random search found nothing
     for _v0, label, x0 in pool[:20] if not best_v > vdot_margin else []:
         if spent(1.0):
+            break
+        # the first finite-difference gradient alone costs x0.size + 1 evaluations
+        if max_evaluations is None:
+            per_eval = (time.perf_counter() - t0) / max(evals, 1)
+            if per_eval * (x0.size + 1) > seconds - (time.perf_counter() - t0):
+                break
+        elif x0.size + 1 > max_evaluations - evals:
             break
         shape = x0.shape
 
