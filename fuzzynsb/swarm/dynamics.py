@@ -194,9 +194,9 @@ def numpy_pair_field(
     Each unordered pair is evaluated once; memory is :math:`O(\\text{chunk} \\cdot N)`.
 
     >>> import numpy as np
-    >>> v, smin = numpy_pair_field(np.array([[0.0], [3.0], [7.0]]), lambda u: u, 5.0)
-    >>> np.round(v.ravel(), 12).tolist(), smin
-    ([0.0, 1.0, -1.0], 3.0)
+    >>> numpy_pair_field(np.array([[0.0, 0.0], [0.0, 4.0]]), np.tanh, 4.0)
+    (array([[0., 0.],
+           [0., 0.]]), 4.0)
     """
     p = _as_positions(positions)
     d = _check_distance(distance)

@@ -30,11 +30,12 @@ second and no thread keeps working afterwards.
 
 Examples
 --------
+A design whose ``F(u)`` is ``u/10`` on ``[-10, 10]``, two robots 15 apart:
+
 >>> import numpy as np
->>> from fuzzynsb.fuzzy.design import build_design
->>> from fuzzynsb.fuzzy.rules import partition_spec
->>> design = build_design(partition_spec([-10, 0, 10], [-1, 0, 1], distance=10))
->>> table = force_table(design.force)
+>>> from fuzzynsb.fuzzy import design, rules
+>>> spec = rules.partition_spec([-10, 0, 10], [-1, 0, 1], distance=10)
+>>> table = force_table(design.build_design(spec))
 >>> v, smin = field(np.array([[0.0, 0.0], [15.0, 0.0]]), table, 10.0)
 >>> v.tolist(), smin
 ([[0.5, 0.0], [-0.5, 0.0]], 15.0)
@@ -154,23 +155,26 @@ def _table(pieces: tuple[Piece, ...], universe: tuple[float, float]) -> ForceTab
 # --------------------------------------------------------------------------- kernels
 
 
+def _buffers(n: int) -> tuple[FloatArray, FloatArray, NDArray[np.int64]]:
+    return np.empty(n), np.empty(n), np.empty(n, dtype=np.int64)
+
+
 def _row_forces(
-    x: FloatArray,
-    y: FloatArray,
-    z: FloatArray,
+    xyz: FloatArray,
     i: int,
     j0: int,
-    d: float,
-    lo: float,
-    hi: float,
-    edges: FloatArray,
-    coef: FloatArray,
+    par: FloatArray,
     s: FloatArray,
     f: FloatArray,
     piece: NDArray[np.int64],
 ) -> None:
     # s[j] = |p_j - p_i| and f[j] = F(s[j] - d) for j >= j0, in passes the compiler vectorises
+    x, y, z = xyz[0], xyz[1], xyz[2]
     n = x.shape[0]
+    d, lo, hi = par[0], par[1], par[2]
+    n_edges = (par.shape[0] - 7) // 5  # K - 1 inner edges, then K rows of 4 coefficients
+    edges = par[3 : 3 + n_edges]
+    coef = par[3 + n_edges :].reshape((n_edges + 1, 4))
     xi, yi, zi = x[i], y[i], z[i]
     for j in range(j0, n):
         dx = x[j] - xi
@@ -196,26 +200,13 @@ def _row_forces(
             f[j] = (coef[k, 0] * f[j] + coef[k, 1]) / (coef[k, 2] * f[j] + coef[k, 3])
 
 
-def _field_rows(
-    x: FloatArray,
-    y: FloatArray,
-    z: FloatArray,
-    start: int,
-    stop: int,
-    d: float,
-    lo: float,
-    hi: float,
-    edges: FloatArray,
-    coef: FloatArray,
-    out: FloatArray,
-    nearest: FloatArray,
-) -> None:
+def _field_rows(xyz: FloatArray, start: int, stop: int, par: FloatArray, out: FloatArray) -> None:
+    # par = [d, lo, hi, edges..., coef...]; out[i] = (v_i, nearest distance), shape (N, 4)
+    x, y, z = xyz[0], xyz[1], xyz[2]
     n = x.shape[0]
     for i in prange(start, stop):
-        s = np.empty(n)
-        f = np.empty(n)
-        piece = np.empty(n, dtype=np.int64)
-        _row_forces(x, y, z, i, 0, d, lo, hi, edges, coef, s, f, piece)
+        s, f, piece = _buffers(n)
+        _row_forces(xyz, i, 0, par, s, f, piece)
         s[i] = math.inf  # no self term, and not the nearest robot
         xi, yi, zi = x[i], y[i], z[i]
         a0 = 0.0
@@ -237,35 +228,21 @@ def _field_rows(
         out[i, 0] = a0
         out[i, 1] = a1
         out[i, 2] = a2
-        nearest[i] = best
+        out[i, 3] = best
 
 
-def _energy_rows(
-    x: FloatArray,
-    y: FloatArray,
-    z: FloatArray,
-    start: int,
-    stop: int,
-    d: float,
-    lo: float,
-    hi: float,
-    edges: FloatArray,
-    coef: FloatArray,
-    out: FloatArray,
-) -> None:
+def _energy_rows(xyz: FloatArray, start: int, stop: int, par: FloatArray, out: FloatArray) -> None:
     # row t pairs robot t with the robots after it and robot n-1-t with the robots after that
     # one: every iteration does n-1 pairs, so the threads stay balanced.
-    n = x.shape[0]
+    n = xyz.shape[1]
     for t in prange(start, stop):
-        s = np.empty(n)
-        f = np.empty(n)
-        piece = np.empty(n, dtype=np.int64)
+        s, f, piece = _buffers(n)
         total = 0.0
         for r in range(2):
             i = t if r == 0 else n - 1 - t
             if r == 1 and i <= t:
                 break
-            _row_forces(x, y, z, i, i + 1, d, lo, hi, edges, coef, s, f, piece)
+            _row_forces(xyz, i, i + 1, par, s, f, piece)
             part = 0.0
             for j in range(i + 1, n):
                 part += f[j] * s[j]
@@ -273,15 +250,8 @@ def _energy_rows(
         out[t] = total
 
 
-def _extremes_rows(
-    x: FloatArray,
-    y: FloatArray,
-    z: FloatArray,
-    start: int,
-    stop: int,
-    nearest: FloatArray,
-    farthest: FloatArray,
-) -> None:
+def _extremes_rows(xyz: FloatArray, start: int, stop: int, out: FloatArray) -> None:
+    x, y, z = xyz[0], xyz[1], xyz[2]
     n = x.shape[0]
     for i in prange(start, stop):
         xi, yi, zi = x[i], y[i], z[i]
@@ -294,8 +264,8 @@ def _extremes_rows(
             s2 = dx * dx + dy * dy + dz * dz
             near = min(near, s2 if j != i else math.inf)
             far = max(far, s2)
-        nearest[i] = math.sqrt(near)
-        farthest[i] = math.sqrt(far)
+        out[i, 0] = math.sqrt(near)
+        out[i, 1] = math.sqrt(far)
 
 
 #: numba's floating-point licences for the kernels: reassociation (so the sums vectorise, in an
@@ -316,6 +286,7 @@ def compiled() -> dict[str, Callable[..., Any]]:
     namespace["prange"] = numba.prange
     helper = numba.njit(cache=True, inline="always", fastmath=_FASTMATH)
     namespace["_row_forces"] = helper(_row_forces)
+    namespace["_buffers"] = helper(_buffers)
     out: dict[str, Callable[..., Any]] = {}
     for parallel in (True, False):
         jit = numba.njit(cache=True, parallel=parallel, nogil=True, fastmath=_FASTMATH)
@@ -370,7 +341,8 @@ def threads(count: int | None) -> Iterator[None]:
         numba.set_num_threads(old)
 
 
-def _columns(positions: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+def _columns(positions: FloatArray) -> FloatArray:
+    """Positions as a C-contiguous ``(3, N)`` array, zero rows for missing coordinates."""
     p = np.asarray(positions, dtype=np.float64)
     if p.ndim != 2 or not 1 <= p.shape[1] <= 3:
         raise InputError(
@@ -378,10 +350,14 @@ def _columns(positions: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]
             key="positions",
             expected="an (N, n) array, n = 1, 2 or 3",
         )
-    cols = [np.ascontiguousarray(p[:, k]) for k in range(p.shape[1])]
-    zero = np.zeros(p.shape[0], dtype=np.float64)
-    cols += [zero] * (3 - len(cols))  # zero columns add exactly nothing to distances
-    return cols[0], cols[1], cols[2]
+    xyz = np.zeros((3, p.shape[0]), dtype=np.float64)
+    xyz[: p.shape[1]] = p.T  # zero rows add exactly nothing to distances
+    return xyz
+
+
+def _params(table: ForceTable, distance: float) -> FloatArray:
+    head = np.array([float(distance), table.lo, table.hi], dtype=np.float64)
+    return np.concatenate([head, table.edges, table.coef.ravel()])
 
 
 def _row_blocks(n: int, count: int) -> Iterator[tuple[int, int]]:
@@ -411,20 +387,19 @@ def field(
     velocity, min_distance:
         As :func:`fuzzynsb.swarm.dynamics.pair_field`.
     """
-    x, y, z = _columns(positions)
+    xyz = _columns(positions)
     n, dim = np.shape(positions)
-    out = np.zeros((n, 3), dtype=np.float64)
-    nearest = np.full(n, math.inf)
     if n < 2:
-        return out[:, :dim].copy(), math.inf
-    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y)) and np.all(np.isfinite(z))):
+        return np.zeros((n, dim), dtype=np.float64), math.inf
+    if not np.all(np.isfinite(xyz)):
         raise InputError("positions are not finite", key="positions", expected="finite numbers")
+    out = np.empty((n, 4), dtype=np.float64)
     kernel = _kernel("field", n * n)
-    t = table
+    par = _params(table, distance)
     with threads(workers):
         for lo, hi in _row_blocks(n, n):
-            kernel(x, y, z, lo, hi, float(distance), t.lo, t.hi, t.edges, t.coef, out, nearest)
-    return np.ascontiguousarray(out[:, :dim]), float(nearest.min())
+            kernel(xyz, lo, hi, par, out)
+    return np.ascontiguousarray(out[:, :dim]), float(out[:, 3].min())
 
 
 def pair_energy(
@@ -462,14 +437,14 @@ def pair_energy(
         return _numpy_energy(p, force, float(distance))
     if not np.all(np.isfinite(p)):
         return math.nan
-    x, y, z = _columns(p)
+    xyz = _columns(p)
     half = (n + 1) // 2
     out = np.zeros(half, dtype=np.float64)
     kernel = _kernel("energy", n * n)
-    t = table
+    par = _params(table, distance)
     with threads(workers):
         for lo, hi in _row_blocks(n, half):
-            kernel(x, y, z, lo, hi, float(distance), t.lo, t.hi, t.edges, t.coef, out)
+            kernel(xyz, lo, hi, par, out)
     return float(math.fsum(out.tolist()))
 
 
@@ -520,11 +495,10 @@ def pair_extremes(positions: FloatArray, *, workers: int | None = None) -> tuple
             s2[np.arange(hi - lo), np.arange(lo, hi)] = math.inf
             near = min(near, float(s2.min()))
         return math.sqrt(near), math.sqrt(far)
-    x, y, z = _columns(p)
-    nearest = np.empty(n, dtype=np.float64)
-    farthest = np.empty(n, dtype=np.float64)
+    xyz = _columns(p)
+    out = np.empty((n, 2), dtype=np.float64)
     kernel = _kernel("extremes", n * n)
     with threads(workers):
         for lo, hi in _row_blocks(n, n):
-            kernel(x, y, z, lo, hi, nearest, farthest)
-    return float(nearest.min()), float(farthest.max())
+            kernel(xyz, lo, hi, out)
+    return float(out[:, 0].min()), float(out[:, 1].max())
