@@ -289,6 +289,17 @@ def _scenario(n_rob: int, steps: int) -> Any:
     )
 
 
+def _warm_up() -> None:
+    """Load (or compile) both builds of the field kernel outside any timing."""
+    design = load_design(ROOT / "examples" / "paper.yaml")
+    table = kernel.force_table(design.force)
+    if table is None:
+        raise SystemExit("paper.yaml has no exact pieces")
+    rng = np.random.default_rng(0)
+    kernel.field(rng.uniform(0, 100, (50, 2)), table, design.distance)
+    kernel.field(rng.uniform(0, 1000, (1000, 2)), table, design.distance)
+
+
 def simulate_20000() -> int:
     """Section 7: a 20,000-robot, 10-step simulate, numpy path first, then the kernel."""
     from fuzzynsb.swarm.simulate import simulate
@@ -298,18 +309,19 @@ def simulate_20000() -> int:
     real = kernel.force_table
     kernel.force_table = lambda force: None  # the numpy path
     try:
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         slow = simulate(sc)
-        t_np = time.perf_counter() - t
+        t_np, c_np = time.perf_counter() - t, time.process_time() - c
     finally:
         kernel.force_table = real
-    print(f"    numpy path {t_np:8.2f} s   max RSS so far {_rss_mib():8.1f} MiB")
-    simulate(_scenario(50, 1))  # load the compiled kernels outside the timing
-    t = time.perf_counter()
+    print(f"    numpy path {t_np:8.2f} s (CPU {c_np:.2f} s)   max RSS so far {_rss_mib():8.1f} MiB")
+    _warm_up()
+    t, c = time.perf_counter(), time.process_time()
     fast = simulate(sc)
-    t_k = time.perf_counter() - t
+    t_k, c_k = time.perf_counter() - t, time.process_time() - c
     diff = float(np.abs(fast.final_positions - slow.final_positions).max())
-    print(f"    kernel     {t_k:8.2f} s   ratio {t_np / t_k:.1f} x   max |difference| {diff:.1e}")
+    print(f"    kernel     {t_k:8.2f} s (CPU {c_k:.2f} s)   ratio {t_np / t_k:.1f} x   "
+          f"max |difference| {diff:.1e}")  # fmt: skip
     print(f"    process max RSS {_rss_mib():8.1f} MiB")
     return 0
 
@@ -319,7 +331,7 @@ def big_step() -> int:
     from fuzzynsb.swarm.simulate import simulate
 
     design = load_design(ROOT / "examples" / "paper.yaml")
-    simulate(_scenario(50, 1))
+    _warm_up()
     print(f"[8] N = 100000, 2-D (load average {os.getloadavg()[0]:.1f}); RSS after imports "
           f"{_rss_mib():.1f} MiB")  # fmt: skip
     sc = _scenario(100000, 1)
