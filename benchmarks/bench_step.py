@@ -5,7 +5,7 @@ Run from the repository root::
     python benchmarks/bench_step.py            # sections 1-4 and 6 (a few minutes)
     python benchmarks/bench_step.py --quick    # skip N = 20,000
     python benchmarks/bench_step.py --simulate # 7: a 20,000-robot, 10-step simulate, both paths
-    python benchmarks/bench_step.py --big      # 8: 100,000 robots, one step, peak memory
+    python benchmarks/bench_step.py --big      # 8: 100,000 robots, one field, peak memory
     python benchmarks/bench_step.py --overlap  # only the overlapping-discs experiment (~1 min)
 
 It measures, in the same process:
@@ -327,23 +327,20 @@ def simulate_20000() -> int:
 
 
 def big_step() -> int:
-    """Section 8: 100,000 robots, one pair field and one simulate step, peak memory."""
-    from fuzzynsb.swarm.simulate import simulate
+    """Section 8: 100,000 robots in 2-D, one evaluation of the field (an Euler step's work)."""
+    from fuzzynsb.swarm.dynamics import pair_field
 
     design = load_design(ROOT / "examples" / "paper.yaml")
     _warm_up()
     print(f"[8] N = 100000, 2-D (load average {os.getloadavg()[0]:.1f}); RSS after imports "
           f"{_rss_mib():.1f} MiB")  # fmt: skip
-    sc = _scenario(100000, 1)
-    p = sc.initial_positions()
-    t = time.perf_counter()
-    kernel.field(p, kernel.force_table(design.force), design.distance)  # type: ignore[arg-type]
-    print(f"    one pair field  {time.perf_counter() - t:8.2f} s "
-          f"({100000 * 99999:.3g} ordered pairs)")  # fmt: skip
-    t = time.perf_counter()
-    run = simulate(sc)
-    print(f"    simulate, {run.steps} step {time.perf_counter() - t:8.2f} s")
-    print(f"    process max RSS {_rss_mib():8.1f} MiB")
+    p = _scenario(100000, 1).initial_positions()
+    t, c = time.perf_counter(), time.process_time()
+    _, smin = pair_field(p, design.force, design.distance)
+    print(f"    one pair field  {time.perf_counter() - t:8.2f} s (CPU {time.process_time() - c:.2f}"
+          f" s, {100000 * 99999:.3g} ordered pairs), smallest distance {smin:.3g}")  # fmt: skip
+    print(f"    process max RSS {_rss_mib():8.1f} MiB (an N x N float64 array: "
+          f"{100000**2 * 8 / 2**30:.0f} GiB)")  # fmt: skip
     return 0
 
 
