@@ -15,6 +15,13 @@ goal, the NSB gains and the time grid. Every key is documented in ``docs/scenari
     gains: {k_vo: -1.0, k_vg: 0.02}
     time: {dt: 0.05, steps: 5000}
 
+Optional NSB options (``docs/nsb.rst``), all off by default (the paper's composition)::
+
+    robots: {safe_distance: 3}         # robot-robot safety task
+    goal: {task: centroid}             # the swarm's centroid to the goal (default: robots)
+    nsb: {hysteresis: 0.2, escape: true}
+    time: {adaptive: true, max_substeps: 1000}
+
 ``--set KEY=VALUE`` overrides (:mod:`fuzzynsb.swarm.overrides`) are applied to the parsed
 document before validation, so they are validated exactly like the file. Every value is read by
 :class:`fuzzynsb.io.validate.Reader`; every problem raises
@@ -50,10 +57,12 @@ from fuzzynsb.swarm.overrides import apply_overrides
 
 __all__ = [
     "DEFAULT_BOX_SIZE",
+    "GOAL_TASKS",
     "MAX_MAGNITUDE",
     "MAX_ROBOTS",
     "Gains",
     "Goal",
+    "NSBOptions",
     "Obstacle",
     "Robots",
     "Scenario",
@@ -66,13 +75,18 @@ DEFAULT_BOX_SIZE = 100.0
 #: Default number of saved frames (``time.save_every`` defaults to ``steps // this``).
 _DEFAULT_FRAMES = 200
 
-_TOP_KEYS = ("rules", "robots", "obstacles", "goal", "gains", "time")
-_ROBOT_KEYS = ("count", "dim", "init", "seed")
+_TOP_KEYS = ("rules", "robots", "obstacles", "goal", "gains", "nsb", "time")
+_ROBOT_KEYS = ("count", "dim", "init", "seed", "safe_distance")
 _INIT_KEYS = ("box", "positions")
 _OBSTACLE_KEYS = ("at", "safe_distance")
-_GOAL_KEYS = ("at", "tolerance")
+_GOAL_KEYS = ("at", "tolerance", "task")
 _GAIN_KEYS = ("k_vo", "k_vg")
-_TIME_KEYS = ("dt", "steps", "save_every", "tol", "max_travel")
+_NSB_KEYS = ("hysteresis", "escape")
+_TIME_KEYS = ("dt", "steps", "save_every", "tol", "max_travel", "adaptive", "max_substeps")
+#: The goal tasks: each robot to the goal (the paper's) or the swarm's centroid to the goal.
+GOAL_TASKS = ("robots", "centroid")
+#: Default sub-step budget per ``dt`` step with ``time.adaptive``.
+_DEFAULT_SUBSTEPS = 1000
 
 
 # --------------------------------------------------------------------------- dataclasses
@@ -90,6 +104,8 @@ class Robots:
         ``(low, high)`` corners of the uniform initial box, or ``None`` with explicit positions.
     positions:
         Explicit initial positions, or ``None`` for a random box.
+    safe_distance:
+        Robot-robot safe distance of the safety task, or ``None`` (no safety task, the paper's).
     """
 
     count: int
@@ -97,6 +113,7 @@ class Robots:
     seed: int
     box: tuple[tuple[float, ...], tuple[float, ...]] | None
     positions: tuple[tuple[float, ...], ...] | None = field(default=None, repr=False)
+    safe_distance: float | None = None
 
 
 @dataclass(frozen=True)
@@ -109,10 +126,15 @@ class Obstacle:
 
 @dataclass(frozen=True)
 class Goal:
-    """The goal point; the goal task is off within ``tolerance`` of it."""
+    """The goal point; the goal task is off within ``tolerance`` of it.
+
+    ``task`` is ``"robots"`` (every robot to the goal, the paper's) or ``"centroid"`` (the
+    swarm's centroid to the goal).
+    """
 
     at: tuple[float, ...]
     tolerance: float
+    task: str = "robots"
 
 
 @dataclass(frozen=True)
@@ -121,6 +143,29 @@ class Gains:
 
     k_vo: float
     k_vg: float
+
+
+@dataclass(frozen=True)
+class NSBOptions:
+    """Options of the NSB composition beyond the paper's (``docs/nsb.rst``).
+
+    Attributes
+    ----------
+    hysteresis:
+        Relative width ``h`` of the activation band: an obstacle task switches off only beyond
+        ``(1 + h)`` times its safe distance, a goal task back on only beyond ``(1 + h)`` times
+        the tolerance (0: the paper's switching).
+    escape:
+        Tangential escape of a robot whose goal velocity an obstacle projects (almost) away.
+    """
+
+    hysteresis: float = 0.0
+    escape: bool = False
+
+    @property
+    def paper(self) -> bool:
+        """Whether these are the paper's options (no hysteresis, no escape)."""
+        return self.hysteresis == 0.0 and not self.escape
 
 
 @dataclass(frozen=True)
@@ -138,7 +183,12 @@ class TimeGrid:
     tol:
         Stop early when every robot is slower than ``tol * d`` (0 disables).
     max_travel:
-        Largest distance a robot may move in one step before the run stops with an error.
+        Largest distance a robot may move in one step before the run stops with an error (with
+        ``adaptive``: in one sub-step).
+    adaptive:
+        Split a step that would move a robot farther than ``max_travel`` into sub-steps.
+    max_substeps:
+        Largest number of sub-steps of one ``dt`` step (``adaptive`` only).
     """
 
     dt: float
@@ -146,6 +196,8 @@ class TimeGrid:
     save_every: int
     tol: float
     max_travel: float
+    adaptive: bool = False
+    max_substeps: int = _DEFAULT_SUBSTEPS
 
 
 @dataclass(frozen=True)
@@ -165,6 +217,10 @@ class Scenario:
     data:
         The resolved document (after ``--set`` overrides, with defaults filled in), as plain
         JSON-compatible Python objects.
+    nsb:
+        The NSB options (``nsb`` section).
+    locations:
+        ``key -> "file, line n"`` (or ``"--set"``) of the keys a run-time error may blame.
     """
 
     path: Path | None
@@ -176,6 +232,13 @@ class Scenario:
     gains: Gains
     time: TimeGrid
     data: Mapping[str, Any] = field(compare=False, repr=False)
+    nsb: NSBOptions = NSBOptions()
+    locations: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
+
+    def where(self, key: str) -> str:
+        """``"key (file, line n)"`` for run-time errors that blame a scenario key."""
+        loc = self.locations.get(key)
+        return f"{key} ({loc})" if loc else key
 
     @property
     def dim(self) -> int:
@@ -283,8 +346,26 @@ def _robots(reader: Reader, raw: object) -> tuple[Robots, dict[str, Any]]:
                     f"count {given} but {count} positions are given",
                     "the number of robots.init.positions (or omit count)",
                 )
-    robots = Robots(count=count, dim=dim, seed=seed, box=box, positions=positions)
+    safe_distance: float | None = None
+    if m.get("safe_distance") is not None:
+        safe_distance = _number(
+            reader,
+            (*path, "safe_distance"),
+            m["safe_distance"],
+            above=0,
+            expected="a number > 0 (robot-robot safe distance), or null",
+        )
+    robots = Robots(
+        count=count,
+        dim=dim,
+        seed=seed,
+        box=box,
+        positions=positions,
+        safe_distance=safe_distance,
+    )
     resolved: dict[str, Any] = {"count": count, "dim": dim, "seed": seed}
+    if safe_distance is not None:
+        resolved["safe_distance"] = safe_distance
     if box is not None:
         resolved["init"] = {"box": [list(box[0]), list(box[1])]}
     else:
@@ -319,7 +400,29 @@ def _goal(reader: Reader, raw: object, dim: int) -> Goal | None:
         raise reader.missing((*path, "at"), "the goal point")
     at = _point(reader, (*path, "at"), m["at"], dim)
     tol = _number(reader, (*path, "tolerance"), m.get("tolerance", 0.0), at_least=0)
-    return Goal(at=at, tolerance=tol)
+    task = reader.choice((*path, "task"), m.get("task", "robots"), GOAL_TASKS)
+    return Goal(at=at, tolerance=tol, task=task)
+
+
+def _flag(reader: Reader, path: KeyPath, value: object) -> bool:
+    if not isinstance(value, bool):
+        raise reader.fail(path, f"got {value!r}", "true or false")
+    return value
+
+
+def _nsb(reader: Reader, raw: object) -> NSBOptions:
+    path: KeyPath = ("nsb",)
+    m = reader.mapping(path, {} if raw is None else raw, keys=_NSB_KEYS)
+    h = _number(
+        reader,
+        (*path, "hysteresis"),
+        m.get("hysteresis", 0.0),
+        at_least=0,
+        below=1,
+        expected="a number in [0, 1) (relative width of the activation band)",
+    )
+    escape = _flag(reader, (*path, "escape"), m.get("escape", False))
+    return NSBOptions(hysteresis=h, escape=escape)
 
 
 def _gains(reader: Reader, raw: object) -> Gains:
@@ -360,16 +463,51 @@ def _time(reader: Reader, raw: object, distance: float) -> TimeGrid:
         expected="a finite number >= 0 (0: never stop early)",
     )
     max_travel = _number(reader, (*path, "max_travel"), m.get("max_travel", distance), above=0)
-    return TimeGrid(dt=dt, steps=steps, save_every=save_every, tol=tol, max_travel=max_travel)
+    adaptive = _flag(reader, (*path, "adaptive"), m.get("adaptive", False))
+    max_sub = reader.integer(
+        (*path, "max_substeps"), m.get("max_substeps", _DEFAULT_SUBSTEPS), minimum=1
+    )
+    return TimeGrid(
+        dt=dt,
+        steps=steps,
+        save_every=save_every,
+        tol=tol,
+        max_travel=max_travel,
+        adaptive=adaptive,
+        max_substeps=max_sub,
+    )
 
 
 def _fmt_point(x: Iterable[float]) -> str:
     return "(" + ", ".join(f"{v:.6g}" for v in x) + ")"
 
 
+def _check_coincident(reader: Reader, robots: Robots, p: NDArray[np.float64]) -> None:
+    """Refuse two robots starting at the same point (eq. (8) has no direction there)."""
+    if len(p) < 2:
+        return
+    order = np.lexsort(p.T[::-1])
+    same = np.flatnonzero(np.all(p[order[1:]] == p[order[:-1]], axis=1))
+    if not same.size:
+        return
+    i, j = sorted((int(order[same[0]]), int(order[same[0] + 1])))
+    if robots.positions is not None:
+        where: KeyPath = ("robots", "init", "positions", j)
+        hint = "move one of them"
+    else:
+        where = ("robots", "init", "box")
+        hint = f"drawn in the box with seed {robots.seed}; change the seed or the box"
+    raise reader.fail(
+        where,
+        f"robots {i} and {j} both start at {_fmt_point(p[i])} ({hint})",
+        "distinct start positions (eq. (8) has no direction between coincident robots)",
+    )
+
+
 def _check_geometry(
     reader: Reader, robots: Robots, obstacles: tuple[Obstacle, ...], goal: Goal | None
 ) -> None:
+    _check_coincident(reader, robots, _initial_positions(robots))
     if not obstacles:
         return
     centers = np.array([o.at for o in obstacles], dtype=np.float64)
@@ -407,14 +545,22 @@ def _check_geometry(
             )
 
 
-def _stability(reader: Reader, gains: Gains, grid: TimeGrid) -> None:
-    if gains.k_vo * grid.dt <= -2.0:
+def _stability(
+    reader: Reader, gains: Gains, grid: TimeGrid, *, obstacles: bool, goal: bool
+) -> None:
+    """Refuse gains that make one Euler step overshoot, for the tasks that exist.
+
+    With ``time.adaptive`` the sub-steps are short enough for the gains (``docs/nsb.rst``).
+    """
+    if grid.adaptive:
+        return
+    if obstacles and gains.k_vo * grid.dt <= -2.0:
         raise reader.fail(
             ("gains", "k_vo"),
             f"k_vo * dt = {gains.k_vo * grid.dt:g}: the obstacle task overshoots and diverges",
             "k_vo * dt > -2 (> -1 for no overshoot); use a smaller dt or |k_vo|",
         )
-    if gains.k_vg * grid.dt >= 2.0:
+    if goal and gains.k_vg * grid.dt >= 2.0:
         raise reader.fail(
             ("gains", "k_vg"),
             f"k_vg * dt = {gains.k_vg * grid.dt:g}: the goal task overshoots and diverges",
@@ -462,23 +608,30 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
     obstacles = _obstacles(reader, top.get("obstacles"), robots.dim)
     goal = _goal(reader, top.get("goal"), robots.dim)
     gains = _gains(reader, top.get("gains"))
+    nsb = _nsb(reader, top.get("nsb"))
     grid = _time(reader, top.get("time"), design.distance)
     _check_geometry(reader, robots, obstacles, goal)
-    _stability(reader, gains, grid)
+    obstacle_task = bool(obstacles) or robots.safe_distance is not None
+    _stability(reader, gains, grid, obstacles=obstacle_task, goal=goal is not None)
     resolved: dict[str, Any] = {
         "rules": rules_value,
         "robots": robots_resolved,
         "obstacles": [{"at": list(o.at), "safe_distance": o.safe_distance} for o in obstacles],
         "goal": None if goal is None else {"at": list(goal.at), "tolerance": goal.tolerance},
         "gains": {"k_vo": gains.k_vo, "k_vg": gains.k_vg},
+        "nsb": {"hysteresis": nsb.hysteresis, "escape": nsb.escape},
         "time": {
             "dt": grid.dt,
             "steps": grid.steps,
             "save_every": grid.save_every,
             "tol": grid.tol,
             "max_travel": grid.max_travel,
+            "adaptive": grid.adaptive,
+            "max_substeps": grid.max_substeps,
         },
     }
+    if goal is not None and goal.task != "robots":
+        resolved["goal"]["task"] = goal.task
     return Scenario(
         path=source,
         rules=rules_path,
@@ -489,7 +642,34 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
         gains=gains,
         time=grid,
         data=resolved,
+        nsb=nsb,
+        locations=_locations(reader),
     )
+
+
+#: Keys a run-time error may blame (:meth:`Scenario.where`).
+_BLAMED = (
+    ("rules",),
+    ("time", "dt"),
+    ("time", "max_travel"),
+    ("time", "max_substeps"),
+    ("time", "adaptive"),
+    ("gains", "k_vo"),
+    ("gains", "k_vg"),
+)
+
+
+def _locations(reader: Reader) -> dict[str, str]:
+    out = {}
+    for path in _BLAMED:
+        key = ".".join(str(k) for k in path)
+        if reader.is_overridden(path):
+            out[key] = "from --set"
+            continue
+        line = reader.lines.get(path)
+        name = "" if reader.source is None else f"{reader.source}, "
+        out[key] = f"{name}line {line}" if line is not None else "default"
+    return out
 
 
 def _apply(doc: YamlDocument, source: Path, overrides: Sequence[str]) -> tuple[Any, set[KeyPath]]:

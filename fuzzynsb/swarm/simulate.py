@@ -15,6 +15,12 @@ The run stops when every robot is slower than ``time.tol * d`` (converged) or af
 and suggesting a smaller ``dt``, if the state becomes non-finite or one step would move a robot
 farther than ``time.max_travel`` (default ``d``).
 
+With any of the options of ``docs/nsb.rst`` (``robots.safe_distance``, ``goal.task: centroid``,
+``nsb.hysteresis``, ``nsb.escape``) the velocity is
+:func:`fuzzynsb.swarm.multitask.multitask_velocity`; with ``time.adaptive`` the loop is
+:func:`fuzzynsb.swarm.stepping.substep_euler`, which splits long steps instead of stopping. A
+converged run whose goal is not reached reports ``status: deadlock``.
+
 No I/O happens here; :mod:`fuzzynsb.cli.simulate` writes the outputs.
 """
 
@@ -28,11 +34,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzynsb.swarm.dynamics import euler, swarm_shape
-from fuzzynsb.swarm.nsb import DEFAULT_RCOND, nsb_velocity
+from fuzzynsb.errors import SimulationError
+from fuzzynsb.swarm.dynamics import AggregationRun, euler, swarm_shape
+from fuzzynsb.swarm.multitask import multitask_velocity
+from fuzzynsb.swarm.nsb import DEFAULT_RCOND, NSBVelocity, nsb_velocity
 from fuzzynsb.swarm.scenario import Scenario
+from fuzzynsb.swarm.stepping import SubstepCount, substep_euler
 
-__all__ = ["SimulationResult", "obstacle_clearance", "simulate"]
+__all__ = ["SimulationResult", "format_report", "obstacle_clearance", "simulate", "uses_options"]
 
 
 def obstacle_clearance(
@@ -84,7 +93,8 @@ class SimulationResult:
     converged:
         Whether the largest speed fell below ``time.tol * d``.
     status:
-        ``"converged"`` or ``"max-steps"``.
+        ``"converged"``, ``"max-steps"``, or ``"deadlock"`` (converged with the goal not
+        reached: some robot's goal task, or the centroid's, still on).
     final_max_speed:
         Largest speed at the final positions.
     obstacle_switches, goal_switches:
@@ -92,6 +102,13 @@ class SimulationResult:
         the run (a measure of chattering at the activation boundaries).
     swarm_off_steps:
         Steps at which at least one robot had its swarm task fully projected away.
+    centroid_goal:
+        Distance from the centroid to the goal at every step (empty without goal).
+    arrival_step:
+        First step at which the goal counts as reached (every robot within the tolerance, or
+        the centroid with ``goal.task: centroid``), or ``None``.
+    substeps:
+        Sub-step counts with ``time.adaptive`` (``None`` without).
     """
 
     scenario: Scenario = field(repr=False)
@@ -111,6 +128,9 @@ class SimulationResult:
     obstacle_switches: int
     goal_switches: int
     swarm_off_steps: int
+    centroid_goal: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0), repr=False)
+    arrival_step: int | None = None
+    substeps: SubstepCount | None = None
 
     @property
     def final_positions(self) -> NDArray[np.float64]:
@@ -155,7 +175,51 @@ class SimulationResult:
             "obstacle_switches": self.obstacle_switches,
             "goal_switches": self.goal_switches,
             "swarm_off_steps": self.swarm_off_steps,
+            **self._option_metrics(),
         }
+
+    def _option_metrics(self) -> dict[str, Any]:
+        """The figures of the options of ``docs/nsb.rst`` (present with a goal / adaptive)."""
+        sc = self.scenario
+        out: dict[str, Any] = {}
+        if sc.goal is not None and self.centroid_goal.size:
+            arrived = self.arrival_step
+            out["centroid_goal_distance"] = float(self.centroid_goal[-1])
+            out["arrival_time"] = None if arrived is None else arrived * sc.time.dt
+            out["arrival_radius"] = None if arrived is None else float(self.max_radius[arrived])
+        if self.substeps is not None:
+            out["substeps"] = self.substeps.total
+            out["max_substeps_per_step"] = self.substeps.most
+        return out
+
+
+def uses_options(scenario: Scenario) -> bool:
+    """Whether ``scenario`` asks for any composition option beyond the paper's."""
+    goal = scenario.goal
+    return (
+        scenario.robots.safe_distance is not None
+        or (goal is not None and goal.task != "robots")
+        or not scenario.nsb.paper
+    )
+
+
+_REPORT_KEYS = (
+    ("centroid_goal_distance", "final centroid distance to goal"),
+    ("arrival_time", "arrival time (goal reached)"),
+    ("arrival_radius", "radius at arrival"),
+    ("goal_switches", "goal task switches"),
+    ("obstacle_switches", "obstacle task switches"),
+    ("substeps", "sub-steps (adaptive)"),
+)
+
+
+def format_report(metrics: dict[str, Any]) -> list[tuple[str, Any]]:
+    """``(label, value)`` lines of the options' figures for ``fuzzynsb simulate``'s summary.
+
+    >>> format_report({"goal_switches": 3, "arrival_time": None})
+    [('arrival time (goal reached)', None), ('goal task switches', 3)]
+    """
+    return [(label, metrics[key]) for key, label in _REPORT_KEYS if key in metrics]
 
 
 def simulate(
@@ -186,7 +250,8 @@ def simulate(
     Raises
     ------
     SimulationError
-        Non-finite state, or a step moving a robot farther than ``time.max_travel``.
+        Non-finite state or forces, a step moving a robot farther than ``time.max_travel``
+        (without ``time.adaptive``), or more than ``time.max_substeps`` sub-steps (with it).
     """
     sc = scenario
     design = sc.design
@@ -208,27 +273,75 @@ def simulate(
     min_clear: list[float] = []
     counts = {"obstacle": 0, "goal": 0, "swarm_off": 0}
     previous: list[tuple[NDArray[np.bool_], NDArray[np.bool_]]] = []
+    options = uses_options(sc)
+    state: list[NSBVelocity] = []
+    centroid_goal: list[float] = []
+    arrival: list[int] = []
+    centroid_task = sc.goal is not None and sc.goal.task == "centroid"
 
-    def velocity(q: NDArray[np.float64], _k: int) -> NDArray[np.float64]:
+    def evaluate(q: NDArray[np.float64], k: int) -> NSBVelocity:
+        last = state.pop() if state else None
+        if options:
+            r = multitask_velocity(
+                q,
+                design.force,
+                d,
+                obstacles=centers,
+                safe_distances=safe,
+                goal=goal,
+                goal_tolerance=tol_goal,
+                goal_task="robots" if sc.goal is None else sc.goal.task,
+                k_vo=sc.gains.k_vo,
+                k_vg=sc.gains.k_vg,
+                robot_safe_distance=sc.robots.safe_distance,
+                hysteresis=sc.nsb.hysteresis,
+                escape=sc.nsb.escape,
+                previous_obstacle=None if last is None else last.obstacle_active,
+                previous_goal=None if last is None else last.goal_active,
+                chunk=chunk,
+                rcond=rcond,
+                workers=workers,
+            )
+        else:
+            r = nsb_velocity(
+                q,
+                design.force,
+                d,
+                obstacles=centers,
+                safe_distances=safe,
+                goal=goal,
+                goal_tolerance=tol_goal,
+                k_vo=sc.gains.k_vo,
+                k_vg=sc.gains.k_vg,
+                chunk=chunk,
+                rcond=rcond,
+                workers=workers,
+            )
+        if not np.all(np.isfinite(r.v_s)) and np.all(np.isfinite(q)):
+            raise SimulationError(
+                f"velocity is not finite: the rules file {sc.rules} (key {sc.where('rules')}) "
+                "gives non-finite forces at finite positions; check its terms and rules",
+                step=k,
+            )
+        state.append(r)
+        return r
+
+    def velocity(q: NDArray[np.float64], k: int) -> NDArray[np.float64]:
         shape = swarm_shape(q)
         max_r.append(shape.max_radius)
         rms_r.append(shape.rms_radius)
         lyap.append(shape.lyapunov)
         min_clear.append(obstacle_clearance(q, centers, safe))
-        r = nsb_velocity(
-            q,
-            design.force,
-            d,
-            obstacles=centers,
-            safe_distances=safe,
-            goal=goal,
-            goal_tolerance=tol_goal,
-            k_vo=sc.gains.k_vo,
-            k_vg=sc.gains.k_vg,
-            chunk=chunk,
-            rcond=rcond,
-            workers=workers,
-        )
+        r = evaluate(q, k)
+        if goal is not None:
+            c_dist = float(np.linalg.norm(np.array(shape.centroid) - goal))
+            centroid_goal.append(c_dist)
+            if centroid_task:
+                reached = c_dist <= tol_goal
+            else:
+                reached = bool(np.all(np.linalg.norm(q - goal, axis=1) <= tol_goal))
+            if reached and not arrival:
+                arrival.append(k)
         min_pair.append(r.min_pair_distance)
         if previous:
             prev_obs, prev_goal = previous.pop()
@@ -245,17 +358,27 @@ def simulate(
         if progress is not None:
             progress(1)
 
-    run = euler(
-        p,
-        velocity,
-        dt=dt,
-        max_steps=grid.steps,
-        threshold=grid.tol * d,
-        max_travel=grid.max_travel,
-        travel_key="time.max_travel",
-        after_step=after_step,
-    )
+    substeps: SubstepCount | None = None
+    if grid.adaptive:
+        run, substeps = substep_euler(
+            p,
+            lambda q, k, on_grid: velocity(q, k) if on_grid else evaluate(q, k).velocity,
+            dt=dt,
+            max_steps=grid.steps,
+            threshold=grid.tol * d,
+            max_travel=grid.max_travel,
+            max_substeps=grid.max_substeps,
+            rate=max(abs(sc.gains.k_vo), sc.gains.k_vg),
+            budget_key=sc.where("time.max_substeps"),
+            after_step=after_step,
+        )
+    else:
+        run = _fixed_steps(sc, p, velocity, after_step)
     p, k = run.positions, run.steps
+    status = run.status
+    if run.converged and state and goal is not None:
+        blocked = state[-1].goal_active.any()
+        status = "deadlock" if blocked else status
     if frame_steps[-1] != k:
         frames.append(p.copy())
         frame_steps.append(k)
@@ -273,9 +396,41 @@ def simulate(
         min_clearance=np.array(min_clear),
         steps=k,
         converged=run.converged,
-        status=run.status,
+        status=status,
         final_max_speed=run.max_speed,
         obstacle_switches=counts["obstacle"],
         goal_switches=counts["goal"],
         swarm_off_steps=counts["swarm_off"],
+        centroid_goal=np.array(centroid_goal),
+        arrival_step=arrival[0] if arrival else None,
+        substeps=substeps,
     )
+
+
+def _fixed_steps(
+    sc: Scenario,
+    p: NDArray[np.float64],
+    velocity: Callable[[NDArray[np.float64], int], NDArray[np.float64]],
+    after_step: Callable[[int, NDArray[np.float64]], None],
+) -> AggregationRun:
+    """The paper's fixed-step loop; a refused step names the keys to change, with their lines."""
+    grid = sc.time
+    try:
+        return euler(
+            p,
+            velocity,
+            dt=grid.dt,
+            max_steps=grid.steps,
+            threshold=grid.tol * sc.design.distance,
+            max_travel=grid.max_travel,
+            travel_key="time.max_travel",
+            after_step=after_step,
+        )
+    except SimulationError as exc:
+        if "would move" not in exc.message:
+            raise
+        where = f"{sc.where('time.dt')}, {sc.where('time.max_travel')}"
+        raise SimulationError(
+            f"{exc.message}; or set time.adaptive: true to split such steps ({where})",
+            step=exc.step,
+        ) from None

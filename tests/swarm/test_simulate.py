@@ -206,7 +206,8 @@ def test_non_finite_velocity_stops(tmp_path: Path) -> None:
             return np.full_like(u, np.nan)
 
     bad = dataclasses.replace(sc, design=NanDesign())
-    with pytest.raises(SimulationError, match=r"step 0: velocity is not finite.*smaller dt"):
+    # blamed on the rules file (the force law), not on dt
+    with pytest.raises(SimulationError, match=r"step 0: velocity is not finite: the rules file "):
         simulate(bad)
 
 
