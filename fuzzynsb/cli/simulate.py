@@ -55,6 +55,8 @@ def _num(x: Any) -> str:
 
 def format_metrics(metrics: dict[str, Any]) -> str:
     """The human-readable summary printed by ``fuzzynsb simulate``."""
+    from fuzzynsb.swarm.simulate import format_report
+
     keys = [
         ("status", "status"),
         ("steps", "steps"),
@@ -72,6 +74,7 @@ def format_metrics(metrics: dict[str, Any]) -> str:
     head += f"{metrics['obstacles']} obstacles"
     lines = [head]
     lines += [f"  {label:<36} {_num(metrics.get(key))}" for key, label in keys]
+    lines += [f"  {label:<36} {_num(value)}" for label, value in format_report(metrics)]
     return "\n".join(lines)
 
 

@@ -24,10 +24,17 @@ like :func:`fuzzynsb.swarm.nsb.nsb_velocity`, with four optional changes:
   (the exact projection onto :math:`\\{x : J_{o,i} x_i = 0\\ \\forall i,\\ J_c x = 0\\}`;
   without obstacles it removes the mean of :math:`v_s`, which eq. (8) already has zero);
 * **hysteresis** (``hysteresis``): :mod:`fuzzynsb.swarm.activation`;
-* **tangential escape** (``escape``): where an obstacle projects a robot's goal velocity to
-  less than :data:`ESCAPE_RATIO` of its length (the goal straight behind it), the projected goal
-  velocity is lengthened to :data:`ESCAPE_RATIO` times :math:`\\lVert v_g\\rVert` along its own
-  direction, or along the null space of :math:`J_o` when it vanishes, so the robot slides round.
+* robot-robot rows, and obstacle rows with hysteresis, are **inequality tasks**: a row is
+  released from :math:`J_o` (no push, no projection of :math:`v_g`) when the goal velocity
+  already increases its distance at least as fast as the task asks,
+  :math:`J_m v_g \\ge k_{vo}\\tilde\\sigma_m`, and taken back if the composed velocity would
+  not; the swarm velocity is still projected off every row. Without this the rear robot of a
+  pair moving to the goal in line would hold the front one back, and a robot in the band could
+  not leave the obstacle;
+* **tangential escape** (``escape``): a robot whose goal velocity points into an active
+  obstacle with a tangential part shorter than :data:`ESCAPE_RATIO` of its length (the goal
+  straight behind the obstacle, where :math:`N_o v_g` vanishes) gets an extra velocity of that
+  length along the obstacle's tangent (:func:`escape_velocity`), so it slides round.
 
 With all options off it returns exactly :func:`~fuzzynsb.swarm.nsb.nsb_velocity`'s result,
 which :mod:`fuzzynsb.swarm.simulate` then calls instead.
@@ -49,6 +56,8 @@ Examples
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -58,31 +67,119 @@ from fuzzynsb.swarm.dynamics import ForceFunction, pair_field
 from fuzzynsb.swarm.nsb import DEFAULT_RCOND, NULL_RCOND, NSBVelocity, gram_pinv
 from fuzzynsb.swarm.safety import neighbour_rows
 
-__all__ = ["ESCAPE_RATIO", "multitask_velocity"]
+__all__ = ["ESCAPE_RATIO", "escape_velocity", "multitask_velocity"]
 
-#: Smallest ratio :math:`\lVert N_o v_g\rVert / \lVert v_g\rVert` kept by the tangential escape
-#: (about :math:`11.5°` of deviation from straight behind an obstacle).
+#: Tangential fraction of :math:`v_g` below which the escape acts, and its speed relative to
+#: :math:`\lVert v_g\rVert` (0.2: within about :math:`11.5°` of straight behind an obstacle).
 ESCAPE_RATIO = 0.2
 
 
-def _escape(
-    t: NDArray[np.float64], v_g: NDArray[np.float64], n_o: NDArray[np.float64]
+def escape_velocity(
+    obstacle_rows: NDArray[np.float64], v_g: NDArray[np.float64]
 ) -> NDArray[np.float64]:
-    """Lengthen projected goal velocities ``t`` shorter than ``ESCAPE_RATIO * |v_g|``."""
-    want = ESCAPE_RATIO * np.linalg.norm(v_g, axis=1)
-    have = np.linalg.norm(t, axis=1)
-    # a direction in the null space of J_o: its largest column (deterministic)
-    col = np.argmax(np.einsum("bij,bij->bj", n_o, n_o), axis=1)
-    free = n_o[np.arange(len(n_o)), :, col]
-    free_len = np.linalg.norm(free, axis=1)
-    own = have > 1e-9 * np.maximum(want, 1e-300)
-    short = (have < want) & (own | (free_len > 1e-9))
-    direction = np.where(own[:, None], t / np.where(own, have, 1.0)[:, None], 0.0)
-    direction = np.where(
-        own[:, None], direction, free / np.where(free_len > 0, free_len, 1.0)[:, None]
-    )
-    out: NDArray[np.float64] = np.where(short[:, None], want[:, None] * direction, t)
+    """Tangential escape velocities round obstacles straight in front of the goal.
+
+    For every robot whose goal velocity :math:`v_g` points into an active obstacle row
+    :math:`r` (:math:`r \\cdot v_g < 0`) with a tangential part shorter than
+    :data:`ESCAPE_RATIO` :math:`\\lVert v_g\\rVert`, a velocity of length
+    :data:`ESCAPE_RATIO` :math:`\\lVert v_g\\rVert` perpendicular to :math:`r`, on the side of
+    the tangential part (counter-clockwise in 2-D when it vanishes; the first such obstacle
+    counts). It is added unprojected, and it is orthogonal to :math:`r`, so it does not move the
+    robot along the obstacle row. In 1-D there is no way round: zeros.
+
+    >>> import numpy as np
+    >>> escape_velocity(np.array([[[-1.0, 0.0]]]), np.array([[2.0, 0.0]])).tolist()
+    [[-0.0, 0.4]]
+    """
+    n_rob, _, dim = obstacle_rows.shape
+    out = np.zeros((n_rob, dim))
+    speed = np.linalg.norm(v_g, axis=1)
+    if dim == 1 or obstacle_rows.shape[1] == 0:
+        return out
+    along = np.einsum("imk,ik->im", obstacle_rows, v_g)
+    tang = v_g[:, None, :] - along[:, :, None] * obstacle_rows
+    tlen = np.linalg.norm(tang, axis=2)
+    active = np.any(obstacle_rows != 0, axis=2)
+    blocked = active & (along < 0) & (tlen < ESCAPE_RATIO * speed[:, None])
+    who = np.flatnonzero(blocked.any(axis=1))
+    if not who.size:
+        return out
+    m = np.argmax(blocked[who], axis=1)
+    r = obstacle_rows[who, m]
+    t = tang[who, m]
+    if dim == 2:
+        fallback = np.stack([-r[:, 1], r[:, 0]], axis=1)
+    else:  # the axis least aligned with r, made orthogonal to it
+        axis = np.eye(dim)[np.argmin(np.abs(r), axis=1)]
+        fallback = axis - np.einsum("ik,ik->i", axis, r)[:, None] * r
+    tl = np.linalg.norm(t, axis=1)
+    own = tl > 1e-9 * np.maximum(speed[who], 1e-300)
+    direction = np.where(own[:, None], t, fallback)
+    direction /= np.linalg.norm(direction, axis=1)[:, None]
+    out[who] = ESCAPE_RATIO * speed[who, None] * direction
     return out
+
+
+#: Largest number of compositions per evaluation while released rows are taken back.
+_RELEASE_PASSES = 4
+
+
+@dataclass(frozen=True)
+class _Tasks:
+    """The lower-priority task velocities of one evaluation."""
+
+    v_g: NDArray[np.float64]
+    v_s: NDArray[np.float64]
+    g_hat: NDArray[np.float64]
+    centroid: bool
+    goal_on: bool
+
+
+def _compose(
+    rows: NDArray[np.float64],
+    errors: NDArray[np.float64],
+    all_rows: NDArray[np.float64],
+    task: _Tasks,
+    *,
+    k_vo: float,
+    rcond: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], bool]:
+    """:math:`v_o + N_o v_g + [N_{og} v_s]` for the top-priority stack ``rows``.
+
+    The swarm task is projected with ``all_rows`` (the stack with the released rows too).
+    """
+    v_g, v_s, g_hat = task.v_g, task.v_s, task.g_hat
+    n_rob, dim = v_s.shape
+    eye = np.eye(dim)
+    busy = np.flatnonzero(np.any(rows != 0, axis=(1, 2))) if rows.size else np.zeros(0, int)
+    v_o = np.zeros_like(v_s)
+    t = v_g.copy()
+    if busy.size:
+        jo = rows[busy]
+        gram_plus, proj_o = gram_pinv(jo, rcond=rcond)
+        rhs = np.einsum("bmi,bm->bi", jo, errors[busy])
+        v_o[busy] = float(k_vo) * np.einsum("bij,bj->bi", gram_plus, rhs)
+        t[busy] = np.einsum("bij,bj->bi", eye[None] - proj_o, v_g[busy])
+    near = np.flatnonzero(np.any(all_rows != 0, axis=(1, 2))) if all_rows.size else np.zeros(0, int)
+    if task.centroid:
+        n_s = np.broadcast_to(eye, (n_rob, dim, dim)).copy()
+        if near.size:
+            n_s[near] = eye[None] - gram_pinv(all_rows[near], rcond=rcond)[1]
+        x = np.einsum("bij,bj->bi", n_s, v_s)
+        if task.goal_on:
+            s_inv = np.linalg.pinv(n_s.sum(axis=0), hermitian=True)
+            x -= np.einsum("bij,j->bi", n_s, s_inv @ x.sum(axis=0))
+        off = bool(np.any(np.all(np.abs(n_s) < 1e-12, axis=(1, 2))))
+        return v_o + t + x, v_o, off
+    swarm_term = v_s - g_hat * np.einsum("ij,ij->i", g_hat, v_s)[:, None]
+    off = dim == 1 and task.goal_on
+    if near.size:
+        jog = np.concatenate([all_rows[near], g_hat[near][:, None, :]], axis=1)
+        _, proj_og = gram_pinv(jog, rcond=NULL_RCOND)
+        n_og = eye[None] - proj_og
+        swarm_term[near] = np.einsum("bij,bj->bi", n_og, v_s[near])
+        off = off or bool(np.any(np.all(np.abs(n_og) < 1e-12, axis=(1, 2))))
+    return v_o + t + swarm_term, v_o, off
 
 
 def multitask_velocity(
@@ -137,7 +234,6 @@ def multitask_velocity(
         raise InputError(f"unknown goal task {goal_task!r}", key="goal.task")
     n_rob, dim = p.shape
     v_s, smin = pair_field(p, force, distance, chunk=chunk, workers=workers)
-    eye = np.eye(dim)
     centroid = goal_task == "centroid"
 
     g_hat = np.zeros_like(p)
@@ -163,44 +259,36 @@ def multitask_velocity(
     else:
         rows, errors = np.zeros((n_rob, 0, dim)), np.zeros((n_rob, 0))
         obs_active = np.zeros((n_rob, 0), dtype=bool)
+    releasable = np.full(rows.shape[1], hysteresis > 0)
     if robot_safe_distance is not None:
         n_rows, n_err = neighbour_rows(p, robot_safe_distance)
         rows = np.concatenate([rows, n_rows], axis=1)
         errors = np.concatenate([errors, n_err], axis=1)
-
-    busy = np.flatnonzero(np.any(rows != 0, axis=(1, 2))) if rows.size else np.zeros(0, int)
-    n_o_all = np.broadcast_to(eye, (n_rob, dim, dim)).copy()
-    v_o = np.zeros_like(p)
-    t = v_g.copy()
-    if busy.size:
-        jo = rows[busy]
-        gram_plus, proj_o = gram_pinv(jo, rcond=rcond)
-        rhs = np.einsum("bmi,bm->bi", jo, errors[busy])
-        v_o[busy] = float(k_vo) * np.einsum("bij,bj->bi", gram_plus, rhs)
-        n_o_all[busy] = eye[None] - proj_o
-        t[busy] = np.einsum("bij,bj->bi", n_o_all[busy], v_g[busy])
+        releasable = np.concatenate([releasable, np.ones(n_rows.shape[1], dtype=bool)])
+    free = np.zeros(errors.shape, dtype=bool)
+    if releasable.any():
+        # inequality tasks (module docstring): release the rows the lower tasks already satisfy
+        along = np.einsum("imk,ik->im", rows, v_g)
+        free = releasable[None, :] & (along >= float(k_vo) * errors)
+    task = _Tasks(v_g=v_g, v_s=v_s, g_hat=g_hat, centroid=centroid, goal_on=bool(goal_active.any()))
+    for _ in range(_RELEASE_PASSES):
+        velocity, v_o, swarm_off = _compose(
+            np.where(free[:, :, None], 0.0, rows),
+            np.where(free, 0.0, errors),
+            rows,
+            task,
+            k_vo=k_vo,
+            rcond=rcond,
+        )
         if escape:
-            t[busy] = _escape(t[busy], v_g[busy], n_o_all[busy])
-
-    swarm_off = False
-    if centroid:
-        x = np.einsum("bij,bj->bi", n_o_all, v_s)
-        if goal_active.any():
-            s_inv = np.linalg.pinv(n_o_all.sum(axis=0), hermitian=True)
-            x -= np.einsum("bij,j->bi", n_o_all, s_inv @ x.sum(axis=0))
-        swarm_term = x
-        swarm_off = bool(np.any(np.all(np.abs(n_o_all) < 1e-12, axis=(1, 2))))
-    else:
-        swarm_term = v_s - g_hat * np.einsum("ij,ij->i", g_hat, v_s)[:, None]
-        swarm_off = dim == 1 and bool(goal_active.any())
-        if busy.size:
-            jog = np.concatenate([rows[busy], g_hat[busy][:, None, :]], axis=1)
-            _, proj_og = gram_pinv(jog, rcond=NULL_RCOND)
-            n_og = eye[None] - proj_og
-            swarm_term[busy] = np.einsum("bij,bj->bi", n_og, v_s[busy])
-            swarm_off = swarm_off or bool(np.any(np.all(np.abs(n_og) < 1e-12, axis=(1, 2))))
+            velocity = velocity + escape_velocity(rows[:, : obs_active.shape[1]], v_g)
+        # a released row that the composed velocity would violate is taken back
+        bad = free & (np.einsum("imk,ik->im", rows, velocity) < float(k_vo) * errors)
+        if not bad.any():
+            break
+        free &= ~bad
     return NSBVelocity(
-        velocity=v_o + t + swarm_term,
+        velocity=velocity,
         v_o=v_o,
         v_g=v_g,
         v_s=v_s,

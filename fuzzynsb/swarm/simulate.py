@@ -93,8 +93,10 @@ class SimulationResult:
     converged:
         Whether the largest speed fell below ``time.tol * d``.
     status:
-        ``"converged"``, ``"max-steps"``, or ``"deadlock"`` (converged with the goal not
-        reached: some robot's goal task, or the centroid's, still on).
+        ``"converged"``, ``"max-steps"``, or ``"deadlock"``: some robot's goal task (or the
+        centroid's) is still on at the end, and the run converged, or its centroid is outside
+        the tolerance and got less than ``0.01 d`` closer to the goal over the last tenth of
+        the steps (at least 100).
     final_max_speed:
         Largest speed at the final positions.
     obstacle_switches, goal_switches:
@@ -376,9 +378,9 @@ def simulate(
         run = _fixed_steps(sc, p, velocity, after_step)
     p, k = run.positions, run.steps
     status = run.status
-    if run.converged and state and goal is not None:
-        blocked = state[-1].goal_active.any()
-        status = "deadlock" if blocked else status
+    if state and goal is not None and state[-1].goal_active.any():
+        if run.converged or (centroid_goal[-1] > tol_goal and _stalled(centroid_goal, d)):
+            status = "deadlock"
     if frame_steps[-1] != k:
         frames.append(p.copy())
         frame_steps.append(k)
@@ -405,6 +407,24 @@ def simulate(
         arrival_step=arrival[0] if arrival else None,
         substeps=substeps,
     )
+
+
+#: A run "stalls" when its centroid got less than this times ``d`` closer to the goal over the
+#: last tenth of its steps (at least ``_STALL_STEPS``).
+_STALL_PROGRESS = 0.01
+_STALL_STEPS = 100
+
+
+def _stalled(centroid_goal: list[float], distance: float) -> bool:
+    """Whether the centroid's distance to the goal stopped falling (see ``_STALL_PROGRESS``).
+
+    >>> _stalled([50.0] * 200, 10.0), _stalled(list(range(200, 0, -1)), 10.0)
+    (True, False)
+    """
+    span = max(_STALL_STEPS, len(centroid_goal) // 10)
+    if len(centroid_goal) <= span:
+        return False
+    return centroid_goal[-span - 1] - centroid_goal[-1] < _STALL_PROGRESS * distance
 
 
 def _fixed_steps(

@@ -1,0 +1,103 @@
+"""Regenerate the side-by-side table of ``docs/nsb.rst``: the paper's composition vs each option.
+
+Run from the repository root (a few minutes on one core)::
+
+    python examples/nsb_table.py > /tmp/nsb_table.rst
+
+Every row is one :func:`fuzzynsb.swarm.simulate.simulate` run of a scenario in ``examples/``
+with ``--set``-style overrides; the printed cells are the run's ``metrics()``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+from fuzzynsb.swarm.scenario import load_scenario
+from fuzzynsb.swarm.simulate import simulate
+
+EXAMPLES = Path(__file__).resolve().parent
+
+#: The options compared, as ``--set`` overrides.
+OPTIONS: dict[str, list[str]] = {
+    "paper": [],
+    "safety 2": ["robots.safe_distance=2"],
+    "centroid": ["goal.task=centroid"],
+    "hysteresis 0.2": ["nsb.hysteresis=0.2"],
+    "escape": ["nsb.escape=true"],
+    "all": [
+        "robots.safe_distance=2",
+        "goal.task=centroid",
+        "nsb.hysteresis=0.2",
+        "nsb.escape=true",
+        "time.adaptive=true",
+    ],
+}
+
+#: The fields: (label, scenario file, overrides).
+FIELDS: list[tuple[str, str, list[str]]] = [
+    ("obstacles, 10 robots", "obstacles.yaml", ["robots.count=10"]),
+    ("obstacles, 40 robots", "obstacles.yaml", ["robots.count=40"]),
+    ("behind, 20 robots", "behind.yaml", []),
+    ("behind, 1 robot", "behind.yaml", ["robots.init={positions: [[50, 50]]}"]),
+    ("forest, 20 robots", "forest.yaml", []),
+]
+
+
+def _cell(x: object, digits: int = 2) -> str:
+    if x is None:
+        return "--"
+    if isinstance(x, float):
+        return f"{x:.{digits}f}"
+    return str(x)
+
+
+def row(field: str, option: str, metrics: dict[str, object]) -> list[str]:
+    """One table row."""
+    m = metrics
+    return [
+        field,
+        option,
+        str(m["status"]),
+        _cell(m["reached_goal"]),
+        _cell(m["centroid_goal_distance"], 1),
+        _cell(m["arrival_time"], 1),
+        _cell(m["min_pair_distance"], 3),
+        _cell(m["min_obstacle_clearance"]),
+        f"{m['goal_switches']} / {m['obstacle_switches']}",
+        _cell(m["final_max_radius"], 1),
+    ]
+
+
+HEADER = [
+    "field",
+    "option",
+    "status",
+    "reached (robots)",
+    "centroid to goal",
+    "time to goal",
+    "min robot distance",
+    "min clearance",
+    "switches goal / obstacle",
+    "final radius",
+]
+
+
+def main() -> int:
+    """Print the table as an RST list-table (progress on stderr)."""
+    print(".. list-table::\n   :header-rows: 1\n")
+    rows = [HEADER]
+    for label, name, base in FIELDS:
+        for option, extra in OPTIONS.items():
+            start = time.perf_counter()
+            run = simulate(load_scenario(EXAMPLES / name, overrides=[*base, *extra]))
+            rows.append(row(label, option, run.metrics()))
+            print(f"{label} / {option}: {time.perf_counter() - start:.1f} s", file=sys.stderr)
+    for r in rows:
+        print("   * - " + "\n     - ".join(r))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
