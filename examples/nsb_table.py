@@ -40,7 +40,7 @@ FIELDS: list[tuple[str, str, list[str]]] = [
     ("obstacles, 10 robots", "obstacles.yaml", ["robots.count=10"]),
     ("obstacles, 40 robots", "obstacles.yaml", ["robots.count=40"]),
     ("behind, 20 robots", "behind.yaml", []),
-    ("behind, 1 robot", "behind.yaml", ["robots.init={positions: [[50, 50]]}"]),
+    ("behind, 1 robot", "behind.yaml", ["robots={init: {positions: [[50, 50]]}}"]),
     ("forest, 20 robots", "forest.yaml", []),
 ]
 

@@ -41,7 +41,7 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -53,16 +53,24 @@ from fuzzynsb.errors import ScenarioError
 from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, load_yaml
+from fuzzynsb.swarm.options import (
+    GOAL_TASKS,
+    NSBOptions,
+    check_coincident,
+    format_point,
+    key_locations,
+    read_flag,
+    read_nsb,
+    stability,
+)
 from fuzzynsb.swarm.overrides import apply_overrides
 
 __all__ = [
     "DEFAULT_BOX_SIZE",
-    "GOAL_TASKS",
     "MAX_MAGNITUDE",
     "MAX_ROBOTS",
     "Gains",
     "Goal",
-    "NSBOptions",
     "Obstacle",
     "Robots",
     "Scenario",
@@ -81,10 +89,7 @@ _INIT_KEYS = ("box", "positions")
 _OBSTACLE_KEYS = ("at", "safe_distance")
 _GOAL_KEYS = ("at", "tolerance", "task")
 _GAIN_KEYS = ("k_vo", "k_vg")
-_NSB_KEYS = ("hysteresis", "escape")
 _TIME_KEYS = ("dt", "steps", "save_every", "tol", "max_travel", "adaptive", "max_substeps")
-#: The goal tasks: each robot to the goal (the paper's) or the swarm's centroid to the goal.
-GOAL_TASKS = ("robots", "centroid")
 #: Default sub-step budget per ``dt`` step with ``time.adaptive``.
 _DEFAULT_SUBSTEPS = 1000
 
@@ -143,29 +148,6 @@ class Gains:
 
     k_vo: float
     k_vg: float
-
-
-@dataclass(frozen=True)
-class NSBOptions:
-    """Options of the NSB composition beyond the paper's (``docs/nsb.rst``).
-
-    Attributes
-    ----------
-    hysteresis:
-        Relative width ``h`` of the activation band: an obstacle task switches off only beyond
-        ``(1 + h)`` times its safe distance, a goal task back on only beyond ``(1 + h)`` times
-        the tolerance (0: the paper's switching).
-    escape:
-        Tangential escape of a robot whose goal velocity an obstacle projects (almost) away.
-    """
-
-    hysteresis: float = 0.0
-    escape: bool = False
-
-    @property
-    def paper(self) -> bool:
-        """Whether these are the paper's options (no hysteresis, no escape)."""
-        return self.hysteresis == 0.0 and not self.escape
 
 
 @dataclass(frozen=True)
@@ -232,7 +214,7 @@ class Scenario:
     gains: Gains
     time: TimeGrid
     data: Mapping[str, Any] = field(compare=False, repr=False)
-    nsb: NSBOptions = NSBOptions()
+    nsb: NSBOptions = field(default_factory=NSBOptions)
     locations: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def where(self, key: str) -> str:
@@ -404,27 +386,6 @@ def _goal(reader: Reader, raw: object, dim: int) -> Goal | None:
     return Goal(at=at, tolerance=tol, task=task)
 
 
-def _flag(reader: Reader, path: KeyPath, value: object) -> bool:
-    if not isinstance(value, bool):
-        raise reader.fail(path, f"got {value!r}", "true or false")
-    return value
-
-
-def _nsb(reader: Reader, raw: object) -> NSBOptions:
-    path: KeyPath = ("nsb",)
-    m = reader.mapping(path, {} if raw is None else raw, keys=_NSB_KEYS)
-    h = _number(
-        reader,
-        (*path, "hysteresis"),
-        m.get("hysteresis", 0.0),
-        at_least=0,
-        below=1,
-        expected="a number in [0, 1) (relative width of the activation band)",
-    )
-    escape = _flag(reader, (*path, "escape"), m.get("escape", False))
-    return NSBOptions(hysteresis=h, escape=escape)
-
-
 def _gains(reader: Reader, raw: object) -> Gains:
     path: KeyPath = ("gains",)
     m = reader.mapping(path, {} if raw is None else raw, keys=_GAIN_KEYS)
@@ -463,7 +424,7 @@ def _time(reader: Reader, raw: object, distance: float) -> TimeGrid:
         expected="a finite number >= 0 (0: never stop early)",
     )
     max_travel = _number(reader, (*path, "max_travel"), m.get("max_travel", distance), above=0)
-    adaptive = _flag(reader, (*path, "adaptive"), m.get("adaptive", False))
+    adaptive = read_flag(reader, (*path, "adaptive"), m.get("adaptive", False))
     max_sub = reader.integer(
         (*path, "max_substeps"), m.get("max_substeps", _DEFAULT_SUBSTEPS), minimum=1
     )
@@ -478,36 +439,12 @@ def _time(reader: Reader, raw: object, distance: float) -> TimeGrid:
     )
 
 
-def _fmt_point(x: Iterable[float]) -> str:
-    return "(" + ", ".join(f"{v:.6g}" for v in x) + ")"
-
-
-def _check_coincident(reader: Reader, robots: Robots, p: NDArray[np.float64]) -> None:
-    """Refuse two robots starting at the same point (eq. (8) has no direction there)."""
-    if len(p) < 2:
-        return
-    order = np.lexsort(p.T[::-1])
-    same = np.flatnonzero(np.all(p[order[1:]] == p[order[:-1]], axis=1))
-    if not same.size:
-        return
-    i, j = sorted((int(order[same[0]]), int(order[same[0] + 1])))
-    if robots.positions is not None:
-        where: KeyPath = ("robots", "init", "positions", j)
-        hint = "move one of them"
-    else:
-        where = ("robots", "init", "box")
-        hint = f"drawn in the box with seed {robots.seed}; change the seed or the box"
-    raise reader.fail(
-        where,
-        f"robots {i} and {j} both start at {_fmt_point(p[i])} ({hint})",
-        "distinct start positions (eq. (8) has no direction between coincident robots)",
-    )
-
-
 def _check_geometry(
     reader: Reader, robots: Robots, obstacles: tuple[Obstacle, ...], goal: Goal | None
 ) -> None:
-    _check_coincident(reader, robots, _initial_positions(robots))
+    check_coincident(
+        reader, _initial_positions(robots), explicit=robots.positions is not None, seed=robots.seed
+    )
     if not obstacles:
         return
     centers = np.array([o.at for o in obstacles], dtype=np.float64)
@@ -519,8 +456,8 @@ def _check_geometry(
             m = int(inside[0])
             raise reader.fail(
                 ("goal", "at"),
-                f"goal {_fmt_point(goal.at)} is {dist[m]:.6g} from obstacles[{m}] at "
-                f"{_fmt_point(obstacles[m].at)}, inside its safe distance {safe[m]:g}",
+                f"goal {format_point(goal.at)} is {dist[m]:.6g} from obstacles[{m}] at "
+                f"{format_point(obstacles[m].at)}, inside its safe distance {safe[m]:g}",
                 "a goal outside every obstacle's safe distance",
             )
     p = _initial_positions(robots)
@@ -538,34 +475,11 @@ def _check_geometry(
                 hint += "box or the obstacle, or change the seed"
             raise reader.fail(
                 where,
-                f"robot {i} starts at {_fmt_point(p[i])}, {dist[i]:.6g} from obstacles[{m}] at "
-                f"{_fmt_point(obstacles[m].at)}, inside its safe distance {safe[m]:g} "
+                f"robot {i} starts at {format_point(p[i])}, {dist[i]:.6g} from obstacles[{m}] at "
+                f"{format_point(obstacles[m].at)}, inside its safe distance {safe[m]:g} "
                 f"({inside.size} robot{'s' if inside.size > 1 else ''} inside); {hint}",
                 "every robot outside every obstacle's safe distance at the start",
             )
-
-
-def _stability(
-    reader: Reader, gains: Gains, grid: TimeGrid, *, obstacles: bool, goal: bool
-) -> None:
-    """Refuse gains that make one Euler step overshoot, for the tasks that exist.
-
-    With ``time.adaptive`` the sub-steps are short enough for the gains (``docs/nsb.rst``).
-    """
-    if grid.adaptive:
-        return
-    if obstacles and gains.k_vo * grid.dt <= -2.0:
-        raise reader.fail(
-            ("gains", "k_vo"),
-            f"k_vo * dt = {gains.k_vo * grid.dt:g}: the obstacle task overshoots and diverges",
-            "k_vo * dt > -2 (> -1 for no overshoot); use a smaller dt or |k_vo|",
-        )
-    if goal and gains.k_vg * grid.dt >= 2.0:
-        raise reader.fail(
-            ("gains", "k_vg"),
-            f"k_vg * dt = {gains.k_vg * grid.dt:g}: the goal task overshoots and diverges",
-            "k_vg * dt < 2 (< 1 for no overshoot); use a smaller dt or k_vg",
-        )
 
 
 def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenario:
@@ -608,11 +522,19 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
     obstacles = _obstacles(reader, top.get("obstacles"), robots.dim)
     goal = _goal(reader, top.get("goal"), robots.dim)
     gains = _gains(reader, top.get("gains"))
-    nsb = _nsb(reader, top.get("nsb"))
+    nsb = read_nsb(reader, top.get("nsb"))
     grid = _time(reader, top.get("time"), design.distance)
     _check_geometry(reader, robots, obstacles, goal)
     obstacle_task = bool(obstacles) or robots.safe_distance is not None
-    _stability(reader, gains, grid, obstacles=obstacle_task, goal=goal is not None)
+    stability(
+        reader,
+        gains.k_vo,
+        gains.k_vg,
+        grid.dt,
+        grid.adaptive,
+        obstacles=obstacle_task,
+        goal=goal is not None,
+    )
     resolved: dict[str, Any] = {
         "rules": rules_value,
         "robots": robots_resolved,
@@ -643,33 +565,8 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
         time=grid,
         data=resolved,
         nsb=nsb,
-        locations=_locations(reader),
+        locations=key_locations(reader),
     )
-
-
-#: Keys a run-time error may blame (:meth:`Scenario.where`).
-_BLAMED = (
-    ("rules",),
-    ("time", "dt"),
-    ("time", "max_travel"),
-    ("time", "max_substeps"),
-    ("time", "adaptive"),
-    ("gains", "k_vo"),
-    ("gains", "k_vg"),
-)
-
-
-def _locations(reader: Reader) -> dict[str, str]:
-    out = {}
-    for path in _BLAMED:
-        key = ".".join(str(k) for k in path)
-        if reader.is_overridden(path):
-            out[key] = "from --set"
-            continue
-        line = reader.lines.get(path)
-        name = "" if reader.source is None else f"{reader.source}, "
-        out[key] = f"{name}line {line}" if line is not None else "default"
-    return out
 
 
 def _apply(doc: YamlDocument, source: Path, overrides: Sequence[str]) -> tuple[Any, set[KeyPath]]:

@@ -378,9 +378,10 @@ def simulate(
         run = _fixed_steps(sc, p, velocity, after_step)
     p, k = run.positions, run.steps
     status = run.status
-    if state and goal is not None and state[-1].goal_active.any():
-        if run.converged or (centroid_goal[-1] > tol_goal and _stalled(centroid_goal, d)):
-            status = "deadlock"
+    goal_on = bool(state) and goal is not None and bool(state[-1].goal_active.any())
+    stalled = bool(centroid_goal) and centroid_goal[-1] > tol_goal and _stalled(centroid_goal, d)
+    if goal_on and (run.converged or stalled):
+        status = "deadlock"
     if frame_steps[-1] != k:
         frames.append(p.copy())
         frame_steps.append(k)
