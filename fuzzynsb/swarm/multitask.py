@@ -31,10 +31,12 @@ like :func:`fuzzynsb.swarm.nsb.nsb_velocity`, with four optional changes:
   not; the swarm velocity is still projected off every row. Without this the rear robot of a
   pair moving to the goal in line would hold the front one back, and a robot in the band could
   not leave the obstacle;
-* **tangential escape** (``escape``): a robot whose goal velocity points into an active
-  obstacle with a tangential part shorter than :data:`ESCAPE_RATIO` of its length (the goal
-  straight behind the obstacle, where :math:`N_o v_g` vanishes) gets an extra velocity of that
-  length along the obstacle's tangent (:func:`escape_velocity`), so it slides round.
+* **tangential escape** (``escape``): a robot whose lower-task velocity :math:`v_g + v_s`
+  points into an active obstacle with a tangential part shorter than :data:`ESCAPE_RATIO` of
+  its length (the goal, or the swarm, straight behind the obstacle, where the projection
+  leaves almost nothing) gets an extra velocity of that length along the obstacle's tangent
+  (:func:`escape_velocity`), so it slides round. It is added to :math:`v_g` and projected with
+  it: orthogonal to the obstacle's row, it passes :math:`N_o` unless robot-robot rows block it.
 
 With all options off it returns exactly :func:`~fuzzynsb.swarm.nsb.nsb_velocity`'s result,
 which :mod:`fuzzynsb.swarm.simulate` then calls instead.
@@ -50,8 +52,8 @@ Examples
 [[-0.5, 0.0]]
 >>> slide = multitask_velocity(p, zero, 10.0, obstacles=o, safe_distances=np.array([20.5]),
 ...                            goal=g, k_vg=0.02, escape=True)
->>> np.round(slide.velocity, 3).tolist()  # plus 0.2 * |v_g| = 0.48 round the obstacle
-[[-0.5, 0.48]]
+>>> np.round(slide.velocity, 3).tolist()  # plus 0.2 * |v_g| = 0.48, counter-clockwise round
+[[-0.5, -0.48]]
 """
 
 from __future__ import annotations
@@ -69,8 +71,8 @@ from fuzzynsb.swarm.safety import neighbour_rows
 
 __all__ = ["ESCAPE_RATIO", "escape_velocity", "multitask_velocity"]
 
-#: Tangential fraction of :math:`v_g` below which the escape acts, and its speed relative to
-#: :math:`\lVert v_g\rVert` (0.2: within about :math:`11.5°` of straight behind an obstacle).
+#: Tangential fraction of the lower-task velocity below which the escape acts, and its speed
+#: relative to that velocity (0.2: within about :math:`11.5°` of straight behind an obstacle).
 ESCAPE_RATIO = 0.2
 
 
@@ -79,17 +81,18 @@ def escape_velocity(
 ) -> NDArray[np.float64]:
     """Tangential escape velocities round obstacles straight in front of the goal.
 
-    For every robot whose goal velocity :math:`v_g` points into an active obstacle row
+    ``v_g`` is the velocity to get past (:func:`multitask_velocity` passes
+    :math:`v_g + v_s`). For every robot whose ``v_g`` points into an active obstacle row
     :math:`r` (:math:`r \\cdot v_g < 0`) with a tangential part shorter than
     :data:`ESCAPE_RATIO` :math:`\\lVert v_g\\rVert`, a velocity of length
     :data:`ESCAPE_RATIO` :math:`\\lVert v_g\\rVert` perpendicular to :math:`r`, on the side of
     the tangential part (counter-clockwise in 2-D when it vanishes; the first such obstacle
-    counts). It is added unprojected, and it is orthogonal to :math:`r`, so it does not move the
-    robot along the obstacle row. In 1-D there is no way round: zeros.
+    counts). It is orthogonal to :math:`r`, so it does not move the robot along the obstacle
+    row. In 1-D there is no way round: zeros.
 
     >>> import numpy as np
     >>> escape_velocity(np.array([[[-1.0, 0.0]]]), np.array([[2.0, 0.0]])).tolist()
-    [[-0.0, 0.4]]
+    [[-0.0, -0.4]]
     """
     n_rob, _, dim = obstacle_rows.shape
     out = np.zeros((n_rob, dim))
@@ -270,7 +273,11 @@ def multitask_velocity(
         # inequality tasks (module docstring): release the rows the lower tasks already satisfy
         along = np.einsum("imk,ik->im", rows, v_g)
         free = releasable[None, :] & (along >= float(k_vo) * errors)
-    task = _Tasks(v_g=v_g, v_s=v_s, g_hat=g_hat, centroid=centroid, goal_on=bool(goal_active.any()))
+    # the escape joins the goal velocity, so the robot-robot rows still project it
+    v_e = escape_velocity(rows[:, : obs_active.shape[1]], v_g + v_s) if escape else 0.0
+    task = _Tasks(
+        v_g=v_g + v_e, v_s=v_s, g_hat=g_hat, centroid=centroid, goal_on=bool(goal_active.any())
+    )
     for _ in range(_RELEASE_PASSES):
         velocity, v_o, swarm_off = _compose(
             np.where(free[:, :, None], 0.0, rows),
@@ -280,8 +287,6 @@ def multitask_velocity(
             k_vo=k_vo,
             rcond=rcond,
         )
-        if escape:
-            velocity = velocity + escape_velocity(rows[:, : obs_active.shape[1]], v_g)
         # a released row that the composed velocity would violate is taken back
         bad = free & (np.einsum("imk,ik->im", rows, velocity) < float(k_vo) * errors)
         if not bad.any():
