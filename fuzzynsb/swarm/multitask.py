@@ -66,7 +66,13 @@ from numpy.typing import NDArray
 from fuzzynsb.errors import InputError
 from fuzzynsb.swarm.activation import goal_on, hysteresis_obstacle_rows
 from fuzzynsb.swarm.dynamics import ForceFunction, pair_field
-from fuzzynsb.swarm.nsb import DEFAULT_RCOND, NULL_RCOND, NSBVelocity, gram_pinv
+from fuzzynsb.swarm.nsb import (
+    DEFAULT_RCOND,
+    NSBVelocity,
+    gram_pinv,
+    null_projector,
+    stack_velocity,
+)
 from fuzzynsb.swarm.safety import neighbour_rows
 
 __all__ = ["ESCAPE_RATIO", "escape_velocity", "multitask_velocity"]
@@ -158,11 +164,8 @@ def _compose(
     v_o = np.zeros_like(v_s)
     t = v_g.copy()
     if busy.size:
-        jo = rows[busy]
-        gram_plus, proj_o = gram_pinv(jo, rcond=rcond)
-        rhs = np.einsum("bmi,bm->bi", jo, errors[busy])
-        v_o[busy] = float(k_vo) * np.einsum("bij,bj->bi", gram_plus, rhs)
-        t[busy] = np.einsum("bij,bj->bi", eye[None] - proj_o, v_g[busy])
+        v_o[busy], n_o = stack_velocity(rows[busy], errors[busy], k_vo, rcond=rcond)
+        t[busy] = np.einsum("bij,bj->bi", n_o, v_g[busy])
     near = np.flatnonzero(np.any(all_rows != 0, axis=(1, 2))) if all_rows.size else np.zeros(0, int)
     if task.centroid:
         n_s = np.broadcast_to(eye, (n_rob, dim, dim)).copy()
@@ -177,9 +180,7 @@ def _compose(
     swarm_term = v_s - g_hat * np.einsum("ij,ij->i", g_hat, v_s)[:, None]
     off = dim == 1 and task.goal_on
     if near.size:
-        jog = np.concatenate([all_rows[near], g_hat[near][:, None, :]], axis=1)
-        _, proj_og = gram_pinv(jog, rcond=NULL_RCOND)
-        n_og = eye[None] - proj_og
+        n_og = null_projector(np.concatenate([all_rows[near], g_hat[near][:, None, :]], axis=1))
         swarm_term[near] = np.einsum("bij,bj->bi", n_og, v_s[near])
         off = off or bool(np.any(np.all(np.abs(n_og) < 1e-12, axis=(1, 2))))
     return v_o + t + swarm_term, v_o, off
@@ -210,8 +211,9 @@ def multitask_velocity(
 
     Parameters
     ----------
-    positions, force, distance, obstacles, safe_distances, goal, goal_tolerance, k_vo, k_vg,
-    chunk, rcond, workers:
+    positions, force, distance, obstacles, safe_distances, goal:
+        As :func:`fuzzynsb.swarm.nsb.nsb_velocity`.
+    goal_tolerance, k_vo, k_vg, chunk, rcond, workers:
         As :func:`fuzzynsb.swarm.nsb.nsb_velocity`.
     goal_task:
         ``"robots"`` (every robot to the goal) or ``"centroid"`` (the centroid to the goal).

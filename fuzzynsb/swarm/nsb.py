@@ -96,8 +96,10 @@ __all__ = [
     "NSBVelocity",
     "gram_pinv",
     "nsb_velocity",
+    "null_projector",
     "obstacle_rows",
     "pinv_and_null_projector",
+    "stack_velocity",
 ]
 
 #: Default relative cut-off for singular values of the obstacle stack :math:`J_o` (for
@@ -173,6 +175,45 @@ def pinv_and_null_projector(
     pinv = np.einsum("bij,bmj->bim", gram_plus, j)
     eye = np.eye(j.shape[2])
     return pinv, eye[None, :, :] - proj
+
+
+def stack_velocity(
+    jac: NDArray[np.float64], errors: NDArray[np.float64], k_vo: float, *, rcond: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Top-priority task of stacked rows: :math:`v_o = k_{vo} J^{+}\\tilde\\sigma` and :math:`N_o`.
+
+    Parameters
+    ----------
+    jac:
+        Rows, shape ``(B, m, n)`` (zero rows are inactive).
+    errors:
+        Their errors :math:`\\tilde\\sigma`, shape ``(B, m)``.
+    k_vo, rcond:
+        Gain and singular-value cut-off (:func:`gram_pinv`).
+
+    Returns
+    -------
+    v_o:
+        Shape ``(B, n)``.
+    null_projector:
+        :math:`I - J^{+}J`, shape ``(B, n, n)``.
+
+    >>> import numpy as np
+    >>> v, n_o = stack_velocity(np.array([[[1.0, 0.0]]]), np.array([[-2.0]]), -1.0, rcond=0.05)
+    >>> v.tolist(), n_o[0].tolist()
+    ([[2.0, -0.0]], [[0.0, 0.0], [0.0, 1.0]])
+    """
+    gram_plus, proj = gram_pinv(jac, rcond=rcond)
+    rhs = np.einsum("bmi,bm->bi", jac, errors)
+    v_o = float(k_vo) * np.einsum("bij,bj->bi", gram_plus, rhs)
+    return v_o, np.eye(jac.shape[2])[None] - proj
+
+
+def null_projector(jac: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:math:`I - J^{+}J` of stacked rows ``(B, m, n)`` at the rank cut-off :data:`NULL_RCOND`."""
+    _, proj = gram_pinv(jac, rcond=NULL_RCOND)
+    out: NDArray[np.float64] = np.eye(jac.shape[2])[None] - proj
+    return out
 
 
 def obstacle_rows(
@@ -287,7 +328,6 @@ def nsb_velocity(
         raise InputError(f"positions must be (N, n), got {p.shape}", key="positions")
     n_rob, dim = p.shape
     v_s, smin = pair_field(p, force, distance, chunk=chunk, workers=workers)
-    eye = np.eye(dim)
 
     if goal is not None:
         g = np.asarray(goal, dtype=np.float64).reshape(dim)
@@ -319,13 +359,8 @@ def nsb_velocity(
     busy = np.flatnonzero(obs_active.any(axis=1)) if obs_active.size else np.zeros(0, int)
     if busy.size:
         jo = rows[busy]
-        gram_plus, proj_o = gram_pinv(jo, rcond=rcond)
-        rhs = np.einsum("bmi,bm->bi", jo, errors[busy])
-        vo_b = float(k_vo) * np.einsum("bij,bj->bi", gram_plus, rhs)
-        n_o = eye[None] - proj_o
-        jog = np.concatenate([jo, g_hat[busy][:, None, :]], axis=1)
-        _, proj_og = gram_pinv(jog, rcond=NULL_RCOND)
-        n_og = eye[None] - proj_og
+        vo_b, n_o = stack_velocity(jo, errors[busy], k_vo, rcond=rcond)
+        n_og = null_projector(np.concatenate([jo, g_hat[busy][:, None, :]], axis=1))
         v_o[busy] = vo_b
         velocity[busy] = (
             vo_b

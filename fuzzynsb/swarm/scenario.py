@@ -337,14 +337,7 @@ def _robots(reader: Reader, raw: object) -> tuple[Robots, dict[str, Any]]:
             above=0,
             expected="a number > 0 (robot-robot safe distance), or null",
         )
-    robots = Robots(
-        count=count,
-        dim=dim,
-        seed=seed,
-        box=box,
-        positions=positions,
-        safe_distance=safe_distance,
-    )
+    robots = Robots(count, dim, seed, box, positions, safe_distance)
     resolved: dict[str, Any] = {"count": count, "dim": dim, "seed": seed}
     if safe_distance is not None:
         resolved["safe_distance"] = safe_distance

@@ -283,41 +283,31 @@ def simulate(
 
     def evaluate(q: NDArray[np.float64], k: int) -> NSBVelocity:
         last = state.pop() if state else None
-        if options:
+        common: dict[str, Any] = {
+            "obstacles": centers,
+            "safe_distances": safe,
+            "goal": goal,
+            "goal_tolerance": tol_goal,
+            "k_vo": sc.gains.k_vo,
+            "k_vg": sc.gains.k_vg,
+            "chunk": chunk,
+            "rcond": rcond,
+            "workers": workers,
+        }
+        if not options:
+            r = nsb_velocity(q, design.force, d, **common)
+        else:
             r = multitask_velocity(
                 q,
                 design.force,
                 d,
-                obstacles=centers,
-                safe_distances=safe,
-                goal=goal,
-                goal_tolerance=tol_goal,
                 goal_task="robots" if sc.goal is None else sc.goal.task,
-                k_vo=sc.gains.k_vo,
-                k_vg=sc.gains.k_vg,
                 robot_safe_distance=sc.robots.safe_distance,
                 hysteresis=sc.nsb.hysteresis,
                 escape=sc.nsb.escape,
                 previous_obstacle=None if last is None else last.obstacle_active,
                 previous_goal=None if last is None else last.goal_active,
-                chunk=chunk,
-                rcond=rcond,
-                workers=workers,
-            )
-        else:
-            r = nsb_velocity(
-                q,
-                design.force,
-                d,
-                obstacles=centers,
-                safe_distances=safe,
-                goal=goal,
-                goal_tolerance=tol_goal,
-                k_vo=sc.gains.k_vo,
-                k_vg=sc.gains.k_vg,
-                chunk=chunk,
-                rcond=rcond,
-                workers=workers,
+                **common,
             )
         if not np.all(np.isfinite(r.v_s)) and np.all(np.isfinite(q)):
             raise SimulationError(

@@ -149,12 +149,6 @@ def substep_euler(
         steps += 1
         if after_step is not None:
             after_step(steps, p)
-    run = AggregationRun(
-        positions=p,
-        steps=steps,
-        time=steps * dt,
-        converged=converged,
-        status="converged" if converged else "max-steps",
-        max_speed=grid_speed,
-    )
+    status = "converged" if converged else "max-steps"
+    run = AggregationRun(p, steps, steps * dt, converged, status, grid_speed)
     return run, SubstepCount(total=total, most=most)

@@ -17,21 +17,18 @@ from fuzzynsb.swarm.activation import hysteresis_obstacle_rows
 from fuzzynsb.swarm.multitask import multitask_velocity
 from fuzzynsb.swarm.nsb import nsb_velocity, obstacle_rows
 from fuzzynsb.swarm.safety import neighbour_rows
-from fuzzynsb.swarm.scenario import Scenario, load_scenario
+from fuzzynsb.swarm.scenario import load_scenario
 from fuzzynsb.swarm.simulate import simulate
 from tests.reference import euler
+from tests.swarm.test_simulate import A, U, scenario
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-U = [-10.0, -6.0, -3.0, 0.0, 10.0, 25.0, 50.0]
-A = [-1.0, -0.6, -0.3, 0.0, 0.2, 0.5, 1.0]
-RULES = f"distance: 10\npartition: {{u: {U}, a: {A}}}\n"
 
 
-def scenario(tmp_path: Path, text: str, overrides: list[str] | None = None) -> Scenario:
-    (tmp_path / "rules.yaml").write_text(RULES)
-    path = tmp_path / "scenario.yaml"
-    path.write_text("rules: rules.yaml\n" + text)
-    return load_scenario(path, overrides=overrides or [])
+def obstacle_lines(centres: list[np.ndarray] | np.ndarray, safe: float) -> str:
+    """The ``obstacles:`` section of a scenario for these centres (empty for none)."""
+    items = [f"  - {{at: {list(map(float, c))}, safe_distance: {safe}}}\n" for c in centres]
+    return ("obstacles:\n" if items else "") + "".join(items)
 
 
 def largest_step(frames: np.ndarray) -> float:
@@ -110,10 +107,7 @@ def test_safe_distance_respected_up_to_one_step(
     centres = rng.uniform(60, 140, (n_obstacles, 2))
     text = (
         f"robots: {{init: {{positions: {start.tolist()}}}, safe_distance: {safe}}}\n"
-        + "".join(
-            ("obstacles:\n" if m == 0 else "") + f"  - {{at: {c.tolist()}, safe_distance: 10}}\n"
-            for m, c in enumerate(centres)
-        )
+        + obstacle_lines(centres, 10)
         + "goal: {at: [200, 200], tolerance: 10}\n"
         + "gains: {k_vo: -1.0, k_vg: 0.05}\n"
         + "time: {dt: 0.05, steps: 250, save_every: 1, tol: 0}\n"
@@ -189,10 +183,7 @@ def test_centroid_goal_reached_when_reachable(
             centres.append(c)
     text = (
         f"robots: {{count: {robots}, seed: {seed}, init: {{box: [[0, 0], [30, 30]]}}}}\n"
-        + "".join(
-            ("obstacles:\n" if m == 0 else "") + f"  - {{at: {c.tolist()}, safe_distance: 15}}\n"
-            for m, c in enumerate(centres)
-        )
+        + obstacle_lines(centres, 15)
         + "goal: {at: [300, 300], tolerance: 3, task: centroid}\n"
         + "nsb: {hysteresis: 0.2, escape: true}\n"
         + "gains: {k_vo: -1.0, k_vg: 0.2}\n"
