@@ -15,6 +15,13 @@ goal, the NSB gains and the time grid. Every key is documented in ``docs/scenari
     gains: {k_vo: -1.0, k_vg: 0.02}
     time: {dt: 0.05, steps: 5000}
 
+Optional NSB options (``docs/nsb.rst``), all off by default (the paper's composition)::
+
+    robots: {safe_distance: 3}         # robot-robot safety task
+    goal: {task: centroid}             # the swarm's centroid to the goal (default: robots)
+    nsb: {hysteresis: 0.2, escape: true}
+    time: {adaptive: true, max_substeps: 1000}
+
 ``--set KEY=VALUE`` overrides (:mod:`fuzzynsb.swarm.overrides`) are applied to the parsed
 document before validation, so they are validated exactly like the file. Every value is read by
 :class:`fuzzynsb.io.validate.Reader`; every problem raises
@@ -34,7 +41,7 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -47,6 +54,16 @@ from fuzzynsb.formats import load_design
 from fuzzynsb.fuzzy.design import Design
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, load_yaml
+from fuzzynsb.swarm.options import (
+    GOAL_TASKS,
+    NSBOptions,
+    check_coincident,
+    format_point,
+    key_locations,
+    read_flag,
+    read_nsb,
+    stability,
+)
 from fuzzynsb.swarm.overrides import apply_overrides
 
 __all__ = [
@@ -67,13 +84,15 @@ DEFAULT_BOX_SIZE = 100.0
 #: Default number of saved frames (``time.save_every`` defaults to ``steps // this``).
 _DEFAULT_FRAMES = 200
 
-_TOP_KEYS = ("rules", "distance", "robots", "obstacles", "goal", "gains", "time")
-_ROBOT_KEYS = ("count", "dim", "init", "seed")
+_TOP_KEYS = ("rules", "distance", "robots", "obstacles", "goal", "gains", "nsb", "time")
+_ROBOT_KEYS = ("count", "dim", "init", "seed", "safe_distance")
 _INIT_KEYS = ("box", "positions")
 _OBSTACLE_KEYS = ("at", "safe_distance")
-_GOAL_KEYS = ("at", "tolerance")
+_GOAL_KEYS = ("at", "tolerance", "task")
 _GAIN_KEYS = ("k_vo", "k_vg")
-_TIME_KEYS = ("dt", "steps", "save_every", "tol", "max_travel")
+_TIME_KEYS = ("dt", "steps", "save_every", "tol", "max_travel", "adaptive", "max_substeps")
+#: Default sub-step budget per ``dt`` step with ``time.adaptive``.
+_DEFAULT_SUBSTEPS = 1000
 
 
 # --------------------------------------------------------------------------- dataclasses
@@ -91,6 +110,8 @@ class Robots:
         ``(low, high)`` corners of the uniform initial box, or ``None`` with explicit positions.
     positions:
         Explicit initial positions, or ``None`` for a random box.
+    safe_distance:
+        Robot-robot safe distance of the safety task, or ``None`` (no safety task, the paper's).
     """
 
     count: int
@@ -98,6 +119,7 @@ class Robots:
     seed: int
     box: tuple[tuple[float, ...], tuple[float, ...]] | None
     positions: tuple[tuple[float, ...], ...] | None = field(default=None, repr=False)
+    safe_distance: float | None = None
 
 
 @dataclass(frozen=True)
@@ -110,10 +132,15 @@ class Obstacle:
 
 @dataclass(frozen=True)
 class Goal:
-    """The goal point; the goal task is off within ``tolerance`` of it."""
+    """The goal point; the goal task is off within ``tolerance`` of it.
+
+    ``task`` is ``"robots"`` (every robot to the goal, the paper's) or ``"centroid"`` (the
+    swarm's centroid to the goal).
+    """
 
     at: tuple[float, ...]
     tolerance: float
+    task: str = "robots"
 
 
 @dataclass(frozen=True)
@@ -139,7 +166,12 @@ class TimeGrid:
     tol:
         Stop early when every robot is slower than ``tol * d`` (0 disables).
     max_travel:
-        Largest distance a robot may move in one step before the run stops with an error.
+        Largest distance a robot may move in one step before the run stops with an error (with
+        ``adaptive``: in one sub-step).
+    adaptive:
+        Split a step that would move a robot farther than ``max_travel`` into sub-steps.
+    max_substeps:
+        Largest number of sub-steps of one ``dt`` step (``adaptive`` only).
     """
 
     dt: float
@@ -147,6 +179,8 @@ class TimeGrid:
     save_every: int
     tol: float
     max_travel: float
+    adaptive: bool = False
+    max_substeps: int = _DEFAULT_SUBSTEPS
 
 
 @dataclass(frozen=True)
@@ -166,6 +200,10 @@ class Scenario:
     data:
         The resolved document (after ``--set`` overrides, with defaults filled in), as plain
         JSON-compatible Python objects.
+    nsb:
+        The NSB options (``nsb`` section).
+    locations:
+        ``key -> "file, line n"`` (or ``"--set"``) of the keys a run-time error may blame.
     """
 
     path: Path | None
@@ -177,6 +215,13 @@ class Scenario:
     gains: Gains
     time: TimeGrid
     data: Mapping[str, Any] = field(compare=False, repr=False)
+    nsb: NSBOptions = field(default_factory=NSBOptions)
+    locations: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
+
+    def where(self, key: str) -> str:
+        """``"key (file, line n)"`` for run-time errors that blame a scenario key."""
+        loc = self.locations.get(key)
+        return f"{key} ({loc})" if loc else key
 
     @property
     def dim(self) -> int:
@@ -284,8 +329,19 @@ def _robots(reader: Reader, raw: object) -> tuple[Robots, dict[str, Any]]:
                     f"count {given} but {count} positions are given",
                     "the number of robots.init.positions (or omit count)",
                 )
-    robots = Robots(count=count, dim=dim, seed=seed, box=box, positions=positions)
+    safe_distance: float | None = None
+    if m.get("safe_distance") is not None:
+        safe_distance = _number(
+            reader,
+            (*path, "safe_distance"),
+            m["safe_distance"],
+            above=0,
+            expected="a number > 0 (robot-robot safe distance), or null",
+        )
+    robots = Robots(count, dim, seed, box, positions, safe_distance)
     resolved: dict[str, Any] = {"count": count, "dim": dim, "seed": seed}
+    if safe_distance is not None:
+        resolved["safe_distance"] = safe_distance
     if box is not None:
         resolved["init"] = {"box": [list(box[0]), list(box[1])]}
     else:
@@ -320,7 +376,8 @@ def _goal(reader: Reader, raw: object, dim: int) -> Goal | None:
         raise reader.missing((*path, "at"), "the goal point")
     at = _point(reader, (*path, "at"), m["at"], dim)
     tol = _number(reader, (*path, "tolerance"), m.get("tolerance", 0.0), at_least=0)
-    return Goal(at=at, tolerance=tol)
+    task = reader.choice((*path, "task"), m.get("task", "robots"), GOAL_TASKS)
+    return Goal(at=at, tolerance=tol, task=task)
 
 
 def _gains(reader: Reader, raw: object) -> Gains:
@@ -361,16 +418,27 @@ def _time(reader: Reader, raw: object, distance: float) -> TimeGrid:
         expected="a finite number >= 0 (0: never stop early)",
     )
     max_travel = _number(reader, (*path, "max_travel"), m.get("max_travel", distance), above=0)
-    return TimeGrid(dt=dt, steps=steps, save_every=save_every, tol=tol, max_travel=max_travel)
-
-
-def _fmt_point(x: Iterable[float]) -> str:
-    return "(" + ", ".join(f"{v:.6g}" for v in x) + ")"
+    adaptive = read_flag(reader, (*path, "adaptive"), m.get("adaptive", False))
+    max_sub = reader.integer(
+        (*path, "max_substeps"), m.get("max_substeps", _DEFAULT_SUBSTEPS), minimum=1
+    )
+    return TimeGrid(
+        dt=dt,
+        steps=steps,
+        save_every=save_every,
+        tol=tol,
+        max_travel=max_travel,
+        adaptive=adaptive,
+        max_substeps=max_sub,
+    )
 
 
 def _check_geometry(
     reader: Reader, robots: Robots, obstacles: tuple[Obstacle, ...], goal: Goal | None
 ) -> None:
+    check_coincident(
+        reader, _initial_positions(robots), explicit=robots.positions is not None, seed=robots.seed
+    )
     if not obstacles:
         return
     centers = np.array([o.at for o in obstacles], dtype=np.float64)
@@ -382,8 +450,8 @@ def _check_geometry(
             m = int(inside[0])
             raise reader.fail(
                 ("goal", "at"),
-                f"goal {_fmt_point(goal.at)} is {dist[m]:.6g} from obstacles[{m}] at "
-                f"{_fmt_point(obstacles[m].at)}, inside its safe distance {safe[m]:g}",
+                f"goal {format_point(goal.at)} is {dist[m]:.6g} from obstacles[{m}] at "
+                f"{format_point(obstacles[m].at)}, inside its safe distance {safe[m]:g}",
                 "a goal outside every obstacle's safe distance",
             )
     p = _initial_positions(robots)
@@ -401,26 +469,11 @@ def _check_geometry(
                 hint += "box or the obstacle, or change the seed"
             raise reader.fail(
                 where,
-                f"robot {i} starts at {_fmt_point(p[i])}, {dist[i]:.6g} from obstacles[{m}] at "
-                f"{_fmt_point(obstacles[m].at)}, inside its safe distance {safe[m]:g} "
+                f"robot {i} starts at {format_point(p[i])}, {dist[i]:.6g} from obstacles[{m}] at "
+                f"{format_point(obstacles[m].at)}, inside its safe distance {safe[m]:g} "
                 f"({inside.size} robot{'s' if inside.size > 1 else ''} inside); {hint}",
                 "every robot outside every obstacle's safe distance at the start",
             )
-
-
-def _stability(reader: Reader, gains: Gains, grid: TimeGrid) -> None:
-    if gains.k_vo * grid.dt <= -2.0:
-        raise reader.fail(
-            ("gains", "k_vo"),
-            f"k_vo * dt = {gains.k_vo * grid.dt:g}: the obstacle task overshoots and diverges",
-            "k_vo * dt > -2 (> -1 for no overshoot); use a smaller dt or |k_vo|",
-        )
-    if gains.k_vg * grid.dt >= 2.0:
-        raise reader.fail(
-            ("gains", "k_vg"),
-            f"k_vg * dt = {gains.k_vg * grid.dt:g}: the goal task overshoots and diverges",
-            "k_vg * dt < 2 (< 1 for no overshoot); use a smaller dt or k_vg",
-        )
 
 
 def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenario:
@@ -467,23 +520,38 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
     obstacles = _obstacles(reader, top.get("obstacles"), robots.dim)
     goal = _goal(reader, top.get("goal"), robots.dim)
     gains = _gains(reader, top.get("gains"))
+    nsb = read_nsb(reader, top.get("nsb"))
     grid = _time(reader, top.get("time"), design.distance)
     _check_geometry(reader, robots, obstacles, goal)
-    _stability(reader, gains, grid)
+    obstacle_task = bool(obstacles) or robots.safe_distance is not None
+    stability(
+        reader,
+        gains.k_vo,
+        gains.k_vg,
+        grid.dt,
+        grid.adaptive,
+        obstacles=obstacle_task,
+        goal=goal is not None,
+    )
     resolved: dict[str, Any] = {
         "rules": rules_value,
         "robots": robots_resolved,
         "obstacles": [{"at": list(o.at), "safe_distance": o.safe_distance} for o in obstacles],
         "goal": None if goal is None else {"at": list(goal.at), "tolerance": goal.tolerance},
         "gains": {"k_vo": gains.k_vo, "k_vg": gains.k_vg},
+        "nsb": {"hysteresis": nsb.hysteresis, "escape": nsb.escape},
         "time": {
             "dt": grid.dt,
             "steps": grid.steps,
             "save_every": grid.save_every,
             "tol": grid.tol,
             "max_travel": grid.max_travel,
+            "adaptive": grid.adaptive,
+            "max_substeps": grid.max_substeps,
         },
     }
+    if goal is not None and goal.task != "robots":
+        resolved["goal"]["task"] = goal.task
     return Scenario(
         path=source,
         rules=rules_path,
@@ -494,6 +562,8 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
         gains=gains,
         time=grid,
         data=resolved,
+        nsb=nsb,
+        locations=key_locations(reader),
     )
 
 
