@@ -15,12 +15,17 @@ to one (the command line's ``main`` uses nothing else):
   invalid input (:class:`InputError`, :class:`RuleFileError`, :class:`ScenarioError`, and
   argparse's usage errors), a simulation that cannot go on (:class:`SimulationError`) or a
   solver failure (:class:`OptimizationError`);
-* :data:`EXIT_INTERRUPTED` (130) -- interrupted with Ctrl-C.
+* :data:`EXIT_INTERRUPTED` (130) -- interrupted with Ctrl-C;
+* :data:`EXIT_BROKEN_PIPE` (141) -- the reader of the output went away (``| head``): 128 +
+  SIGPIPE, as shells report a program ended by a closed pipe. Not a negative result.
+
+An output path that cannot be written is an :class:`OutputError`, and an input over one of the
+resource limits of :mod:`fuzzynsb.io.limits` a :class:`LimitError`: both are input errors (2).
 
 >>> exit_code(ScenarioError("bad")), exit_code(OptimizationError("solver failed"))
 (2, 2)
->>> exit_code(KeyboardInterrupt())
-130
+>>> exit_code(KeyboardInterrupt()), exit_code(BrokenPipeError())
+(130, 141)
 """
 
 from __future__ import annotations
@@ -29,12 +34,15 @@ from pathlib import Path
 from typing import ClassVar, Final
 
 __all__ = [
+    "EXIT_BROKEN_PIPE",
     "EXIT_ERROR",
     "EXIT_INTERRUPTED",
     "EXIT_NEGATIVE",
     "FuzzyNSBError",
     "InputError",
+    "LimitError",
     "OptimizationError",
+    "OutputError",
     "RuleFileError",
     "ScenarioError",
     "SimulationError",
@@ -47,6 +55,8 @@ EXIT_NEGATIVE: Final = 1
 EXIT_ERROR: Final = 2
 #: Interrupted (Ctrl-C): 128 + SIGINT, as shells report it.
 EXIT_INTERRUPTED: Final = 130
+#: The output pipe was closed by its reader: 128 + SIGPIPE, as shells report it.
+EXIT_BROKEN_PIPE: Final = 141
 
 
 class FuzzyNSBError(Exception):
@@ -116,6 +126,18 @@ class ScenarioError(InputError):
     """An invalid ``scenario.yaml`` file or ``--set`` override."""
 
 
+class OutputError(InputError):
+    """An output path that cannot be written (wrong kind, read-only, full; exit 2)."""
+
+
+class LimitError(InputError):
+    """A valid input whose run would exceed a resource limit (memory or work; exit 2).
+
+    The message gives the estimate, the limit and how to go further (see
+    :mod:`fuzzynsb.io.limits`).
+    """
+
+
 class SimulationError(FuzzyNSBError, RuntimeError):
     """A simulation that cannot go on (non-finite state, a step that moves too far).
 
@@ -162,5 +184,5 @@ def exit_code(exc: BaseException) -> int:
     if isinstance(exc, KeyboardInterrupt):
         return EXIT_INTERRUPTED
     if isinstance(exc, BrokenPipeError):
-        return EXIT_NEGATIVE
+        return EXIT_BROKEN_PIPE
     raise TypeError(f"no exit code for {type(exc).__name__}")

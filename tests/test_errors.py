@@ -41,7 +41,7 @@ def test_every_error_exits_2(exc: FuzzyNSBError) -> None:
 
 def test_other_exceptions() -> None:
     assert exit_code(KeyboardInterrupt()) == 130
-    assert exit_code(BrokenPipeError()) == 1
+    assert exit_code(BrokenPipeError()) == 141
     with pytest.raises(TypeError, match="no exit code for ZeroDivisionError"):
         exit_code(ZeroDivisionError())
 

@@ -3,16 +3,20 @@
 Each subcommand lives in its own module under :mod:`fuzzynsb.cli` and exposes
 ``register(subparsers)``, which adds its parser with :func:`fuzzynsb.cli.commands.add_command`
 (that module holds every command's help texts) and so sets ``func`` (a callable taking the
-parsed namespace and returning an exit code). The CLI may import every other subpackage; nothing
+parsed namespace and returning an exit code). A command's module is imported only when that
+command is parsed (or its help or the documentation needs its arguments): ``fuzzynsb --help``
+imports neither numpy nor any command. The CLI may import every other subpackage; nothing
 imports it. Exit codes are shared by every command and defined in :mod:`fuzzynsb.errors`
 (:func:`fuzzynsb.errors.exit_code`):
 
 * 0 -- success;
 * 1 -- a valid input whose result is negative (a design violating eq. (4), a bound not proved,
   an infeasible optimisation);
-* 2 -- invalid input (the message names the file, line, key and what was expected), a run that
+* 2 -- invalid input (the message names the file, line, key and what was expected), a usage
+  error, an input over a resource limit, an output path that cannot be written, a run that
   cannot go on, or a solver failure: one error line, no traceback;
-* 130 -- interrupted.
+* 130 -- interrupted (Ctrl-C): nothing of the run is left behind;
+* 141 -- the reader of the output went away (``fuzzynsb ... | head``): quietly, no message.
 """
 
 from __future__ import annotations
@@ -20,40 +24,91 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
+import threading
 from collections.abc import Sequence
+from types import FrameType
+from typing import Any, NoReturn
 
 from fuzzynsb import __version__
 from fuzzynsb.cli.commands import COMMAND_TEXT
-from fuzzynsb.errors import EXIT_ERROR, FuzzyNSBError, exit_code
+from fuzzynsb.errors import EXIT_ERROR, EXIT_INTERRUPTED, FuzzyNSBError, exit_code
+from fuzzynsb.io.atomic import discard_staging
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMANDS: tuple[str, ...] = tuple(COMMAND_TEXT)
 
+#: Seconds between Ctrl-C and a forced exit if the run does not unwind by itself.
+INTERRUPT_GRACE = 1.0
+
 
 class _Parser(argparse.ArgumentParser):
-    """An argparse parser whose usage errors exit with code 2 and no traceback (argparse's own)."""
+    """An argparse parser whose usage errors are one line on stderr and exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        text = " ".join(message.split())
+        self.exit(EXIT_ERROR, f"{self.prog}: error: {text} (see {self.prog} --help)\n")
+
+
+class _CommandParser(_Parser):
+    """A subcommand's parser whose arguments are added when first needed.
+
+    The command's module (``fuzzynsb.cli.<name>``) is imported, and its ``register`` run
+    against this parser, the first time anything reads the parser's actions: parsing its
+    arguments, printing its help, or the documentation's CLI reference. Defaults set on it
+    before that (``set_defaults``) are kept.
+    """
+
+    _lazy_module: str | None = None
+
+    @property
+    def _actions(self) -> list[argparse.Action]:  # type: ignore[override]
+        module, self._lazy_module = self._lazy_module, None
+        if module is not None:
+            earlier = dict(self._defaults)  # set_defaults before the load wins over register's
+            importlib.import_module(module).register(_Attach(self))
+            self._defaults.update(earlier)
+        return self._loaded_actions
+
+    @_actions.setter
+    def _actions(self, value: list[argparse.Action]) -> None:
+        self._loaded_actions = value
+
+
+class _Attach(argparse._SubParsersAction):  # type: ignore[type-arg]
+    """What a command's ``register`` receives: ``add_parser`` hands back the existing parser."""
+
+    def __init__(self, parser: _CommandParser) -> None:  # noqa: D107 - no super(): a stand-in
+        self._parser = parser
+
+    def add_parser(self, name: str, **kwargs: Any) -> argparse.ArgumentParser:
+        return self._parser
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """Build the full argument parser (also used to generate the CLI reference in the docs)."""
+    """Build the full argument parser (also used to generate the CLI reference in the docs).
+
+    The subcommands' arguments are added lazily (see :class:`_CommandParser`), so building the
+    parser imports no command module.
+    """
     parser = _Parser(
         prog="fuzzynsb",
         description="Fuzzy swarm control with NSB multitasking, and a verifier for its theorem.",
     )
     parser.add_argument("--version", action="version", version=f"fuzzynsb {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_CommandParser)
     sub.required = True
     for name in COMMANDS:
-        module = importlib.import_module(f"fuzzynsb.cli.{name}")
-        module.register(sub)
+        text = COMMAND_TEXT[name]
+        child = sub.add_parser(name, help=text.help, description=text.description)
+        child._lazy_module = f"fuzzynsb.cli.{name}"
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI with ``argv`` (default: ``sys.argv[1:]``) and return the exit code."""
+def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(None if argv is None else list(argv))
@@ -62,15 +117,65 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         code: int = args.func(args)
     except FuzzyNSBError as exc:
-        print(f"fuzzynsb {args.command}: error: {exc}", file=sys.stderr)
+        message = " ".join(str(exc).split())
+        print(f"fuzzynsb {args.command}: error: {message}", file=sys.stderr)
         return exit_code(exc)
-    except BrokenPipeError as exc:  # e.g. `fuzzynsb design x.yaml --json | head -c 100`
+    sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+    return code
+
+
+def _quit_now(code: int) -> NoReturn:
+    """Remove staging folders, flush and end the process at once (lingering threads too)."""
+    discard_staging()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe or stream: nothing more to say
+            pass
+    os._exit(code)
+
+
+def _on_interrupt(signum: int, frame: FrameType | None) -> None:
+    """First Ctrl-C: unwind with KeyboardInterrupt, and force the exit if that stalls."""
+    timer = threading.Timer(INTERRUPT_GRACE, _quit_now, (EXIT_INTERRUPTED,))
+    timer.daemon = True
+    timer.start()
+    signal.signal(signal.SIGINT, lambda s, f: _quit_now(EXIT_INTERRUPTED))
+    raise KeyboardInterrupt
+
+
+def _silence_stdout() -> None:
+    try:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
-        return exit_code(exc)
+    except (OSError, ValueError):  # no real stdout (a test's capture): nothing to redirect
+        pass
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI with ``argv`` (default: ``sys.argv[1:]``) and return the exit code.
+
+    Usage errors and every :class:`~fuzzynsb.errors.FuzzyNSBError` are one line on stderr;
+    Ctrl-C returns 130 and a closed output pipe 141 (see :mod:`fuzzynsb.errors`). Run as the
+    program (``argv`` omitted, in the main thread), a Ctrl-C that does not unwind within
+    :data:`INTERRUPT_GRACE` seconds, or worker threads still running after it, end the process
+    with :func:`os._exit` once the staging folders are removed.
+    """
+    program = argv is None and threading.current_thread() is threading.main_thread()
+    if program:
+        signal.signal(signal.SIGINT, _on_interrupt)
+    try:
+        return _run(argv)
     except KeyboardInterrupt as exc:
         print("fuzzynsb: interrupted", file=sys.stderr)
-        return exit_code(exc)
+        code = exit_code(exc)
+    except BrokenPipeError as exc:  # e.g. `fuzzynsb design x.yaml --json | head -c 100`
+        _silence_stdout()
+        code = exit_code(exc)
+    if program and any(
+        t.is_alive() and not t.daemon for t in threading.enumerate() if t is not threading.main_thread()
+    ):
+        _quit_now(code)
     return code
 
 

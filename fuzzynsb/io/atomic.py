@@ -1,45 +1,335 @@
-"""Atomic output: nothing is ever half-written.
+"""Atomic output: nothing is ever half-written, and an output set is all or nothing.
 
 Every file the toolkit writes goes to a temporary file in the destination folder first and is
-renamed into place with :func:`os.replace`, which is atomic on POSIX and Windows.
+renamed into place with :func:`os.replace`, which is atomic on POSIX and Windows. A folder of
+files that belong together (``simulate --out``, ``reproduce --out``, one ``verify --out`` size)
+is written into a hidden staging folder beside it and published by exchanging the two folders
+in one ``renameat2(RENAME_EXCHANGE)`` where the system has it, else two renames, under a lock
+on the parent folder: a reader sees the old set or the new one, never a mix, and two runs
+publishing into the same folder one after the other leave one run's complete set. Files of the
+old folder that the new run does not write are kept.
+
+:func:`check_output` tests an output path *before* anything is computed (it creates and removes
+one probe file), so a run that could not save its result refuses at once.
+
+>>> import tempfile, pathlib
+>>> root = pathlib.Path(tempfile.mkdtemp())
+>>> with outputs() as out:
+...     folder = out.directory(root / "run")
+...     _ = (folder / "a.txt").write_text("new")
+>>> sorted(p.name for p in (root / "run").iterdir())
+['a.txt']
+>>> check_output(root / "run" / "a.txt", key="--plot", kind="folder")
+Traceback (most recent call last):
+...
+fuzzynsb.errors.OutputError: ...a.txt: --plot: is a file (expected a folder that can be written)
 """
 
 from __future__ import annotations
 
-import json
+import contextlib
+import ctypes
+import ctypes.util
+import fcntl
 import os
+import shutil
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Collection, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import IO, Any
+from types import TracebackType
+from typing import IO, Any, Literal
 
-__all__ = ["atomic_path", "write_bytes", "write_json", "write_text"]
+from fuzzynsb.errors import OutputError
+from fuzzynsb.io.jsontext import json_text
+
+__all__ = [
+    "Outputs",
+    "atomic_path",
+    "check_output",
+    "discard_staging",
+    "outputs",
+    "write_bytes",
+    "write_json",
+    "write_text",
+]
+
+#: Temporary files and staging folders not yet published (removed by :func:`discard_staging`).
+_PENDING: set[Path] = set()
+
+
+def discard_staging() -> None:
+    """Remove every temporary file and staging folder not yet published (before a hard exit)."""
+    for path in list(_PENDING):
+        _remove(path)
+        _PENDING.discard(path)
+
+
+def _remove(path: Path) -> None:
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path, ignore_errors=True)
+    else:
+        path.unlink(missing_ok=True)
+
+
+def _nearest_existing(path: Path) -> Path:
+    p = path.absolute()
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    return p
+
+
+def check_output(
+    path: str | Path,
+    *,
+    key: str,
+    kind: Literal["file", "folder"] = "file",
+    suffixes: Collection[str] | None = None,
+) -> Path:
+    """Check that ``path`` can be written as a ``kind``, before any work is done.
+
+    Parameters
+    ----------
+    path : str or Path
+        The output path as given.
+    key : str
+        The option naming it (``--out``, ``--plot``), for the message.
+    kind : {"file", "folder"}
+        What will be written there.
+    suffixes : collection of str, optional
+        For a file, the accepted extensions (lower case, with the dot).
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    OutputError
+        If ``path`` is of the wrong kind, has a wrong extension, or its folder cannot be written
+        (read-only, not a folder, a pseudo file system such as ``/proc``).
+    """
+    dest = Path(path)
+    want = "a file path" if kind == "file" else "a folder that can be written"
+    if suffixes is not None and dest.suffix.lower() not in suffixes:
+        raise OutputError(
+            f"unknown file extension {dest.suffix or '(none)'!r}",
+            file=dest,
+            key=key,
+            expected="one of " + ", ".join(sorted(suffixes)),
+        )
+    if kind == "file" and (dest.is_dir() or str(path).endswith(os.sep)):
+        raise OutputError("is a folder", file=dest, key=key, expected=want)
+    if kind == "folder" and dest.exists() and not dest.is_dir():
+        raise OutputError("is a file", file=dest, key=key, expected=want)
+    # temporaries and staging folders go beside ``dest``: probe the folder that will hold them
+    base = _nearest_existing(dest.parent)
+    if not base.is_dir():
+        raise OutputError(f"{base} is not a folder", file=dest, key=key, expected=want)
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".fuzzynsb-probe.", dir=base)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise OutputError(
+            f"cannot write in {base}: {exc.strerror or exc}", file=dest, key=key, expected=want
+        ) from None
+    if str(base).startswith(("/proc", "/sys")):  # pragma: no cover - probing fails there
+        raise OutputError("a pseudo file system", file=dest, key=key, expected=want)
+    return dest
+
+
+def _make_parents(folder: Path, made: list[Path]) -> None:
+    missing: list[Path] = []
+    p = folder
+    while not p.exists():
+        missing.append(p)
+        p = p.parent
+    for d in reversed(missing):
+        d.mkdir()
+        made.append(d)
+
+
+_RENAME_EXCHANGE = 2
+_AT_FDCWD = -100
+
+
+def _libc_renameat2() -> Callable[..., int] | None:
+    name = ctypes.util.find_library("c")
+    if name is None:  # pragma: no cover - not glibc/musl
+        return None
+    fn = getattr(ctypes.CDLL(name, use_errno=True), "renameat2", None)
+    return None if fn is None else fn  # type: ignore[no-any-return]
+
+
+_renameat2 = _libc_renameat2()
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap folders ``a`` and ``b`` in one system call; ``False`` if the system cannot."""
+    if _renameat2 is None:  # pragma: no cover
+        return False
+    rc = _renameat2(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE)
+    if rc == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (38, 22, 95):  # pragma: no cover - ENOSYS, EINVAL, EOPNOTSUPP: not supported
+        return False
+    raise OSError(err, os.strerror(err), str(b))
+
+
+def _publish_folder(staging: Path, dest: Path) -> None:
+    fd = os.open(dest.parent, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)  # one publisher at a time into this parent folder
+        if not dest.exists():
+            os.rename(staging, dest)
+            return
+        if not dest.is_dir():
+            raise OutputError("is a file", file=dest, expected="a folder that can be written")
+        for entry in dest.iterdir():  # keep what the old folder has and the new run did not write
+            if not (staging / entry.name).exists():
+                if entry.is_dir() and not entry.is_symlink():
+                    shutil.copytree(entry, staging / entry.name, symlinks=True)
+                else:
+                    shutil.copy2(entry, staging / entry.name, follow_symlinks=False)
+        if _exchange(staging, dest):
+            shutil.rmtree(staging)
+            return
+        old = Path(tempfile.mkdtemp(prefix=f".{dest.name}.old-", dir=dest.parent))  # pragma: no cover
+        os.rename(dest, old / dest.name)  # pragma: no cover
+        os.rename(staging, dest)  # pragma: no cover
+        shutil.rmtree(old)  # pragma: no cover
+    finally:
+        os.close(fd)
+
+
+class Outputs:
+    """The outputs of one run, published together when the ``with`` block succeeds.
+
+    Use :func:`outputs`. :meth:`file` and :meth:`directory` hand out temporary paths beside
+    their destinations; on success every folder is published (see the module) and every file
+    renamed into place; on any exception (Ctrl-C too) every temporary, and every folder created
+    for them, is removed and the destinations are left as they were. A write failure
+    (:class:`OSError`: a full disk, a read-only file system) becomes an
+    :class:`~fuzzynsb.errors.OutputError` naming the destination.
+    """
+
+    def __init__(self) -> None:
+        self._files: list[tuple[Path, Path, str | None]] = []
+        self._folders: list[tuple[Path, Path, str | None]] = []
+        self._made: list[Path] = []
+
+    def _temp_beside(self, dest: Path, key: str | None, folder: bool) -> Path:
+        try:
+            _make_parents(dest.parent, self._made)
+            if folder:
+                tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.staging-", dir=dest.parent))
+            else:
+                fd, name = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=dest.suffix, dir=dest.parent)
+                os.close(fd)
+                tmp = Path(name)
+        except OSError as exc:
+            raise _output_error(exc, dest, key) from None
+        _PENDING.add(tmp)
+        return tmp
+
+    def file(self, path: str | Path, *, key: str | None = None) -> Path:
+        """A temporary file (same extension) to write ``path``'s content into."""
+        dest = Path(path)
+        tmp = self._temp_beside(dest, key, folder=False)
+        self._files.append((tmp, dest, key))
+        return tmp
+
+    def directory(self, path: str | Path, *, key: str | None = None) -> Path:
+        """An empty staging folder to write the files of the folder ``path`` into."""
+        dest = Path(path)
+        tmp = self._temp_beside(dest, key, folder=True)
+        self._folders.append((tmp, dest, key))
+        return tmp
+
+    def __enter__(self) -> Outputs:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        if exc_type is None:
+            try:
+                self._publish()
+            except BaseException:
+                self._discard()
+                raise
+            return
+        self._discard()
+        if isinstance(exc, OSError) and not isinstance(exc, BrokenPipeError):
+            dest, key = self._last()
+            raise _output_error(exc, dest, key) from None
+
+    def _last(self) -> tuple[Path | None, str | None]:
+        entries = self._files + self._folders
+        return (entries[-1][1], entries[-1][2]) if entries else (None, None)
+
+    def _publish(self) -> None:
+        mask = _umask()
+        for tmp, dest, key in self._folders:
+            try:
+                os.chmod(tmp, 0o777 & ~mask)
+                _publish_folder(tmp, dest)
+            except OSError as exc:
+                raise _output_error(exc, dest, key) from None
+            _PENDING.discard(tmp)
+        for tmp, dest, key in self._files:
+            try:
+                # mkstemp creates the file with mode 0600; give it the mode a plain open() would
+                os.chmod(tmp, 0o666 & ~mask)
+                os.replace(tmp, dest)
+            except OSError as exc:
+                raise _output_error(exc, dest, key) from None
+            _PENDING.discard(tmp)
+
+    def _discard(self) -> None:
+        for tmp, _, _ in self._files + self._folders:
+            _remove(tmp)
+            _PENDING.discard(tmp)
+        for d in reversed(self._made):
+            with contextlib.suppress(OSError):
+                d.rmdir()  # only if still empty
+
+
+def outputs() -> Outputs:
+    """Start a set of outputs published together (see :class:`Outputs`)."""
+    return Outputs()
+
+
+def _output_error(exc: OSError, dest: Path | None, key: str | None) -> OutputError:
+    return OutputError(
+        f"cannot write: {exc.strerror or exc}", file=dest, key=key, expected="a writable path"
+    )
 
 
 @contextmanager
 def atomic_path(path: str | Path, *, suffix: str | None = None) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success rename it onto ``path``.
 
-    On an exception the temporary file is removed and ``path`` is left untouched. The parent
-    folder is created if needed. ``suffix`` defaults to ``path``'s own suffix, so tools that
-    infer a format from the extension (matplotlib, pillow) still do.
+    On an exception the temporary file (and any folder made for it) is removed and ``path`` is
+    left untouched. The parent folder is created if needed. ``suffix`` defaults to ``path``'s
+    own suffix, so tools that infer a format from the extension (matplotlib, pillow) still do.
     """
-    dest = Path(path)
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(
-        prefix=f".{dest.name}.", suffix=dest.suffix if suffix is None else suffix, dir=dest.parent
-    )
-    os.close(fd)
-    tmp = Path(tmp_name)
-    try:
+    with outputs() as out:
+        tmp = out.file(path)
+        if suffix is not None and suffix != tmp.suffix:
+            renamed = tmp.with_suffix(suffix)
+            os.replace(tmp, renamed)
+            _PENDING.discard(tmp)
+            _PENDING.add(renamed)
+            out._files[-1] = (renamed, Path(path), None)
+            tmp = renamed
         yield tmp
-        # mkstemp creates the file with mode 0600; give it the mode a plain open() would
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, dest)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
 
 
 def _umask() -> int:
@@ -65,5 +355,5 @@ def write_text(path: str | Path, text: str) -> Path:
 
 
 def write_json(path: str | Path, obj: Any) -> Path:
-    """Write ``obj`` as indented JSON to ``path`` atomically."""
-    return write_text(path, json.dumps(obj, indent=2, sort_keys=False) + "\n")
+    """Write ``obj`` as indented strict JSON (NaN and infinities as ``null``) atomically."""
+    return write_text(path, json_text(obj, indent=2) + "\n")

@@ -1,0 +1,161 @@
+"""Resource limits: what a run will cost, estimated before anything is allocated.
+
+Each function takes the sizes a command was asked for, estimates the memory and the work, and
+raises :class:`~fuzzynsb.errors.LimitError` (exit 2) when an estimate passes its limit, with a
+message that gives the estimate, the limit and how to go further. The functions are pure
+arithmetic: the readers and the command line call them with the values they have read, and
+the limits are documented (with the time and memory measured at each) in the docs' limits
+page.
+
+The limits are sized for a 2-core machine with a few GiB free: the work limits are counts of
+operations (pair interactions, grid evaluations), not seconds, so a faster pair field moves the
+time at a limit, not the limit.
+
+>>> check_simulation(robots=1000, dim=2, steps=5000, frames=101)
+>>> check_simulation(robots=1_000_000, dim=2, steps=2, frames=3)
+Traceback (most recent call last):
+...
+fuzzynsb.errors.LimitError: robots.count: 2e+12 pair interactions (1000000 robots x 2 steps) is over the limit of 1e+10 (expected fewer robots or steps: the work grows like robots**2 x steps)
+>>> check_document_size(4096)
+>>> check_count(10**9, limit=MAX_OUTPUT_POINTS, key="output.points", what="points")
+Traceback (most recent call last):
+...
+fuzzynsb.errors.LimitError: output.points: 1000000000 points is over the limit of 1000000 (expected at most 1000000 points)
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Final
+
+from fuzzynsb.errors import LimitError
+
+__all__ = [
+    "MAX_DOCUMENT_BYTES",
+    "MAX_DOCUMENT_DEPTH",
+    "MAX_DOCUMENT_NODES",
+    "MAX_INPUT_POINTS",
+    "MAX_MEMORY_BYTES",
+    "MAX_OUTPUT_POINTS",
+    "MAX_PAIR_STEPS",
+    "MAX_SAMPLES",
+    "MAX_SEED",
+    "MAX_VERIFY_ROBOTS",
+    "check_count",
+    "check_document_size",
+    "check_simulation",
+    "simulation_bytes",
+]
+
+#: Largest YAML document read, in bytes (a scenario with 100,000 explicit 3-D positions is ~7 MB).
+MAX_DOCUMENT_BYTES: Final = 16 * 2**20
+#: Largest number of nodes of a YAML document, counting every alias at its expanded size.
+MAX_DOCUMENT_NODES: Final = 1_000_000
+#: Deepest nesting of a YAML document.
+MAX_DOCUMENT_DEPTH: Final = 64
+#: Largest number of ordered pair interactions of a simulation (robots * (robots - 1) * steps).
+MAX_PAIR_STEPS: Final = 10**10
+#: Largest estimated memory of one simulation (frames, per-step metrics, working arrays).
+MAX_MEMORY_BYTES: Final = 4 * 2**30
+#: Largest ``input.points`` (the discrete input universe handed to scikit-fuzzy).
+MAX_INPUT_POINTS: Final = 1_000_000
+#: Largest ``output.points`` (the discrete output universe; the centroid integrates over it).
+MAX_OUTPUT_POINTS: Final = 1_000_000
+#: Largest ``optimize --samples`` (LP grid points per piece of F).
+MAX_SAMPLES: Final = 10_000
+#: Largest ``verify --robots``: the falsification search evaluates all pairs of N robots.
+MAX_VERIFY_ROBOTS: Final = 10_000
+#: Largest random seed (numpy's seeds are 0 .. 2**32 - 1 for the legacy generator).
+MAX_SEED: Final = 2**32 - 1
+
+_GIB = 2**30
+
+
+def _size(n: float) -> str:
+    return f"{n / _GIB:.3g} GiB" if n >= _GIB / 10 else f"{n / 2**20:.3g} MiB"
+
+
+def check_document_size(size: int, *, file: str | Path | None = None) -> None:
+    """Refuse a document of ``size`` bytes over :data:`MAX_DOCUMENT_BYTES`."""
+    if size > MAX_DOCUMENT_BYTES:
+        raise LimitError(
+            f"document larger than {MAX_DOCUMENT_BYTES} bytes",
+            file=file,
+            expected=f"a YAML file of at most {_size(MAX_DOCUMENT_BYTES)}",
+        )
+
+
+def check_count(
+    value: int,
+    *,
+    limit: int,
+    key: str,
+    what: str,
+    file: str | Path | None = None,
+    line: int | None = None,
+    hint: str | None = None,
+) -> None:
+    """Refuse a count ``value`` (points, samples, robots) over ``limit``."""
+    if value > limit:
+        raise LimitError(
+            f"{value} {what} is over the limit of {limit}",
+            file=file,
+            line=line,
+            key=key,
+            expected=hint or f"at most {limit} {what}",
+        )
+
+
+def simulation_bytes(*, robots: int, dim: int, steps: int, frames: int) -> int:
+    """Estimated peak memory of a simulation, in bytes.
+
+    Saved frames (``frames * robots * dim`` doubles), about 16 working copies of the positions
+    and velocities, nine per-step metric series, and the pair field's block of at most
+    :math:`2^{17}` pair entries of ``dim + 4`` doubles each.
+    """
+    state = 8 * robots * dim * (frames + 16)
+    series = 8 * 9 * (steps + 1)
+    pairs = 8 * min(robots * robots, 2**17) * (dim + 4)
+    return state + series + pairs
+
+
+def check_simulation(
+    *,
+    robots: int,
+    dim: int,
+    steps: int,
+    frames: int,
+    file: str | Path | None = None,
+    line: int | None = None,
+) -> None:
+    """Refuse a simulation over :data:`MAX_PAIR_STEPS` or :data:`MAX_MEMORY_BYTES`.
+
+    Parameters
+    ----------
+    robots, dim, steps : int
+        The swarm size, its dimension and the number of steps.
+    frames : int
+        The number of saved frames (``steps // save_every + 2`` at most).
+    file, line : optional
+        Where ``robots.count`` was read, for the message.
+    """
+    work = robots * (robots - 1) * steps
+    if work > MAX_PAIR_STEPS:
+        raise LimitError(
+            f"{work:.3g} pair interactions ({robots} robots x {steps} steps) is over the limit "
+            f"of {MAX_PAIR_STEPS:.3g}",
+            file=file,
+            line=line,
+            key="robots.count",
+            expected="fewer robots or steps: the work grows like robots**2 x steps",
+        )
+    need = simulation_bytes(robots=robots, dim=dim, steps=steps, frames=frames)
+    if need > MAX_MEMORY_BYTES:
+        raise LimitError(
+            f"about {_size(need)} of memory ({frames} saved frames of {robots} robots) is over "
+            f"the limit of {_size(MAX_MEMORY_BYTES)}",
+            file=file,
+            line=line,
+            key="time.save_every",
+            expected="fewer saved frames (a larger time.save_every) or fewer robots",
+        )
