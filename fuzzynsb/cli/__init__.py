@@ -22,6 +22,7 @@ imports it. Exit codes are shared by every command and defined in :mod:`fuzzynsb
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import os
 import signal
@@ -29,7 +30,7 @@ import sys
 import threading
 from collections.abc import Sequence
 from types import FrameType
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from fuzzynsb import __version__
 from fuzzynsb.cli.commands import COMMAND_TEXT
@@ -65,7 +66,7 @@ class _CommandParser(_Parser):
     _lazy_module: str | None = None
 
     @property
-    def _actions(self) -> list[argparse.Action]:  # type: ignore[override]
+    def _actions(self) -> list[argparse.Action]:
         module, self._lazy_module = self._lazy_module, None
         if module is not None:
             earlier = dict(self._defaults)  # set_defaults before the load wins over register's
@@ -78,10 +79,16 @@ class _CommandParser(_Parser):
         self._loaded_actions = value
 
 
-class _Attach(argparse._SubParsersAction):  # type: ignore[type-arg]
+if TYPE_CHECKING:
+    _SubParsers = argparse._SubParsersAction[argparse.ArgumentParser]
+else:  # not subscriptable at run time
+    _SubParsers = argparse._SubParsersAction
+
+
+class _Attach(_SubParsers):
     """What a command's ``register`` receives: ``add_parser`` hands back the existing parser."""
 
-    def __init__(self, parser: _CommandParser) -> None:  # noqa: D107 - no super(): a stand-in
+    def __init__(self, parser: _CommandParser) -> None:  # no super(): a stand-in
         self._parser = parser
 
     def add_parser(self, name: str, **kwargs: Any) -> argparse.ArgumentParser:
@@ -128,10 +135,8 @@ def _quit_now(code: int) -> NoReturn:
     """Remove staging folders, flush and end the process at once (lingering threads too)."""
     discard_staging()
     for stream in (sys.stdout, sys.stderr):
-        try:
+        with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing more to say
             stream.flush()
-        except (OSError, ValueError):  # a closed pipe or stream: nothing more to say
-            pass
     os._exit(code)
 
 
@@ -173,7 +178,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         _silence_stdout()
         code = exit_code(exc)
     if program and any(
-        t.is_alive() and not t.daemon for t in threading.enumerate() if t is not threading.main_thread()
+        t.is_alive() and not t.daemon
+        for t in threading.enumerate()
+        if t is not threading.main_thread()
     ):
         _quit_now(code)
     return code

@@ -7,12 +7,14 @@ which condition); 2 invalid input.
 from __future__ import annotations
 
 import argparse
-import json
 from typing import Any
 
 from fuzzynsb.cli.commands import add_command
 from fuzzynsb.fuzzy.constants import DesignConstants, derive_constants, fraction_str
 from fuzzynsb.fuzzy.design import Design, load_design
+from fuzzynsb.io.atomic import check_output
+from fuzzynsb.io.jsontext import json_text
+from fuzzynsb.plotting.output import FIGURE_SUFFIXES
 
 __all__ = ["format_report", "register", "run"]
 
@@ -111,6 +113,8 @@ def format_report(design: Design, c: DesignConstants) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``fuzzynsb design``."""
+    if args.plot:
+        check_output(args.plot, key="--plot", suffixes=FIGURE_SUFFIXES)
     design = load_design(args.rules)
     c = derive_constants(design)
     if args.plot:
@@ -122,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
         out = {"rules": str(args.rules), **c.to_dict()}
         if args.plot:
             out["plot"] = str(args.plot)
-        print(json.dumps(out, indent=2))
+        print(json_text(out, indent=2))
     else:
         print(format_report(design, c))
         if args.plot:

@@ -9,23 +9,28 @@ design before the command reports success. Options come from the command line or
 Exit codes: 0 a design was returned (improved, or the input kept because nothing better was
 certified) and, for ``--objective corrected``, it has a certified :math:`R^*`; 1 the
 constraints are infeasible (the report names them) or no certified design could be returned;
-2 invalid input or a solver failure.
+2 invalid input, an output path that cannot be written, or a solver failure. ``-o`` and
+``--plot`` are checked before the search and published together at the end.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from fuzzynsb.cli.commands import add_command
+from fuzzynsb.io.atomic import check_output, outputs
+from fuzzynsb.io.jsontext import json_text
+from fuzzynsb.io.limits import MAX_SAMPLES
+from fuzzynsb.plotting.output import FIGURE_SUFFIXES
 
 if TYPE_CHECKING:
     from fuzzynsb.fuzzy.design import Design
+    from fuzzynsb.io.atomic import Outputs
     from fuzzynsb.optimize.results import DesignSummary, OptimizeResult
 
 __all__ = ["format_report", "plot_robots", "register", "run", "save_optimize_plot"]
@@ -237,7 +242,12 @@ def _check_cli(values: dict[str, Any]) -> None:
     from fuzzynsb.errors import InputError
     from fuzzynsb.io.validate import integer, positive_number
 
-    limits = {"robots": (2, None), "dim": (1, None), "samples": (2, None), "digits": (4, 15)}
+    limits = {
+        "robots": (2, None),
+        "dim": (1, None),
+        "samples": (2, MAX_SAMPLES),
+        "digits": (4, 15),
+    }
     for key, (low, high) in limits.items():
         if key in values:
             integer(values[key], key=f"--{key}", minimum=low, maximum=high)
@@ -254,12 +264,14 @@ def _check_cli(values: dict[str, Any]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``fuzzynsb optimize``."""
-    from fuzzynsb.errors import OptimizationError
     from fuzzynsb.fuzzy.design import load_design
-    from fuzzynsb.io.atomic import write_text
     from fuzzynsb.io.validate import integer
     from fuzzynsb.optimize import OptimizeOptions, optimize_design, options_from_spec
 
+    if args.output:
+        check_output(args.output, key="--output", suffixes=(".yaml", ".yml"))
+    if args.plot:
+        check_output(args.plot, key="--plot", suffixes=FIGURE_SUFFIXES)
     design = load_design(args.rules)
     values = options_from_spec(design.spec)
     cli = _overrides(args)
@@ -267,42 +279,18 @@ def run(args: argparse.Namespace) -> int:
     values.update(cli)
     integer(args.plot_step, key="--plot-step", minimum=1)
     result = optimize_design(design, options=OptimizeOptions(**values))
-    written: str | None = None
-    if args.output and result.yaml is not None and result.design is not None:
-        from fuzzynsb.bounds import check_certificate
-
-        write_text(args.output, result.yaml)
-        back = load_design(args.output)
-        if (
-            back.pieces != result.design.pieces
-            or back.distance_exact != result.design.distance_exact
-            or back.spec.centers_exact != result.design.spec.centers_exact
-        ):
-            raise OptimizationError(
-                f"{args.output} does not load back to the certified design (nothing to trust)"
+    with outputs() as pub:
+        written = _write_design(pub, args.output, result, load_design)
+        curves: dict[str, list[float]] | None = None
+        if args.plot and result.design is not None:
+            curves = save_optimize_plot(
+                design,
+                result.design,
+                pub.file(args.plot, key="--plot"),
+                robots=plot_robots(args.plot_step),
+                chosen=result.robots,
+                dim=result.dim,
             )
-        # the reported R* must hold for the file as written: re-check its certificate on
-        # the design loaded from disk (exact, independent of the optimiser)
-        after = result.after
-        if (
-            after is not None
-            and after.status == "proved"
-            and not check_certificate(after.certificate, back)
-        ):
-            raise OptimizationError(
-                f"the certificate of the reported R* does not re-check on {args.output}"
-            )
-        written = str(args.output)
-    curves: dict[str, list[float]] | None = None
-    if args.plot and result.design is not None:
-        curves = save_optimize_plot(
-            design,
-            result.design,
-            args.plot,
-            robots=plot_robots(args.plot_step),
-            chosen=result.robots,
-            dim=result.dim,
-        )
     if args.json:
         out: dict[str, Any] = {"rules": str(args.rules), "output": written, **result.to_dict()}
         if args.plot:
@@ -312,7 +300,7 @@ def run(args: argparse.Namespace) -> int:
                 if curves is None
                 else {k: [None if v != v else v for v in vs] for k, vs in curves.items()}
             )
-        print(json.dumps(out, indent=2, allow_nan=False, default=_json_default))
+        print(json_text(out, indent=2))
     else:
         print(format_report(result, rules=str(args.rules), output=args.output))
         if args.plot:
@@ -334,7 +322,33 @@ def run(args: argparse.Namespace) -> int:
     return 1
 
 
-def _json_default(x: object) -> object:
-    if isinstance(x, float):  # pragma: no cover - NaN/inf are filtered before
+def _write_design(
+    pub: Outputs, output: str | None, result: OptimizeResult, load: Callable[[Path], Design]
+) -> str | None:
+    """Write the resulting design into ``pub`` for ``output``; check it loads back as certified."""
+    from fuzzynsb.bounds import check_certificate
+    from fuzzynsb.errors import OptimizationError
+    from fuzzynsb.io.atomic import write_text
+
+    if not output or result.yaml is None or result.design is None:
         return None
-    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+    tmp = write_text(pub.file(output, key="--output"), result.yaml)
+    back = load(tmp)
+    if (
+        back.pieces != result.design.pieces
+        or back.distance_exact != result.design.distance_exact
+        or back.spec.centers_exact != result.design.spec.centers_exact
+    ):
+        raise OptimizationError(
+            f"{output} does not load back to the certified design (nothing to trust)"
+        )
+    # the reported R* must hold for the file as written: re-check its certificate on the
+    # design loaded from the written bytes (exact, independent of the optimiser)
+    after = result.after
+    if (
+        after is not None
+        and after.status == "proved"
+        and not check_certificate(after.certificate, back)
+    ):
+        raise OptimizationError(f"the certificate of the reported R* does not re-check on {output}")
+    return str(output)

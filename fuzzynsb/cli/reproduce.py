@@ -2,7 +2,9 @@
 
 Writes into ``--out DIR`` (default ``reproduce``), each file atomically: ``table1.csv``,
 ``table1.md``, ``table1.json``, ``fig5.png``, ``fig6.png``, ``fig7.png`` and ``figures.json``
-(the numbers behind the figures). The experiments are those of
+(the numbers behind the figures). The folder is checked before the experiments run and its
+files are published together at the end (:func:`fuzzynsb.io.atomic.outputs`: nothing of a
+failed or interrupted run is left). The experiments are those of
 :mod:`fuzzynsb.experiments.reproduce`.
 Exit codes: 0 every certified ``R*`` was proved and dominates every observed farthest radius;
 1 some ``R*`` was not proved (or, a bug, an observed radius exceeds it); 2 invalid input.
@@ -13,13 +15,14 @@ from __future__ import annotations
 import argparse
 import csv
 import io
-import json
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
 from fuzzynsb.cli.commands import add_command
+from fuzzynsb.io.atomic import check_output, outputs
+from fuzzynsb.io.jsontext import json_text
 
 __all__ = ["OUTPUT_FILES", "register", "run"]
 
@@ -76,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
     from fuzzynsb.plotting.paper import figure5, figure6, figure7
 
     start = time.monotonic()
+    check_output(args.out, key="--out", kind="folder")
     design = None
     if args.rules is not None:
         from fuzzynsb.fuzzy.design import load_design
@@ -90,13 +94,15 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     table = result.table.to_dict()
     table["options"] = options.to_dict()
-    write_text(out / "table1.csv", _csv_text(rp.table1_csv_rows(result.table)))
-    write_text(out / "table1.md", rp.markdown_table(table))
-    write_json(out / "table1.json", table)
-    save_figure(figure5(result.fig5), out / "fig5.png")
-    save_figure(figure6(result.fig6), out / "fig6.png")
-    save_figure(figure7(result.fig7), out / "fig7.png")
-    write_json(out / "figures.json", rp.figures_dict(result.fig5, result.fig6, result.fig7))
+    with outputs() as pub:
+        stage = pub.directory(out, key="--out")
+        write_text(stage / "table1.csv", _csv_text(rp.table1_csv_rows(result.table)))
+        write_text(stage / "table1.md", rp.markdown_table(table))
+        write_json(stage / "table1.json", table)
+        save_figure(figure5(result.fig5), stage / "fig5.png")
+        save_figure(figure6(result.fig6), stage / "fig6.png")
+        save_figure(figure7(result.fig7), stage / "fig7.png")
+        write_json(stage / "figures.json", rp.figures_dict(result.fig5, result.fig6, result.fig7))
     elapsed = time.monotonic() - start
     files = [str(out / name) for name in OUTPUT_FILES]
     code = 0 if result.status == "ok" else 1
@@ -108,7 +114,7 @@ def run(args: argparse.Namespace) -> int:
             "files": files,
             "table1": table,
         }
-        print(json.dumps(summary))
+        print(json_text(summary))
         return code
     stream = sys.stdout
     kind = "quick run" if options.quick else "full run"

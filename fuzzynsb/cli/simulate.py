@@ -3,21 +3,27 @@
 With ``--out DIR`` it writes, each file atomically: ``trajectory.npz`` (saved frames, their
 steps and times, per-step radii, ``V`` and distances, obstacles, goal and the resolved scenario
 as JSON), ``metrics.json``, ``trajectories.png`` and ``radius.png``. ``--animate OUT.gif``
-renders an animation. ``--set KEY=VALUE`` (repeatable) overrides scenario values. Exit codes: 0
-the run finished (converged or not; see ``status``); 2 invalid input or a run that had to stop
-(non-finite state, a step that moves too far).
+renders an animation. ``--set KEY=VALUE`` (repeatable) overrides scenario values. The output
+paths are checked before the run, the run's size against :mod:`fuzzynsb.io.limits`, and
+``--out`` and ``--animate`` are published together when everything is written (nothing of a
+failed or interrupted run is left). Exit codes: 0 the run finished (converged or not; see
+``status``); 2 invalid input, an input over a limit, an output path that cannot be written, or a
+run that had to stop (non-finite state, a step that moves too far).
 """
 
 from __future__ import annotations
 
 import argparse
 import io
-import json
 import sys
 from pathlib import Path
 from typing import Any
 
 from fuzzynsb.cli.commands import add_command
+from fuzzynsb.io.atomic import check_output, outputs
+from fuzzynsb.io.jsontext import json_text
+from fuzzynsb.io.limits import check_simulation
+from fuzzynsb.plotting.output import ANIMATION_SUFFIXES
 
 __all__ = ["format_metrics", "register", "run"]
 
@@ -94,46 +100,59 @@ def run(args: argparse.Namespace) -> int:
     from fuzzynsb.swarm.scenario import load_scenario
     from fuzzynsb.swarm.simulate import simulate
 
+    if args.out:
+        check_output(args.out, key="--out", kind="folder")
+    if args.animate:
+        check_output(args.animate, key="--animate", suffixes=ANIMATION_SUFFIXES)
     scenario = load_scenario(args.scenario, overrides=list(args.overrides))
+    grid = scenario.time
+    check_simulation(
+        robots=scenario.robots.count,
+        dim=scenario.robots.dim,
+        steps=grid.steps,
+        frames=grid.steps // grid.save_every + 2,
+        file=args.scenario,
+    )
     bar = Progress(scenario.time.steps, label="simulate", stream=sys.stderr)
     try:
         result = simulate(scenario, progress=bar.advance)
     finally:
         bar.close()
     metrics = result.metrics()
-    if args.out:
-        from fuzzynsb.plotting.output import save_figure
-        from fuzzynsb.plotting.simulation import radius_figure, trajectories_figure
+    with outputs() as pub:
+        if args.out:
+            from fuzzynsb.plotting.output import save_figure
+            from fuzzynsb.plotting.simulation import radius_figure, trajectories_figure
 
-        out = Path(args.out)
-        resolved = json.dumps(dict(scenario.data))
-        _write_npz(
-            out / "trajectory.npz",
-            {
-                "positions": result.frames,
-                "frame_steps": result.frame_steps,
-                "frame_times": result.frame_times,
-                "times": result.times,
-                "max_radius": result.max_radius,
-                "rms_radius": result.rms_radius,
-                "lyapunov": result.lyapunov,
-                "min_pair": result.min_pair,
-                "min_clearance": result.min_clearance,
-                "obstacles": scenario.obstacle_centers,
-                "safe_distances": scenario.safe_distances,
-                "goal": np.array([] if scenario.goal is None else scenario.goal.at),
-                "scenario": np.array(resolved),
-            },
-        )
-        write_json(out / "metrics.json", {**metrics, "scenario": dict(scenario.data)})
-        save_figure(trajectories_figure(result), out / "trajectories.png")
-        save_figure(radius_figure(result), out / "radius.png")
-    if args.animate:
-        from fuzzynsb.plotting.simulation import save_animation
+            out = pub.directory(args.out, key="--out")
+            resolved = json_text(dict(scenario.data))
+            _write_npz(
+                out / "trajectory.npz",
+                {
+                    "positions": result.frames,
+                    "frame_steps": result.frame_steps,
+                    "frame_times": result.frame_times,
+                    "times": result.times,
+                    "max_radius": result.max_radius,
+                    "rms_radius": result.rms_radius,
+                    "lyapunov": result.lyapunov,
+                    "min_pair": result.min_pair,
+                    "min_clearance": result.min_clearance,
+                    "obstacles": scenario.obstacle_centers,
+                    "safe_distances": scenario.safe_distances,
+                    "goal": np.array([] if scenario.goal is None else scenario.goal.at),
+                    "scenario": np.array(resolved),
+                },
+            )
+            write_json(out / "metrics.json", {**metrics, "scenario": dict(scenario.data)})
+            save_figure(trajectories_figure(result), out / "trajectories.png")
+            save_figure(radius_figure(result), out / "radius.png")
+        if args.animate:
+            from fuzzynsb.plotting.simulation import save_animation
 
-        save_animation(result, args.animate)
+            save_animation(result, pub.file(args.animate, key="--animate"))
     if args.json:
-        print(json.dumps(metrics))
+        print(json_text(metrics))
     else:
         print(format_metrics(metrics))
         if args.out:

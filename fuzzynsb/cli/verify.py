@@ -12,7 +12,9 @@ small N does not use passes to the larger ones). With ``--robots N`` it is the t
 ``--json`` prints one JSON object per N (one per line). ``--out DIR`` writes, atomically, for
 each N: ``N<k>/report.json``, ``N<k>/certificate.json`` and one
 ``N<k>/counterexample_<reading>.yaml`` scenario per falsified reading, which
-``fuzzynsb simulate`` replays (its ``rules:`` points at the rules file).
+``fuzzynsb simulate`` replays (its ``rules:`` points at the rules file). Each ``N<k>`` folder
+is published whole (:func:`fuzzynsb.io.atomic.outputs`); ``--out`` is checked before the search.
+The JSON is strict: an undefined or unbounded number is ``null``.
 
 Exit codes: 0 the corrected bound is proved for every N asked (the paper being falsified is a
 finding, not a failure); 1 not proved for some N; 2 bad input.
@@ -21,14 +23,16 @@ finding, not a failure); 1 not proved for some N; 2 bad input.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from fuzzynsb.cli.commands import add_command
-from fuzzynsb.io.validate import dimension, positive_number, robot_count
+from fuzzynsb.io.atomic import check_output, outputs
+from fuzzynsb.io.jsontext import json_text
+from fuzzynsb.io.limits import MAX_SEED, MAX_VERIFY_ROBOTS, check_count
+from fuzzynsb.io.validate import dimension, integer, positive_number, robot_count
 
 if TYPE_CHECKING:  # the engine loads sympy and scipy: only when ``verify`` runs
     from fuzzynsb.fuzzy.design import Design
@@ -174,16 +178,25 @@ def _table(reports: list[VerifyReport]) -> str:
 
 
 def _write_outputs(out: Path, rules: Path, design: Design, report: VerifyReport) -> list[Path]:
+    final = out / f"N{report.robots}"
+    with outputs() as pub:
+        written = _write_folder(pub.directory(final, key="--out"), final, rules, design, report)
+    return [final / p.name for p in written]
+
+
+def _write_folder(
+    folder: Path, final: Path, rules: Path, design: Design, report: VerifyReport
+) -> list[Path]:
+    """Write one size's files into ``folder`` (the staging folder of ``final``)."""
     import yaml
 
     from fuzzynsb.io.atomic import write_json, write_text
     from fuzzynsb.theory.results import counterexample_scenario, replay_scenario
     from fuzzynsb.theory.simulation import simulation_dt
 
-    folder = out / f"N{report.robots}"
     written: list[Path] = []
     try:
-        rel = os.path.relpath(rules.resolve(), folder.resolve())
+        rel = os.path.relpath(rules.resolve(), final.resolve())
     except ValueError:  # pragma: no cover - another drive on Windows
         rel = str(rules.resolve())
     for name, v in report.falsification.readings.items():
@@ -196,7 +209,7 @@ def _write_outputs(out: Path, rules: Path, design: Design, report: VerifyReport)
             f"N = {cx.robots}, n = {cx.dim}).\n"
             f"# kind {cx.kind}, start {cx.start}: {name} = {cx.value:.6g} > {cx.limit:.6g}"
             + (f", V' = {cx.vdot:.6g} >= 0 at the start" if cx.kind == "vdot" else "")
-            + f".\n# Replay: fuzzynsb simulate {folder.name}/counterexample_{name}.yaml\n"
+            + f".\n# Replay: fuzzynsb simulate {final.name}/counterexample_{name}.yaml\n"
         )
         path = folder / f"counterexample_{name}.yaml"
         write_text(path, header + yaml.safe_dump(scen, sort_keys=False))
@@ -217,7 +230,7 @@ def _write_outputs(out: Path, rules: Path, design: Design, report: VerifyReport)
         header = (
             f"# The widest equilibrium found: max|e_i| = {eq.worst_radius:.6g} "
             f"({'stable' if eq.stable else 'unstable'}; N = {eq.robots}, n = {eq.dim}).\n"
-            f"# Replay: fuzzynsb simulate {folder.name}/worst_equilibrium.yaml (the swarm stays)\n"
+            f"# Replay: fuzzynsb simulate {final.name}/worst_equilibrium.yaml (the swarm stays)\n"
         )
         path = folder / "worst_equilibrium.yaml"
         write_text(path, header + yaml.safe_dump(scen, sort_keys=False))
@@ -233,18 +246,29 @@ def run(args: argparse.Namespace) -> int:
     from fuzzynsb.theory.verify import DEFAULT_ROBOTS, verify_sizes
 
     rules = Path(args.rules)
-    design = load_design(rules)
+    if args.out:
+        check_output(args.out, key="--out", kind="folder")
     dim = dimension(args.dim, key="--dim")
     budget = positive_number(args.budget, key="--budget")
+    seed = integer(args.seed, key="--seed", minimum=0, maximum=MAX_SEED)
     sizes = tuple(args.robots) if args.robots else DEFAULT_ROBOTS
     for n in sizes:
         robot_count(n, key="--robots")
+        check_count(
+            n,
+            limit=MAX_VERIFY_ROBOTS,
+            key="--robots",
+            what="robots",
+            hint=f"at most {MAX_VERIFY_ROBOTS} robots: the search evaluates every pair; "
+            "simulate larger swarms with fuzzynsb simulate",
+        )
+    design = load_design(rules)
     table = not args.robots
     reports = []
-    for rep in verify_sizes(design, sizes, dim, budget=budget, shared=table, seed=args.seed):
+    for rep in verify_sizes(design, sizes, dim, budget=budget, shared=table, seed=seed):
         reports.append(rep)
         if args.json:
-            print(json.dumps(rep.to_dict()), flush=True)
+            print(json_text(rep.to_dict()), flush=True)
         else:
             print(format_report(rep), flush=True)
         if args.out:

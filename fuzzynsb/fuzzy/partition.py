@@ -23,6 +23,7 @@ from fractions import Fraction
 
 from fuzzynsb.fuzzy.membership import Term
 from fuzzynsb.fuzzy.spec import DEFAULT_INPUT_POINTS, DEFAULT_OUTPUT_POINTS, Variable
+from fuzzynsb.io.limits import MAX_INPUT_POINTS, MAX_OUTPUT_POINTS
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath
 
@@ -85,7 +86,10 @@ def read_points(reader: Reader, path: KeyPath, value: object, is_input: bool) ->
     """Number of points of a discrete universe (``None``: the default of that variable)."""
     if value is None:
         return DEFAULT_INPUT_POINTS if is_input else DEFAULT_OUTPUT_POINTS
-    return reader.integer(path, value, minimum=3, expected="an integer number of points >= 3")
+    limit = MAX_INPUT_POINTS if is_input else MAX_OUTPUT_POINTS
+    return reader.integer(
+        path, value, minimum=3, maximum=limit, expected=f"an integer number of points in 3..{limit}"
+    )
 
 
 def read_partition(reader: Reader, value: object) -> Partition:

@@ -44,6 +44,7 @@ from fuzzynsb.fuzzy.spec import (
     Variable,
     input_knots,
 )
+from fuzzynsb.io.limits import MAX_MAGNITUDE
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, load_yaml
 
@@ -298,7 +299,7 @@ def parse_rules(
         With the file, line, key path and expectation of the first problem found.
     """
     doc = data if isinstance(data, YamlDocument) else None
-    reader = Reader.of(doc, source=source, error=RuleFileError)
+    reader = Reader.of(doc, source=source, error=RuleFileError, magnitude=MAX_MAGNITUDE)
     root = reader.mapping(
         (),
         data.data if isinstance(data, YamlDocument) else data,

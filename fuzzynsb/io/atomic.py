@@ -112,6 +112,8 @@ def check_output(
     """
     dest = Path(path)
     want = "a file path" if kind == "file" else "a folder that can be written"
+    if kind == "file" and (dest.is_dir() or str(path).endswith(os.sep)):
+        raise OutputError("is a folder", file=dest, key=key, expected=want)
     if suffixes is not None and dest.suffix.lower() not in suffixes:
         raise OutputError(
             f"unknown file extension {dest.suffix or '(none)'!r}",
@@ -119,8 +121,6 @@ def check_output(
             key=key,
             expected="one of " + ", ".join(sorted(suffixes)),
         )
-    if kind == "file" and (dest.is_dir() or str(path).endswith(os.sep)):
-        raise OutputError("is a folder", file=dest, key=key, expected=want)
     if kind == "folder" and dest.exists() and not dest.is_dir():
         raise OutputError("is a file", file=dest, key=key, expected=want)
     # temporaries and staging folders go beside ``dest``: probe the folder that will hold them
@@ -160,7 +160,7 @@ def _libc_renameat2() -> Callable[..., int] | None:
     if name is None:  # pragma: no cover - not glibc/musl
         return None
     fn = getattr(ctypes.CDLL(name, use_errno=True), "renameat2", None)
-    return None if fn is None else fn  # type: ignore[no-any-return]
+    return None if fn is None else fn
 
 
 _renameat2 = _libc_renameat2()
@@ -197,7 +197,9 @@ def _publish_folder(staging: Path, dest: Path) -> None:
         if _exchange(staging, dest):
             shutil.rmtree(staging)
             return
-        old = Path(tempfile.mkdtemp(prefix=f".{dest.name}.old-", dir=dest.parent))  # pragma: no cover
+        old = Path(
+            tempfile.mkdtemp(prefix=f".{dest.name}.old-", dir=dest.parent)
+        )  # pragma: no cover
         os.rename(dest, old / dest.name)  # pragma: no cover
         os.rename(staging, dest)  # pragma: no cover
         shutil.rmtree(old)  # pragma: no cover
@@ -227,7 +229,9 @@ class Outputs:
             if folder:
                 tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.staging-", dir=dest.parent))
             else:
-                fd, name = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=dest.suffix, dir=dest.parent)
+                fd, name = tempfile.mkstemp(
+                    prefix=f".{dest.name}.", suffix=dest.suffix, dir=dest.parent
+                )
                 os.close(fd)
                 tmp = Path(name)
         except OSError as exc:

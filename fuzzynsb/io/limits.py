@@ -15,12 +15,12 @@ time at a limit, not the limit.
 >>> check_simulation(robots=1_000_000, dim=2, steps=2, frames=3)
 Traceback (most recent call last):
 ...
-fuzzynsb.errors.LimitError: robots.count: 2e+12 pair interactions (1000000 robots x 2 steps) is over the limit of 1e+10 (expected fewer robots or steps: the work grows like robots**2 x steps)
+fuzzynsb.errors.LimitError: robots.count: 2e+12 pair interactions (1000000 robots x 2 steps) ...
 >>> check_document_size(4096)
 >>> check_count(10**9, limit=MAX_OUTPUT_POINTS, key="output.points", what="points")
 Traceback (most recent call last):
 ...
-fuzzynsb.errors.LimitError: output.points: 1000000000 points is over the limit of 1000000 (expected at most 1000000 points)
+fuzzynsb.errors.LimitError: output.points: 1000000000 points is over the limit of 50000 ...
 """
 
 from __future__ import annotations
@@ -35,6 +35,7 @@ __all__ = [
     "MAX_DOCUMENT_DEPTH",
     "MAX_DOCUMENT_NODES",
     "MAX_INPUT_POINTS",
+    "MAX_MAGNITUDE",
     "MAX_MEMORY_BYTES",
     "MAX_OUTPUT_POINTS",
     "MAX_PAIR_STEPS",
@@ -60,11 +61,13 @@ MAX_MEMORY_BYTES: Final = 4 * 2**30
 #: Largest ``input.points`` (the discrete input universe handed to scikit-fuzzy).
 MAX_INPUT_POINTS: Final = 1_000_000
 #: Largest ``output.points`` (the discrete output universe; the centroid integrates over it).
-MAX_OUTPUT_POINTS: Final = 1_000_000
+MAX_OUTPUT_POINTS: Final = 50_000
 #: Largest ``optimize --samples`` (LP grid points per piece of F).
 MAX_SAMPLES: Final = 10_000
 #: Largest ``verify --robots``: the falsification search evaluates all pairs of N robots.
 MAX_VERIFY_ROBOTS: Final = 10_000
+#: Largest magnitude of a number of a rules file (its powers in the certificates stay finite).
+MAX_MAGNITUDE: Final = 10**15
 #: Largest random seed (numpy's seeds are 0 .. 2**32 - 1 for the legacy generator).
 MAX_SEED: Final = 2**32 - 1
 

@@ -13,14 +13,14 @@ expanded size (a "billion laughs" file of a few hundred bytes): the budget is co
 composed node graph, where an alias is one shared node, so the check itself costs one pass over
 the text.
 
->>> laughs = "a: &a [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
-...     f"{chr(98 + i)}: &{chr(98 + i)} [" + ", ".join([f"*{chr(97 + i)}"] * 10) + "]\n"
+>>> laughs = "a: &a [x, x, x, x, x, x, x, x, x, x]\\n" + "".join(
+...     f"{chr(98 + i)}: &{chr(98 + i)} [" + ", ".join([f"*{chr(97 + i)}"] * 10) + "]\\n"
 ...     for i in range(6)
 ... )
 >>> parse_yaml_text(laughs, Path("laughs.yaml"))
 Traceback (most recent call last):
 ...
-fuzzynsb.errors.InputError: laughs.yaml: invalid YAML: more than 1000000 values once aliases are expanded (expected a document without deeply repeated aliases)
+fuzzynsb.errors.InputError: laughs.yaml: invalid YAML: more than 1000000 values once aliases ...
 """
 
 from __future__ import annotations

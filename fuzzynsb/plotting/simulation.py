@@ -95,7 +95,8 @@ def trajectories_figure(result: SimulationResult) -> Figure:
         ax.set_xlabel("time")
         ax.set_ylabel("position")
     ax.set_title(f"{result.scenario.robots.count} robots, {result.steps} steps ({result.status})")
-    ax.legend(loc="best", fontsize="small")
+    if ax.get_legend_handles_labels()[1]:  # a 1-D run without goal has nothing labelled
+        ax.legend(loc="best", fontsize="small")
     return fig
 
 
@@ -104,14 +105,18 @@ def radius_figure(result: SimulationResult) -> Figure:
     fig = Figure(figsize=(7.0, 5.5))
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
     t = result.times
-    ax1.plot(t, result.max_radius, label="max radius (farthest robot)")
-    ax1.plot(t, result.rms_radius, label="RMS radius")
+    mk = "o" if t.size < 2 else ""  # a run that stops at step 0 (one robot) is a point
+    ax1.plot(t, result.max_radius, marker=mk, label="max radius (farthest robot)")
+    ax1.plot(t, result.rms_radius, marker=mk, label="RMS radius")
     ax1.set_ylabel("distance to centroid")
-    ax1.set_yscale("log")
+    # log scales need positive values: one robot (or a collapsed swarm) stays at radius 0
+    if np.any(result.max_radius > 0):
+        ax1.set_yscale("log")
     ax1.legend(loc="best", fontsize="small")
-    ax2.plot(t, result.lyapunov, color="tab:purple")
+    ax2.plot(t, result.lyapunov, marker=mk, color="tab:purple")
     ax2.set_ylabel(r"$V = \frac{1}{2}\sum_i \|e_i\|^2$")
-    ax2.set_yscale("log")
+    if np.any(result.lyapunov > 0):
+        ax2.set_yscale("log")
     ax2.set_xlabel("time")
     fig.tight_layout()
     return fig
