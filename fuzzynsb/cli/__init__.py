@@ -162,9 +162,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     Usage errors and every :class:`~fuzzynsb.errors.FuzzyNSBError` are one line on stderr;
     Ctrl-C returns 130 and a closed output pipe 141 (see :mod:`fuzzynsb.errors`). Run as the
-    program (``argv`` omitted, in the main thread), a Ctrl-C that does not unwind within
-    :data:`INTERRUPT_GRACE` seconds, or worker threads still running after it, end the process
-    with :func:`os._exit` once the staging folders are removed.
+    program (``argv`` omitted, in the main thread), an interrupted run ends the process with
+    :func:`os._exit` once the staging folders are removed, so worker threads still draining
+    their queues cannot hold it; so does a Ctrl-C that has not unwound within
+    :data:`INTERRUPT_GRACE` seconds.
     """
     program = argv is None and threading.current_thread() is threading.main_thread()
     if program:
@@ -177,11 +178,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError as exc:  # e.g. `fuzzynsb design x.yaml --json | head -c 100`
         _silence_stdout()
         code = exit_code(exc)
-    if program and any(
-        t.is_alive() and not t.daemon
-        for t in threading.enumerate()
-        if t is not threading.main_thread()
-    ):
+    if program:  # end here: worker threads and interpreter shutdown may not be quick
         _quit_now(code)
     return code
 
