@@ -138,6 +138,13 @@ def test_hostile_yaml_is_refused_before_anything_is_built(
     refuses(capsys, work, ["simulate", str(scen)])
 
 
+def test_billion_laughs_in_an_override(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    levels = [f"l{i}: &l{i} [" + ", ".join([f"*l{i - 1}"] * 9) + "]" for i in range(1, 9)]
+    value = "{l0: &l0 [1, 1, 1, 1, 1, 1, 1, 1, 1], " + ", ".join(levels) + "}"
+    argv = ["simulate", str(work / "scenario.yaml"), "--set", f"gains={value}"]
+    assert "aliases are expanded" in refuses(capsys, work, argv)
+
+
 def test_billion_laughs_in_a_process_is_quick_and_small(work: Path) -> None:
     (work / "bad.yaml").write_text(_laughs())
     before = resource.getrusage(resource.RUSAGE_CHILDREN)

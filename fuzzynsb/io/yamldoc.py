@@ -40,6 +40,7 @@ __all__ = [
     "YamlDocument",
     "format_key",
     "line_of",
+    "load_value",
     "load_yaml",
     "parse_yaml_text",
 ]
@@ -160,6 +161,25 @@ def _budget(node: yaml.Node, source: Path, error: type[InputError]) -> None:
         return total
 
     size(node, 0)
+
+
+def load_value(text: str) -> Any:
+    """One YAML value (a ``--set`` override) under the budget of a document.
+
+    Raises :class:`yaml.YAMLError` for invalid YAML and for a value over the budget (see the
+    module), like :func:`yaml.safe_load`.
+
+    >>> load_value("[1, 2.5, {a: null}]")
+    [1, 2.5, {'a': None}]
+    """
+    node = yaml.compose(text, Loader=_Loader)
+    if node is None:
+        return None
+    try:
+        _budget(node, Path("<value>"), InputError)
+    except InputError as exc:
+        raise yaml.YAMLError(exc.message.removeprefix("invalid YAML: ")) from None
+    return _Loader(text).construct_document(node)
 
 
 def parse_yaml_text(

@@ -26,7 +26,7 @@ from typing import Any
 import yaml
 
 from fuzzynsb.errors import ScenarioError
-from fuzzynsb.io.yamldoc import KeyPath, format_key
+from fuzzynsb.io.yamldoc import KeyPath, format_key, load_value
 
 __all__ = ["apply_overrides", "parse_override"]
 
@@ -70,7 +70,7 @@ def parse_override(text: str) -> tuple[KeyPath, Any]:
         path.append(name)
         path.extend(int(i.rstrip("]")) for i in idx)
     try:
-        parsed = yaml.safe_load(value) if value.strip() else None
+        parsed = load_value(value) if value.strip() else None
     except (yaml.YAMLError, RecursionError) as exc:
         reason = "nested too deeply" if isinstance(exc, RecursionError) else _yaml_problem(exc)
         raise ScenarioError(
