@@ -129,7 +129,6 @@ def check_simulation(
     steps: int,
     frames: int,
     file: str | Path | None = None,
-    line: int | None = None,
 ) -> None:
     """Refuse a simulation over :data:`MAX_PAIR_STEPS` or :data:`MAX_MEMORY_BYTES`.
 
@@ -139,8 +138,8 @@ def check_simulation(
         The swarm size, its dimension and the number of steps.
     frames : int
         The number of saved frames (``steps // save_every + 2`` at most).
-    file, line : optional
-        Where ``robots.count`` was read, for the message.
+    file : optional
+        The scenario file, for the message.
     """
     work = robots * (robots - 1) * steps
     if work > MAX_PAIR_STEPS:
@@ -148,7 +147,6 @@ def check_simulation(
             f"{work:.3g} pair interactions ({robots} robots x {steps} steps) is over the limit "
             f"of {MAX_PAIR_STEPS:.3g}",
             file=file,
-            line=line,
             key="robots.count",
             expected="fewer robots or steps: the work grows like robots**2 x steps",
         )
@@ -158,7 +156,6 @@ def check_simulation(
             f"about {_size(need)} of memory ({frames} saved frames of {robots} robots) is over "
             f"the limit of {_size(MAX_MEMORY_BYTES)}",
             file=file,
-            line=line,
             key="time.save_every",
             expected="fewer saved frames (a larger time.save_every) or fewer robots",
         )
