@@ -234,7 +234,7 @@ def test_overflowing_design_numbers_are_refused(
 
 BIG_SCENARIO = f"""rules: {PAPER}
 robots: {{count: 3000, dim: 2, init: {{box: [[0, 0], [3000, 3000]]}}, seed: 1}}
-time: {{dt: 0.05, steps: 1000, tol: 0}}
+time: {{dt: 1.0e-5, steps: 1000, tol: 0}}
 """
 
 
