@@ -103,6 +103,16 @@ COMMAND_TEXT: dict[str, CommandText] = {
             "130: interrupted (what finished is kept)."
         ),
     ),
+    "convert": CommandText(
+        help="convert a design between rules.yaml, MATLAB .fis, FCL and fuzzylite .fll",
+        description=(
+            "Read a design (rules.yaml, .fis, .fcl or .fll, by extension or --format), validate "
+            "it and write it in the format of OUT's extension (or --to). Centre-average designs "
+            "are written as zero-order Sugeno / singleton systems (eq. 3 exactly), centroid "
+            "designs as Mamdani min/max/centroid; the distance d goes into a 'fuzzynsb:' "
+            "comment. Exit 0: written; 2: invalid input."
+        ),
+    ),
 }
 
 

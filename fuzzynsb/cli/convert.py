@@ -13,28 +13,17 @@ from __future__ import annotations
 
 import argparse
 
+from fuzzynsb.cli.commands import add_command
 from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design
 from fuzzynsb.errors import RuleFileError
 from fuzzynsb.formats import FORMATS, format_of, load_spec, write_design
 
-__all__ = ["DESCRIPTION", "HELP", "register", "run"]
-
-#: The line ``fuzzynsb --help`` shows.
-HELP = "convert a design between rules.yaml, MATLAB .fis, FCL and fuzzylite .fll"
-#: The paragraph opening ``fuzzynsb convert --help``.
-DESCRIPTION = (
-    "Read a design (rules.yaml, .fis, .fcl or .fll, by extension or --format), validate it "
-    "and write it in the format of OUT's extension (or --to). Centre-average designs are "
-    "written as zero-order Sugeno / singleton systems (eq. 3 exactly), centroid designs as "
-    "Mamdani min/max/centroid; the distance d goes into a 'fuzzynsb:' comment. Exit 0: "
-    "written; 2: invalid input."
-)
+__all__ = ["register", "run"]
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``convert`` subcommand."""
-    p = sub.add_parser("convert", help=HELP, description=DESCRIPTION)
-    p.set_defaults(func=run)
+    p = add_command(sub, "convert", run)
     p.add_argument("rules", metavar="IN", help="design file to read")
     p.add_argument("output", metavar="OUT", help="file to write")
     add_rules_arguments(p)
