@@ -70,8 +70,12 @@ from fuzzynsb.swarm.nsb import (
     DEFAULT_RCOND,
     NSBVelocity,
     gram_pinv,
+    no_obstacle_rows,
     null_projector,
+    obstacle_task,
+    projects_away,
     stack_velocity,
+    swarm_positions,
 )
 from fuzzynsb.swarm.safety import neighbour_rows
 
@@ -175,14 +179,14 @@ def _compose(
         if task.goal_on:
             s_inv = np.linalg.pinv(n_s.sum(axis=0), hermitian=True)
             x -= np.einsum("bij,j->bi", n_s, s_inv @ x.sum(axis=0))
-        off = bool(np.any(np.all(np.abs(n_s) < 1e-12, axis=(1, 2))))
+        off = projects_away(n_s)
         return v_o + t + x, v_o, off
     swarm_term = v_s - g_hat * np.einsum("ij,ij->i", g_hat, v_s)[:, None]
     off = dim == 1 and task.goal_on
     if near.size:
         n_og = null_projector(np.concatenate([all_rows[near], g_hat[near][:, None, :]], axis=1))
         swarm_term[near] = np.einsum("bij,bj->bi", n_og, v_s[near])
-        off = off or bool(np.any(np.all(np.abs(n_og) < 1e-12, axis=(1, 2))))
+        off = off or projects_away(n_og)
     return v_o + t + swarm_term, v_o, off
 
 
@@ -232,9 +236,7 @@ def multitask_velocity(
     NSBVelocity
         ``obstacle_active`` covers the obstacles only (not the robot-robot rows).
     """
-    p = np.asarray(positions, dtype=np.float64)
-    if p.ndim != 2:
-        raise InputError(f"positions must be (N, n), got {p.shape}", key="positions")
+    p = swarm_positions(positions)
     if goal_task not in ("robots", "centroid"):
         raise InputError(f"unknown goal task {goal_task!r}", key="goal.task")
     n_rob, dim = p.shape
@@ -255,15 +257,13 @@ def multitask_velocity(
         if not centroid:
             np.divide(to_goal, dist_g[:, None], out=g_hat, where=goal_active[:, None])
 
-    if obstacles is not None and np.asarray(obstacles).size:
-        if safe_distances is None:
-            raise InputError("safe_distances are required with obstacles", key="safe_distances")
+    obstacle = obstacle_task(obstacles, safe_distances)
+    if obstacle is not None:
         rows, errors, obs_active = hysteresis_obstacle_rows(
-            p, obstacles, safe_distances, previous_obstacle, hysteresis
+            p, *obstacle, previous_obstacle, hysteresis
         )
     else:
-        rows, errors = np.zeros((n_rob, 0, dim)), np.zeros((n_rob, 0))
-        obs_active = np.zeros((n_rob, 0), dtype=bool)
+        rows, errors, obs_active = no_obstacle_rows(n_rob, dim)
     releasable = np.full(rows.shape[1], hysteresis > 0)
     if robot_safe_distance is not None:
         n_rows, n_err = neighbour_rows(p, robot_safe_distance)

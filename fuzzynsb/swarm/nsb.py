@@ -95,11 +95,15 @@ __all__ = [
     "NULL_RCOND",
     "NSBVelocity",
     "gram_pinv",
+    "no_obstacle_rows",
     "nsb_velocity",
     "null_projector",
     "obstacle_rows",
+    "obstacle_task",
     "pinv_and_null_projector",
+    "projects_away",
     "stack_velocity",
+    "swarm_positions",
 ]
 
 #: Default relative cut-off for singular values of the obstacle stack :math:`J_o` (for
@@ -216,6 +220,49 @@ def null_projector(jac: NDArray[np.float64]) -> NDArray[np.float64]:
     return out
 
 
+def projects_away(projectors: NDArray[np.float64]) -> bool:
+    """Whether a stacked projector ``(B, n, n)`` is zero (to ``1e-12``) for some robot.
+
+    >>> import numpy as np
+    >>> projects_away(np.array([np.eye(2), np.zeros((2, 2))])), projects_away(np.eye(2)[None])
+    (True, False)
+    """
+    return bool(np.any(np.all(np.abs(projectors) < 1e-12, axis=(1, 2))))
+
+
+def swarm_positions(positions: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``positions`` as a float ``(N, n)`` array; :class:`~fuzzynsb.errors.InputError` if not."""
+    p = np.asarray(positions, dtype=np.float64)
+    if p.ndim != 2:
+        raise InputError(f"positions must be (N, n), got {p.shape}", key="positions")
+    return p
+
+
+def obstacle_task(
+    obstacles: NDArray[np.float64] | None, safe_distances: NDArray[np.float64] | None
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """``(obstacles, safe_distances)`` when they set an obstacle task (``None`` or empty: not).
+
+    Raises :class:`~fuzzynsb.errors.InputError` when they do without ``safe_distances``.
+
+    >>> import numpy as np
+    >>> obstacle_task(np.zeros((0, 2)), None) is None
+    True
+    """
+    if obstacles is None or not np.asarray(obstacles).size:
+        return None
+    if safe_distances is None:
+        raise InputError("safe_distances are required with obstacles", key="safe_distances")
+    return obstacles, safe_distances
+
+
+def no_obstacle_rows(
+    robots: int, dim: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+    """The empty ``(rows, errors, active)`` of :func:`obstacle_rows` for no obstacle."""
+    return np.zeros((robots, 0, dim)), np.zeros((robots, 0)), np.zeros((robots, 0), dtype=bool)
+
+
 def obstacle_rows(
     positions: NDArray[np.float64],
     obstacles: NDArray[np.float64],
@@ -323,9 +370,7 @@ def nsb_velocity(
     -------
     NSBVelocity
     """
-    p = np.asarray(positions, dtype=np.float64)
-    if p.ndim != 2:
-        raise InputError(f"positions must be (N, n), got {p.shape}", key="positions")
+    p = swarm_positions(positions)
     n_rob, dim = p.shape
     v_s, smin = pair_field(p, force, distance, chunk=chunk, workers=workers)
 
@@ -343,14 +388,11 @@ def nsb_velocity(
         v_g = np.zeros_like(p)
 
     v_o = np.zeros_like(p)
-    if obstacles is not None and np.asarray(obstacles).size:
-        if safe_distances is None:
-            raise InputError("safe_distances are required with obstacles", key="safe_distances")
-        rows, errors, obs_active = obstacle_rows(p, obstacles, safe_distances)
+    task = obstacle_task(obstacles, safe_distances)
+    if task is not None:
+        rows, errors, obs_active = obstacle_rows(p, *task)
     else:
-        rows = np.zeros((n_rob, 0, dim))
-        errors = np.zeros((n_rob, 0))
-        obs_active = np.zeros((n_rob, 0), dtype=bool)
+        rows, errors, obs_active = no_obstacle_rows(n_rob, dim)
 
     # Robots with no active obstacle: N_o = I and N_og = I - g g^T (or I without goal).
     velocity = v_g + v_s - g_hat * np.einsum("ij,ij->i", g_hat, v_s)[:, None]
@@ -367,7 +409,7 @@ def nsb_velocity(
             + np.einsum("bij,bj->bi", n_o, v_g[busy])
             + np.einsum("bij,bj->bi", n_og, v_s[busy])
         )
-        swarm_off = swarm_off or bool(np.any(np.all(np.abs(n_og) < 1e-12, axis=(1, 2))))
+        swarm_off = swarm_off or projects_away(n_og)
     return NSBVelocity(
         velocity=velocity,
         v_o=v_o,
