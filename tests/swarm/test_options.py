@@ -100,10 +100,10 @@ def test_safe_distance_respected_up_to_one_step(
     tmp_path_factory: pytest.TempPathFactory, robots: int, seed: int, n_obstacles: int, safe: float
 ) -> None:
     rng = np.random.default_rng(seed)
-    start = rng.uniform(0, 30, (robots, 2))
-    gaps = np.linalg.norm(start[:, None] - start[None], axis=2)[np.triu_indices(robots, 1)]
-    if gaps.min() < safe:  # start apart; the task only guards what it was given
-        start = start * (safe / gaps.min()) * 1.01
+    # start apart (the task only guards what it was given) and far from every obstacle: a
+    # jittered lattice of spacing 2 safe, jitter below safe / 2, inside [0, 30]^2
+    cells = np.array([(i % 3, i // 3) for i in range(robots)], dtype=float)
+    start = 2 * safe * cells + rng.uniform(0, safe / 2, (robots, 2))
     centres = rng.uniform(60, 140, (n_obstacles, 2))
     text = (
         f"robots: {{init: {{positions: {start.tolist()}}}, safe_distance: {safe}}}\n"
