@@ -139,7 +139,7 @@ def _budget(node: yaml.Node, source: Path, error: type[InputError]) -> None:
             return sizes[key]
         if depth > MAX_DOCUMENT_DEPTH or key in open_nodes:  # too deep, or a recursive alias
             raise error(
-                f"invalid YAML: nested too deeply (over {MAX_DOCUMENT_DEPTH} levels)",
+                f"invalid YAML: {_TOO_DEEP}",
                 file=source,
                 line=n.start_mark.line + 1,
                 expected="a document without recursive aliases",
@@ -163,6 +163,10 @@ def _budget(node: yaml.Node, source: Path, error: type[InputError]) -> None:
     size(node, 0)
 
 
+# The message for a document nested deeper than MAX_DOCUMENT_DEPTH (our check or libyaml's).
+_TOO_DEEP = f"nested too deeply (over {MAX_DOCUMENT_DEPTH} levels)"
+
+
 def load_value(text: str) -> Any:
     """One YAML value (a ``--set`` override) under the budget of a document.
 
@@ -172,7 +176,12 @@ def load_value(text: str) -> Any:
     >>> load_value("[1, 2.5, {a: null}]")
     [1, 2.5, {'a': None}]
     """
-    node = yaml.compose(text, Loader=_Loader)
+    try:
+        node = yaml.compose(text, Loader=_Loader)
+    except yaml.MarkedYAMLError as exc:
+        if "nesting depth" in (exc.problem or ""):  # libyaml's own limit (newer PyYAML wheels)
+            raise yaml.YAMLError(_TOO_DEEP) from None
+        raise
     if node is None:
         return None
     try:
@@ -202,6 +211,8 @@ def parse_yaml_text(
         mark = exc.problem_mark or exc.context_mark
         line = None if mark is None else mark.line + 1
         problem = exc.problem or str(exc)
+        if "nesting depth" in problem:  # libyaml's own limit (newer PyYAML wheels)
+            problem = _TOO_DEEP
         raise error(f"invalid YAML: {problem}", file=source, line=line) from None
     except yaml.YAMLError as exc:
         raise error(f"invalid YAML: {exc}", file=source) from None
