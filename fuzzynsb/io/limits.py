@@ -64,8 +64,9 @@ MAX_INPUT_POINTS: Final = 1_000_000
 MAX_OUTPUT_POINTS: Final = 50_000
 #: Largest ``optimize --samples`` (LP grid points per piece of F).
 MAX_SAMPLES: Final = 10_000
-#: Largest ``verify --robots``: the falsification search evaluates all pairs of N robots.
-MAX_VERIFY_ROBOTS: Final = 10_000
+#: Largest ``verify --robots``: the falsification search evaluates all pairs of N robots (in O(N)
+#: memory, with the compiled pair kernel).
+MAX_VERIFY_ROBOTS: Final = 100_000
 #: Largest magnitude of a number of a rules file (its powers in the certificates stay finite).
 MAX_MAGNITUDE: Final = 10**15
 #: Largest random seed (numpy's seeds are 0 .. 2**32 - 1 for the legacy generator).

@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import functools
 import math
+import types
 import weakref
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -159,6 +160,17 @@ def _buffers(n: int) -> tuple[FloatArray, FloatArray, NDArray[np.int64]]:
     return np.empty(n), np.empty(n), np.empty(n, dtype=np.int64)
 
 
+def _chunks(rows: int) -> int:
+    # a fixed number of row chunks (not the thread count): the threads stay balanced, and each
+    # row is computed the same way whatever the chunking, so results do not depend on it
+    return min(rows, 64)
+
+
+def _chunk(start: int, stop: int, chunks: int, c: int) -> tuple[int, int]:
+    rows = stop - start
+    return start + c * rows // chunks, start + (c + 1) * rows // chunks
+
+
 def _row_forces(
     xyz: FloatArray,
     i: int,
@@ -204,50 +216,54 @@ def _field_rows(xyz: FloatArray, start: int, stop: int, par: FloatArray, out: Fl
     # par = [d, lo, hi, edges..., coef...]; out[i] = (v_i, nearest distance), shape (N, 4)
     x, y, z = xyz[0], xyz[1], xyz[2]
     n = x.shape[0]
-    for i in prange(start, stop):
+    chunks = _chunks(stop - start)
+    for c in prange(chunks):  # buffers once per chunk: allocating per row stops the threads
         s, f, piece = _buffers(n)
-        _row_forces(xyz, i, 0, par, s, f, piece)
-        s[i] = math.inf  # no self term, and not the nearest robot
-        xi, yi, zi = x[i], y[i], z[i]
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        best = math.inf
-        zeros = 0
-        for j in range(n):
-            g = f[j] / s[j] if s[j] > 0.0 else 0.0
-            a0 += g * (x[j] - xi)
-            a1 += g * (y[j] - yi)
-            a2 += g * (z[j] - zi)
-            best = min(best, s[j])
-            zeros += s[j] == 0.0
-        if zeros:  # coincident robots: direction sign(j - i) e_1
+        for i in range(*_chunk(start, stop, chunks, c)):
+            _row_forces(xyz, i, 0, par, s, f, piece)
+            s[i] = math.inf  # no self term, and not the nearest robot
+            xi, yi, zi = x[i], y[i], z[i]
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            best = math.inf
+            zeros = 0
             for j in range(n):
-                if s[j] == 0.0:
-                    a0 += f[j] if j > i else -f[j]
-        out[i, 0] = a0
-        out[i, 1] = a1
-        out[i, 2] = a2
-        out[i, 3] = best
+                g = f[j] / s[j] if s[j] > 0.0 else 0.0
+                a0 += g * (x[j] - xi)
+                a1 += g * (y[j] - yi)
+                a2 += g * (z[j] - zi)
+                best = min(best, s[j])
+                zeros += s[j] == 0.0
+            if zeros:  # coincident robots: direction sign(j - i) e_1
+                for j in range(n):
+                    if s[j] == 0.0:
+                        a0 += f[j] if j > i else -f[j]
+            out[i, 0] = a0
+            out[i, 1] = a1
+            out[i, 2] = a2
+            out[i, 3] = best
 
 
 def _energy_rows(xyz: FloatArray, start: int, stop: int, par: FloatArray, out: FloatArray) -> None:
     # row t pairs robot t with the robots after it and robot n-1-t with the robots after that
     # one: every iteration does n-1 pairs, so the threads stay balanced.
     n = xyz.shape[1]
-    for t in prange(start, stop):
+    chunks = _chunks(stop - start)
+    for c in prange(chunks):  # buffers once per chunk, as in _field_rows
         s, f, piece = _buffers(n)
-        total = 0.0
-        for r in range(2):
-            i = t if r == 0 else n - 1 - t
-            if r == 1 and i <= t:
-                break
-            _row_forces(xyz, i, i + 1, par, s, f, piece)
-            part = 0.0
-            for j in range(i + 1, n):
-                part += f[j] * s[j]
-            total += part
-        out[t] = total
+        for t in range(*_chunk(start, stop, chunks, c)):
+            total = 0.0
+            for r in range(2):
+                i = t if r == 0 else n - 1 - t
+                if r == 1 and i <= t:
+                    break
+                _row_forces(xyz, i, i + 1, par, s, f, piece)
+                part = 0.0
+                for j in range(i + 1, n):
+                    part += f[j] * s[j]
+                total += part
+            out[t] = total
 
 
 def _extremes_rows(xyz: FloatArray, start: int, stop: int, out: FloatArray) -> None:
@@ -287,14 +303,31 @@ def compiled() -> dict[str, Callable[..., Any]]:
     helper = numba.njit(cache=True, inline="always", fastmath=_FASTMATH)
     namespace["_row_forces"] = helper(_row_forces)
     namespace["_buffers"] = helper(_buffers)
+    namespace["_chunks"] = helper(_chunks)
+    namespace["_chunk"] = helper(_chunk)
     out: dict[str, Callable[..., Any]] = {}
     for parallel in (True, False):
         jit = numba.njit(cache=True, parallel=parallel, nogil=True, fastmath=_FASTMATH)
         tag = "" if parallel else "-serial"
-        out["field" + tag] = jit(_field_rows)
-        out["energy" + tag] = jit(_energy_rows)
-        out["extremes" + tag] = jit(_extremes_rows)
+        for name, fn in (("field", _field_rows), ("energy", _energy_rows)):
+            out[name + tag] = jit(fn if parallel else _serial_copy(fn))
+        out["extremes" + tag] = jit(_extremes_rows if parallel else _serial_copy(_extremes_rows))
     return out
+
+
+def _serial_copy(fn: Callable[..., None]) -> Callable[..., None]:
+    """``fn`` under another name, so its serial build has its own entry in numba's disk cache.
+
+    numba keys a cached function by its qualified name and signature, not by ``parallel=``: two
+    builds of one function would share the entry, and a process could load the serial code
+    for the parallel dispatcher (measured: two threads then ran as one).
+    """
+    copy = types.FunctionType(
+        fn.__code__, fn.__globals__, fn.__name__ + "_serial", fn.__defaults__, fn.__closure__
+    )
+    copy.__qualname__ = fn.__qualname__ + "_serial"
+    copy.__module__ = fn.__module__
+    return copy
 
 
 def _kernel(name: str, pairs: int) -> Callable[..., Any]:
