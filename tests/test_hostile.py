@@ -203,7 +203,7 @@ def test_universe_points_over_the_limits(
 @pytest.mark.parametrize(
     "argv",
     [
-        ["verify", str(PAPER), "--robots", "20000"],
+        ["verify", str(PAPER), "--robots", "200000"],
         ["verify", str(PAPER), "--robots", "1000000"],
         ["optimize", str(PAPER), "--samples", "100000000"],
         ["verify", str(PAPER), "--seed", "-1", "--robots", "2"],

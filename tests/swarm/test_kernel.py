@@ -168,7 +168,10 @@ def test_no_pair_sized_allocation(designs: dict[str, Design]) -> None:
     """N = 3000: an N x N float64 array would be 72 MB; Python-side peak stays tiny."""
     design = designs["paper"]
     p = np.random.default_rng(2).uniform(0, 1500, (3000, 2))
-    pair_field(p[:100], design.force, 10.0)  # compile / load outside the measurement
+    for part in (p[:100], p[:1000]):  # compile / load both builds outside the measurement
+        pair_field(part, design.force, 10.0)
+        vdot(part, design.force, 10.0)
+        diameter(part)
     tracemalloc.start()
     pair_field(p, design.force, 10.0)
     vdot(p, design.force, 10.0)
