@@ -17,8 +17,9 @@ May import: the standard library, PyYAML and :mod:`fuzzynsb.errors`; nothing els
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from fuzzynsb.io.lazy import lazy_exports
 
 if TYPE_CHECKING:  # for type checkers; at run time see __getattr__
     from fuzzynsb.io.atomic import atomic_path, write_bytes, write_json, write_text
@@ -64,15 +65,9 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    """Load a re-exported name on first use (:pep:`562`)."""
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'fuzzynsb.io' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"fuzzynsb.io.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(
+    "fuzzynsb.io",
+    {name: f"fuzzynsb.io.{module}" for name, module in _EXPORTS.items()},
+    globals(),
+    __all__,
+)
