@@ -128,6 +128,10 @@ def _walk(
             _walk(value_node, (*path, key), lines, raw, source, error)
 
 
+# The message for a document nested deeper than MAX_DOCUMENT_DEPTH (our check or libyaml's).
+_TOO_DEEP = f"nested too deeply (over {MAX_DOCUMENT_DEPTH} levels)"
+
+
 def _budget(node: yaml.Node, source: Path, error: type[InputError]) -> None:
     """Refuse a node graph too deep or too large once aliases are expanded."""
     sizes: dict[int, int] = {}
@@ -161,10 +165,6 @@ def _budget(node: yaml.Node, source: Path, error: type[InputError]) -> None:
         return total
 
     size(node, 0)
-
-
-# The message for a document nested deeper than MAX_DOCUMENT_DEPTH (our check or libyaml's).
-_TOO_DEEP = f"nested too deeply (over {MAX_DOCUMENT_DEPTH} levels)"
 
 
 def load_value(text: str) -> Any:

@@ -309,9 +309,9 @@ def compiled() -> dict[str, Callable[..., Any]]:
     for parallel in (True, False):
         jit = numba.njit(cache=True, parallel=parallel, nogil=True, fastmath=_FASTMATH)
         tag = "" if parallel else "-serial"
-        for name, fn in (("field", _field_rows), ("energy", _energy_rows)):
+        kernels = (("field", _field_rows), ("energy", _energy_rows), ("extremes", _extremes_rows))
+        for name, fn in kernels:
             out[name + tag] = jit(fn if parallel else _serial_copy(fn))
-        out["extremes" + tag] = jit(_extremes_rows if parallel else _serial_copy(_extremes_rows))
     return out
 
 
