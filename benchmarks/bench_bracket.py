@@ -11,6 +11,11 @@ README. The eventual theorem holds in every dimension, so its bound depends on `
 Run from the repository root (several minutes for the full table)::
 
     python benchmarks/bench_bracket.py [--designs paper weak] [--robots 2 5 10] [--dims 1 2 3]
+        [--cut-balance]
+
+With ``--cut-balance`` it also certifies (and re-checks exactly) the cut-balance bound over
+equilibria of ``docs/eventual.rst`` and prints it, the ratio of the smaller certified end to
+the widest equilibrium, and its seconds.
 """
 
 from __future__ import annotations
@@ -20,6 +25,8 @@ import time
 from pathlib import Path
 
 from fuzzynsb.bounds.check import check_certificate
+from fuzzynsb.bounds.cutbalance import check_cut_balance
+from fuzzynsb.bounds.cutbalance_search import certify_cut_balance
 from fuzzynsb.bounds.eventual_search import certify_eventual
 from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
@@ -39,10 +46,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--robots", type=int, nargs="+", default=[2, 5, 10, 20, 30, 50, 100])
     ap.add_argument("--dims", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument(
+        "--cut-balance",
+        action="store_true",
+        help="also certify the cut-balance bound over equilibria (minutes per N)",
+    )
     args = ap.parse_args(argv)
     print(
         f"{'design':>10} {'N':>4} {'dim':>3} {'R*':>9} {'eventual':>9} {'start':>6} "
         f"{'worst eq':>9} {'stable':>6} {'ratio':>6} {'bound s':>7} {'search s':>8}"
+        + (f" {'cut-bal':>9} {'ratio':>6} {'cut s':>7}" if args.cut_balance else "")
     )
     for name in args.designs:
         design = load_design(EXAMPLES / f"{name}.yaml")
@@ -54,6 +67,15 @@ def main(argv: list[str] | None = None) -> int:
             t_bound = time.perf_counter() - t0
             r_star = f"{cert.bound:9.3f}" if checked and cert.bound is not None else f"{'-':>9}"
             bound = float(ev.bound) if ev.bound is not None else float("nan")
+            cut, t_cut = float("nan"), 0.0
+            if args.cut_balance:
+                t0 = time.perf_counter()
+                cb = certify_cut_balance(design, ev)
+                t_cut = time.perf_counter() - t0
+                if cb.bound is not None and check_cut_balance(
+                    cb, design, cert if checked else vdot_sum_sq_bound(design, n), ev
+                ):
+                    cut = float(cb.bound)
             for dim in args.dims:
                 t0 = time.perf_counter()
                 eq = find_equilibria(design, robots=n, dim=dim, seed=args.seed)
@@ -61,7 +83,12 @@ def main(argv: list[str] | None = None) -> int:
                 print(
                     f"{name:>10} {n:>4} {dim:>3} {r_star} {bound:9.3f} "
                     f"{'R*' if checked else 'V':>6} {eq.worst_radius:9.3f} {eq.stable!s:>6} "
-                    f"{bound / eq.worst_radius:6.2f} {t_bound:7.1f} {t_eq:8.1f}",
+                    f"{bound / eq.worst_radius:6.2f} {t_bound:7.1f} {t_eq:8.1f}"
+                    + (
+                        f" {cut:9.3f} {min(cut, bound) / eq.worst_radius:6.2f} {t_cut:7.1f}"
+                        if args.cut_balance
+                        else ""
+                    ),
                     flush=True,
                 )
     return 0

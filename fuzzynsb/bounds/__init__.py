@@ -7,11 +7,13 @@ validation of the force (:mod:`~fuzzynsb.bounds.certificate`), its search
 (:mod:`~fuzzynsb.bounds.check`) and its sympy re-check (:mod:`~fuzzynsb.bounds.recheck`),
 the V-based bound (:mod:`~fuzzynsb.bounds.vbound`), and the eventual radius: its certificate
 and exact checker (:mod:`~fuzzynsb.bounds.eventual`) and its search
-(:mod:`~fuzzynsb.bounds.eventual_search`). Nothing here is reported as proved unless an exact
-check has passed.
+(:mod:`~fuzzynsb.bounds.eventual_search`), and the cut-balance bound over equilibria: its model,
+certificate and exact checker (:mod:`~fuzzynsb.bounds.cutbalance`) and its search
+(:mod:`~fuzzynsb.bounds.cutbalance_search`, semidefinite programmes in cvxpy). Nothing here
+is reported as proved unless an exact check has passed.
 
-May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`, numpy, scipy (the
-search only), sympy.
+May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`, numpy, scipy and
+cvxpy (the searches only), sympy.
 """
 
 # Explicit re-exports (``import X as X``) of the public API; the names are documented on
@@ -23,6 +25,9 @@ from fuzzynsb.bounds.certificate import PieceLike as PieceLike
 from fuzzynsb.bounds.certificate import RadiusCertificate as RadiusCertificate
 from fuzzynsb.bounds.certificate import usable_pieces as usable_pieces
 from fuzzynsb.bounds.check import check_certificate as check_certificate
+from fuzzynsb.bounds.cutbalance import CutBalanceCertificate as CutBalanceCertificate
+from fuzzynsb.bounds.cutbalance import check_cut_balance as check_cut_balance
+from fuzzynsb.bounds.cutbalance_search import certify_cut_balance as certify_cut_balance
 from fuzzynsb.bounds.eventual import EventualCertificate as EventualCertificate
 from fuzzynsb.bounds.eventual import check_eventual as check_eventual
 from fuzzynsb.bounds.eventual import explain_eventual as explain_eventual

@@ -65,6 +65,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--seed", type=int, default=0, help="random seed of the search (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object per N")
     p.add_argument(
+        "--equilibrium-bound",
+        action="store_true",
+        help="also certify the cut-balance bound over equilibria (seconds to minutes per N)",
+    )
+    p.add_argument(
         "--out", metavar="DIR", help="write reports, certificates and counterexample scenarios"
     )
 
@@ -145,6 +150,17 @@ def format_report(report: VerifyReport) -> str:
     else:
         lines.append("  widest equilibrium found: none")
     lines.append(f"  bracket eventual/equilibrium = {_f(report.bracket, 4)}")
+    cb = report.cut_balance
+    if cb is not None:
+        if cb.bound is not None:
+            lines.append(
+                f"  equilibria: every equilibrium has max|e_i| < {_f(float(cb.bound), 6)}  "
+                f"status = {cb.status} ({len(cb.cells)} cell{'' if len(cb.cells) == 1 else 's'});"
+                " limsup <= it if the robots stay apart"
+            )
+            lines.append(f"  bracket bound/equilibrium = {_f(report.bracket_equilibria, 4)}")
+        else:
+            lines.append(f"  equilibria bound: {cb.status} ({cb.reason})")
     obs = fal.observed
     conv = sum(1 for o in fal.observations if o.converged)
     lines.append(
@@ -276,7 +292,15 @@ def run(args: argparse.Namespace) -> int:
     design = load_rules_design(args)
     table = not args.robots
     reports = []
-    for rep in verify_sizes(design, sizes, dim, budget=budget, shared=table, seed=seed):
+    for rep in verify_sizes(
+        design,
+        sizes,
+        dim,
+        budget=budget,
+        shared=table,
+        seed=seed,
+        equilibrium_bound=args.equilibrium_bound,
+    ):
         reports.append(rep)
         if args.json:
             print(json_text(rep.to_dict()), flush=True)

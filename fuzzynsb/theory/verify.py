@@ -35,6 +35,8 @@ from typing import Literal
 
 from fuzzynsb.bounds.certificate import RadiusCertificate
 from fuzzynsb.bounds.check import check_certificate
+from fuzzynsb.bounds.cutbalance import CutBalanceCertificate
+from fuzzynsb.bounds.cutbalance_search import certify_cut_balance
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.eventual_search import certify_eventual
 from fuzzynsb.bounds.farthest import certify_radius
@@ -119,6 +121,9 @@ class VerifyReport:
         a larger excess would mean a bug somewhere).
     elapsed:
         Seconds.
+    cut_balance:
+        The certified bound over equilibria (:class:`fuzzynsb.bounds.cutbalance.
+        CutBalanceCertificate`, ``docs/eventual.rst``), or ``None`` when not asked for.
     """
 
     robots: int
@@ -138,6 +143,7 @@ class VerifyReport:
     tightness: float | None
     consistent: bool
     elapsed: float
+    cut_balance: CutBalanceCertificate | None = None
 
     @property
     def sigma(self) -> float:
@@ -154,6 +160,15 @@ class VerifyReport:
         return float(ev) / eq.worst_radius
 
     @property
+    def bracket_equilibria(self) -> float | None:
+        """``cut_balance.bound / equilibria.worst_radius``: both ends of the bracket on the
+        equilibria themselves (``None`` when either is missing)."""
+        cb, eq = self.cut_balance, self.equilibria
+        if cb is None or cb.bound is None or eq is None or eq.status != "found":
+            return None
+        return float(cb.bound) / eq.worst_radius if eq.worst_radius > 0 else None
+
+    @property
     def observed(self) -> dict[Reading, float]:
         """Largest final ``max_radius``, ``sum_sq``, ``diameter`` over converged runs."""
         return dict(self.falsification.observed)
@@ -165,6 +180,8 @@ class VerifyReport:
         {status, counterexample}}, corrected: {bound, status, theorem, certificate},
         eventual: {bound, status, theorem, assumptions, certificate, reason},
         equilibria: {worst_radius, stable, found, ...}, bracket,
+        equilibrium_bound: {bound, status, theorem, statement, assumptions, certificate} or
+        null, bracket_equilibria,
         observed: {max_radius, sum_sq, diameter}, tightness``.
         """
         fal = self.falsification
@@ -217,6 +234,8 @@ class VerifyReport:
                 }
             ),
             "bracket": self.bracket,
+            "equilibrium_bound": (None if self.cut_balance is None else self.cut_balance.to_dict()),
+            "bracket_equilibria": self.bracket_equilibria,
             "observed": {k: _finite(v) for k, v in fal.observed.items()},
             "tightness": self.tightness,
             "consistent": self.consistent,
@@ -277,6 +296,7 @@ def verify_design(
     seed: int = 0,
     counts: Counts | None = None,
     equilibrium_starts: int = 8,
+    equilibrium_bound: bool = False,
 ) -> VerifyReport:
     """Verify the paper's theorem and certify the corrected bound for one ``N``.
 
@@ -298,6 +318,9 @@ def verify_design(
         (:class:`fuzzynsb.theory.results.Counts`).
     equilibrium_starts:
         Random starts of the equilibrium search (on top of its structured seeds).
+    equilibrium_bound:
+        Also certify the cut-balance bound over equilibria
+        (:func:`fuzzynsb.bounds.cutbalance_search.certify_cut_balance`; seconds to minutes).
 
     Returns
     -------
@@ -315,6 +338,7 @@ def verify_design(
     vb = vdot_sum_sq_bound(design, robots)
     eventual = _eventual(design, cert if checked else None, vb)
     equilibria = _equilibria(design, robots, dim, starts=equilibrium_starts, seed=seed)
+    cut_balance = certify_cut_balance(design, eventual) if equilibrium_bound else None
     ctx = LemmaContext(
         design=design,
         robots=robots,
@@ -367,6 +391,7 @@ def verify_design(
         tightness=tight,
         consistent=consistent,
         elapsed=time.perf_counter() - t0,
+        cut_balance=cut_balance,
     )
 
 
@@ -418,12 +443,13 @@ def verify_sizes(
     shared: bool = False,
     seed: int = 0,
     counts: Counts | None = None,
+    equilibrium_bound: bool = False,
 ) -> Iterator[VerifyReport]:
     """:func:`verify_design` for each swarm size in turn, as each finishes.
 
     Parameters
     ----------
-    design, dim, seed, counts:
+    design, dim, seed, counts, equilibrium_bound:
         As for :func:`verify_design`.
     robots:
         The swarm sizes.
@@ -444,6 +470,14 @@ def verify_sizes(
         share = budget
         if shared:  # at least 1% of the planned share, should earlier sizes overrun
             share = max(budget_share(remaining, sizes[k:]), 0.01 * budget_share(budget, sizes))
-        report = verify_design(design, n, dim, budget=share, seed=seed, counts=counts)
+        report = verify_design(
+            design,
+            n,
+            dim,
+            budget=share,
+            seed=seed,
+            counts=counts,
+            equilibrium_bound=equilibrium_bound,
+        )
         remaining = max(remaining - report.elapsed, 0.0)
         yield report

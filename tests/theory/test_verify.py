@@ -182,3 +182,27 @@ def test_entry_time_holds_along_a_simulation() -> None:
     d, dt = float(design.distance), 0.02
     p, _ = euler(design, p, dt=dt, steps=math.ceil((r0 - r1) / mu / dt), tol=0.0)
     assert radius(p) <= r1 + 1e-2 * d
+
+
+def test_equilibrium_bound_in_the_report() -> None:
+    """``--equilibrium-bound``: a proved bound over equilibria between the two other ends."""
+    from fuzzynsb.bounds.cutbalance import check_cut_balance
+
+    design = load_design(EXAMPLES / "wiggly.yaml")
+    rep = verify_design(design, 5, 1, seed=0, counts=Counts(20, 2, 2000, 1), equilibrium_bound=True)
+    d = rep.to_dict()
+    cb, ev, eq = d["equilibrium_bound"], d["eventual"], d["equilibria"]
+    assert {"bound", "status", "theorem", "statement", "assumptions", "certificate"} <= set(cb)
+    assert cb["status"] == "proved"
+    assert eq["worst_radius"] < cb["bound"] < ev["bound"]
+    assert d["bracket_equilibria"] == pytest.approx(cb["bound"] / eq["worst_radius"])
+    start = rep.certificate if rep.certificate_checked else rep.vbound
+    assert rep.cut_balance is not None
+    assert check_cut_balance(rep.cut_balance, design, start, rep.eventual)
+
+
+def test_equilibrium_bound_is_off_by_default(capsys: pytest.CaptureFixture[str]) -> None:
+    rc = main(["verify", str(EXAMPLES / "paper.yaml"), "--robots", "2", "--json", "--budget", "1"])
+    assert rc == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["equilibrium_bound"] is None and d["bracket_equilibria"] is None
