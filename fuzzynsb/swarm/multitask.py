@@ -6,7 +6,7 @@
 
     v_i = v_o + N_o v_g + [N_{og} v_s]_i
 
-like :func:`fuzzynsb.swarm.nsb.nsb_velocity`, with four optional changes:
+like :func:`fuzzynsb.swarm.nsb.nsb_velocity`, with five optional changes:
 
 * **robot-robot safety** (``robot_safe_distance``): the rows of
   :func:`fuzzynsb.swarm.safety.neighbour_rows` join the obstacle rows in the top-priority stack
@@ -31,6 +31,11 @@ like :func:`fuzzynsb.swarm.nsb.nsb_velocity`, with four optional changes:
   not; the swarm velocity is still projected off every row. Without this the rear robot of a
   pair moving to the goal in line would hold the front one back, and a robot in the band could
   not leave the obstacle;
+* **collision filter** (with ``robot_safe_distance``): the composed velocity is last
+  replaced by the closest one that keeps every robot-robot and robot-obstacle distance at or
+  beyond its safe distance (:func:`fuzzynsb.swarm.safety.collision_filter`, barrier rate
+  ``barrier_rate``): the safe distance and the obstacle clearance then hold exactly in every
+  Euler step of length at most ``1 / barrier_rate``, whatever the tasks above ask;
 * **tangential escape** (``escape``): a robot whose lower-task velocity :math:`v_g + v_s`
   points into an active obstacle with a tangential part shorter than :data:`ESCAPE_RATIO` of
   its length (the goal, or the swarm, straight behind the obstacle, where the projection
@@ -72,12 +77,13 @@ from fuzzynsb.swarm.nsb import (
     gram_pinv,
     no_obstacle_rows,
     null_projector,
+    obstacle_rows,
     obstacle_task,
     projects_away,
     stack_velocity,
     swarm_positions,
 )
-from fuzzynsb.swarm.safety import neighbour_rows
+from fuzzynsb.swarm.safety import collision_filter, neighbour_rows
 
 __all__ = ["ESCAPE_RATIO", "escape_velocity", "multitask_velocity"]
 
@@ -131,6 +137,28 @@ def escape_velocity(
     direction /= np.linalg.norm(direction, axis=1)[:, None]
     out[who] = ESCAPE_RATIO * speed[who, None] * direction
     return out
+
+
+def _contact_rows(
+    positions: NDArray[np.float64],
+    obstacles: NDArray[np.float64],
+    safe_distances: NDArray[np.float64],
+    velocity: NDArray[np.float64],
+    rate: float,
+    active_rows: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Obstacle rows for the escape: the active ones, and those closer than ``|v_i| / rate``.
+
+    The collision filter (:func:`fuzzynsb.swarm.safety.collision_filter`) stops a robot at the
+    safe distance, where the obstacle task does not switch on, once its clearance is below
+    ``|v_i| / rate``; the escape must see those obstacles too.
+    """
+    speed = np.sqrt(np.einsum("ij,ij->i", velocity, velocity))
+    safe = np.asarray(safe_distances, dtype=np.float64).reshape(-1)
+    extra = float(speed.max()) / rate
+    rows, errors, near = obstacle_rows(positions, obstacles, safe + extra)
+    near &= rate * (errors + extra) < speed[:, None]  # errors + extra: the clearance
+    return np.where(near[:, :, None], rows, active_rows)
 
 
 #: Largest number of compositions per evaluation while released rows are taken back.
@@ -205,6 +233,7 @@ def multitask_velocity(
     robot_safe_distance: float | None = None,
     hysteresis: float = 0.0,
     escape: bool = False,
+    barrier_rate: float | None = None,
     previous_obstacle: NDArray[np.bool_] | None = None,
     previous_goal: NDArray[np.bool_] | None = None,
     chunk: int | None = None,
@@ -227,6 +256,10 @@ def multitask_velocity(
         Relative activation band (:mod:`fuzzynsb.swarm.activation`).
     escape:
         Tangential escape round obstacles that block the goal.
+    barrier_rate:
+        Rate :math:`\\alpha` of the collision filter that follows the composition with
+        ``robot_safe_distance`` (:func:`fuzzynsb.swarm.safety.collision_filter`); ``None``:
+        :math:`|k_{vo}|`. :mod:`fuzzynsb.swarm.simulate` passes ``1 / dt``.
     previous_obstacle, previous_goal:
         The activity of the previous evaluation (``obstacle_active``, ``goal_active`` of the
         last result), for the hysteresis; ``None`` at the first.
@@ -276,7 +309,13 @@ def multitask_velocity(
         along = np.einsum("imk,ik->im", rows, v_g)
         free = releasable[None, :] & (along >= float(k_vo) * errors)
     # the escape joins the goal velocity, so the robot-robot rows still project it
-    v_e = escape_velocity(rows[:, : obs_active.shape[1]], v_g + v_s) if escape else 0.0
+    v_e: NDArray[np.float64] | float = 0.0
+    alpha = abs(float(k_vo)) if barrier_rate is None else float(barrier_rate)
+    if escape:
+        near = rows[:, : obs_active.shape[1]]
+        if robot_safe_distance is not None and obstacle is not None:
+            near = _contact_rows(p, *obstacle, v_g + v_s, alpha, near)
+        v_e = escape_velocity(near, v_g + v_s)
     task = _Tasks(
         v_g=v_g + v_e, v_s=v_s, g_hat=g_hat, centroid=centroid, goal_on=bool(goal_active.any())
     )
@@ -294,6 +333,15 @@ def multitask_velocity(
         if not bad.any():
             break
         free &= ~bad
+    if robot_safe_distance is not None:
+        velocity = collision_filter(
+            p,
+            velocity,
+            rate=alpha,
+            robot_safe_distance=robot_safe_distance,
+            obstacles=None if obstacle is None else obstacle[0],
+            safe_distances=None if obstacle is None else obstacle[1],
+        )
     return NSBVelocity(
         velocity=velocity,
         v_o=v_o,

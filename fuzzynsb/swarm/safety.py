@@ -28,9 +28,12 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.optimize import nnls
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-__all__ = ["close_pairs", "neighbour_rows"]
+__all__ = ["close_pairs", "collision_filter", "neighbour_rows"]
 
 
 def close_pairs(positions: NDArray[np.float64], radius: float) -> NDArray[np.int64]:
@@ -100,3 +103,199 @@ def neighbour_rows(
     rows[me, slot] = unit
     errors[me, slot] = dist - float(safe_distance)
     return rows, errors
+
+
+#: Rounds of :func:`collision_filter` that widen the constraints to the speeds it returned.
+_WIDEN = 3
+
+
+def least_distance(g: NDArray[np.float64], h: NDArray[np.float64]) -> NDArray[np.float64] | None:
+    """The shortest ``x`` with ``g @ x >= h``, or ``None`` when no ``x`` meets them.
+
+    Lawson and Hanson's least-distance programme, solved exactly (up to rounding) as the
+    non-negative least-squares problem :math:`\\min_{u \\ge 0}\\lVert E u - f\\rVert` with
+    :math:`E = [G^{\\mathsf T}; h^{\\mathsf T}]`, :math:`f = e_{n+1}`: with the residual
+    :math:`r = E u - f`, :math:`x = -r_{1..n}/r_{n+1}` (:func:`scipy.optimize.nnls`).
+
+    >>> import numpy as np
+    >>> least_distance(np.array([[1.0, 1.0]]), np.array([2.0])).round(12).tolist()
+    [1.0, 1.0]
+    >>> least_distance(np.array([[1.0], [-1.0]]), np.array([1.0, 1.0])) is None
+    True
+    """
+    m, n = g.shape
+    e = np.vstack([g.T, h[None, :]])
+    f = np.zeros(n + 1)
+    f[n] = 1.0
+    u, _ = nnls(e, f, maxiter=50 * max(m, n + 1))
+    r = e @ u - f
+    if abs(r[n]) <= 1e-12:
+        return None
+    x: NDArray[np.float64] = -r[:n] / r[n]
+    return x
+
+
+def collision_filter(
+    positions: NDArray[np.float64],
+    velocity: NDArray[np.float64],
+    *,
+    rate: float,
+    robot_safe_distance: float,
+    obstacles: NDArray[np.float64] | None = None,
+    safe_distances: NDArray[np.float64] | None = None,
+) -> NDArray[np.float64]:
+    """The velocity closest to ``velocity`` that keeps every collision constraint.
+
+    Every distance :math:`\\sigma` with a safe distance :math:`\\sigma^*` (each pair of robots
+    with :math:`r_s`, each robot and obstacle) gets the **barrier** inequality
+
+    .. math::
+
+        \\dot\\sigma = J v \\ge -\\alpha\\,(\\sigma - \\sigma^*)
+
+    on both sides of the boundary: outside, a robot may close in at most at rate
+    :math:`\\alpha` times its clearance; inside, it is pushed out. A distance is convex in the
+    positions, so after an Euler step of length :math:`h`
+
+    .. math::
+
+        \\sigma(p + v h) - \\sigma^* \\ge \\sigma(p) - \\sigma^* + h\\,J v
+        \\ge (1 - \\alpha h)\\,(\\sigma(p) - \\sigma^*),
+
+    and no distance that starts at or beyond its safe distance falls below it while
+    :math:`\\alpha h \\le 1` (:mod:`fuzzynsb.swarm.simulate` uses :math:`\\alpha = 1/\\Delta t`,
+    so the filter acts only on what this step would break).
+
+    The result is the least-squares projection of all velocities at once onto these
+    inequalities (a pair row :math:`u^{\\mathsf T}(v_i - v_j)` couples two robots, so a crowd
+    moves together), solved exactly for each group of robots linked by constraints that the
+    velocities break (:func:`least_distance`). Where the inequalities cannot all hold (robots
+    that start inside safe distances), the bounds are clipped at 0: no distance below its safe
+    distance decreases. Constraints that no speed up to the fastest robot's can break within
+    one unit of :math:`1/\\alpha` are left out (and widened if the result is faster).
+
+    Parameters
+    ----------
+    positions, velocity:
+        Shape ``(N, n)`` each.
+    rate:
+        :math:`\\alpha > 0`.
+    robot_safe_distance:
+        :math:`r_s > 0`.
+    obstacles, safe_distances:
+        Obstacle centres ``(M, n)`` and safe distances ``(M,)`` (``None``: none).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(N, n)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> p = np.array([[0.0, 0.0], [3.0, 0.0]])
+    >>> v = np.array([[2.0, 1.0], [0.0, 0.0]])  # robot 0 closes in at 2, clearance 1
+    >>> np.round(collision_filter(p, v, rate=1.0, robot_safe_distance=2.0), 12).tolist()
+    [[1.5, 1.0], [0.5, 0.0]]
+    >>> v = np.array([[2.0, 1.0], [3.0, 0.0]])  # robot 1 moves away: robot 0 may follow
+    >>> np.round(collision_filter(p, v, rate=1.0, robot_safe_distance=2.0), 12).tolist()
+    [[2.0, 1.0], [3.0, 0.0]]
+    """
+    p = np.asarray(positions, dtype=np.float64)
+    nominal = np.asarray(velocity, dtype=np.float64)
+    if len(p) == 0:
+        return nominal.copy()
+    reach = float(np.sqrt(np.einsum("ij,ij->i", nominal, nominal)).max())
+    out = nominal.copy()
+    for _ in range(_WIDEN):
+        out = _filter(
+            p, nominal, float(rate), reach, float(robot_safe_distance), obstacles, safe_distances
+        )
+        fastest = float(np.sqrt(np.einsum("ij,ij->i", out, out)).max())
+        if fastest <= reach:
+            break
+        reach = fastest
+    return out
+
+
+def _filter(
+    p: NDArray[np.float64],
+    nominal: NDArray[np.float64],
+    alpha: float,
+    reach: float,
+    safe: float,
+    obstacles: NDArray[np.float64] | None,
+    safe_distances: NDArray[np.float64] | None,
+) -> NDArray[np.float64]:
+    """:func:`collision_filter` with the constraints that speeds up to ``reach`` can break."""
+    n_rob, dim = p.shape
+    # constraint k: rows[k] . v[first[k]] - rows[k] . v[second[k]] >= bound[k] (second -1: none)
+    first: list[NDArray[np.int64]] = []
+    second: list[NDArray[np.int64]] = []
+    rows: list[NDArray[np.float64]] = []
+    bound: list[NDArray[np.float64]] = []
+    if obstacles is not None and np.asarray(obstacles).size and safe_distances is not None:
+        o = np.asarray(obstacles, dtype=np.float64).reshape(-1, dim)
+        diff = p[:, None, :] - o[None, :, :]
+        dist = np.sqrt(np.einsum("imk,imk->im", diff, diff))
+        gap = dist - np.asarray(safe_distances, dtype=np.float64).reshape(1, -1)
+        i, m = np.nonzero(alpha * gap <= reach)
+        unit = np.zeros((i.size, dim))
+        np.divide(diff[i, m], dist[i, m, None], out=unit, where=dist[i, m, None] > 0)
+        unit[dist[i, m] == 0, 0] = 1.0
+        first.append(i)
+        second.append(np.full(i.size, -1))
+        rows.append(unit)
+        bound.append(-alpha * gap[i, m])
+    if n_rob > 1:
+        pairs = close_pairs(p, safe + 2.0 * reach / alpha + 1e-12 * safe)
+        i, j = pairs[:, 0], pairs[:, 1]
+        diff = p[i] - p[j]
+        dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+        unit = np.zeros_like(diff)
+        np.divide(diff, dist[:, None], out=unit, where=dist[:, None] > 0)
+        unit[dist == 0, 0] = -1.0  # the lower index moves to -e_1, as in neighbour_rows
+        first.append(i)
+        second.append(j)
+        rows.append(unit)
+        bound.append(-alpha * (dist - safe))
+    if not first:
+        return nominal.copy()
+    a, b = np.concatenate(first), np.concatenate(second)
+    r, c = np.concatenate(rows), np.concatenate(bound)
+    if not a.size:
+        return nominal.copy()
+    pair = b >= 0
+    b_or_a = np.where(pair, b, a)
+    rate_now = np.einsum("kj,kj->k", r, nominal[a]) - np.where(
+        pair, np.einsum("kj,kj->k", r, nominal[b_or_a]), 0.0
+    )
+    broken = rate_now < c
+    if not broken.any():
+        return nominal.copy()
+    links = coo_matrix((np.ones(a.size), (a, b_or_a)), shape=(n_rob, n_rob))
+    _, group = connected_components(links, directed=False)
+    out = nominal.copy()
+    for label in np.unique(group[a[broken]]):
+        members = np.flatnonzero(group == label)
+        local = np.full(n_rob, -1)
+        local[members] = np.arange(members.size)
+        ks = np.flatnonzero(group[a] == label)
+        g = np.zeros((ks.size, members.size * dim))
+        cols = local[a[ks], None] * dim + np.arange(dim)
+        np.put_along_axis(g, cols, r[ks], axis=1)
+        other = pair[ks]
+        cols_b = local[b_or_a[ks], None] * dim + np.arange(dim)
+        g_b = np.zeros_like(g)
+        np.put_along_axis(g_b, cols_b, r[ks], axis=1)
+        g -= np.where(other[:, None], g_b, 0.0)
+        v0 = nominal[members].reshape(-1)
+        h = c[ks] - g @ v0
+        x = least_distance(g, h)
+        if x is None:  # cannot all hold: no distance inside its safe distance may decrease
+            x = least_distance(g, np.minimum(c[ks], 0.0) - g @ v0)
+        if x is not None:
+            out[members] = (v0 + x).reshape(-1, dim)
+        else:
+            out[members] = 0.0
+    return out

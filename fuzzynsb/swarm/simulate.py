@@ -305,6 +305,7 @@ def simulate(
                 robot_safe_distance=sc.robots.safe_distance,
                 hysteresis=sc.nsb.hysteresis,
                 escape=sc.nsb.escape,
+                barrier_rate=1.0 / dt,
                 previous_obstacle=None if last is None else last.obstacle_active,
                 previous_goal=None if last is None else last.goal_active,
                 **common,
