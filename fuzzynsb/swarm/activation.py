@@ -7,8 +7,9 @@ the boundary switches every step or two (``docs/nsb.rst``). With a relative band
   the paper) and off only beyond :math:`(1 + h)\\sigma^*`. Inside the band its distance error is
   :math:`\\min(\\sigma - \\sigma^*, 0)`: it pushes the robot out up to :math:`\\sigma^*` and,
   past it, only keeps its projector, so lower tasks cannot move the robot back in along the row;
-* a **goal** task switches off within the tolerance (as in the paper) and back on only beyond
-  :math:`(1 + h)` times the tolerance.
+* a **goal** task switches on beyond the tolerance (as in the paper) and off only within
+  :math:`(1 - h)` times it, so a robot (or centroid) whose goal task is off is always within
+  the tolerance: it counts as arrived.
 
 With ``h = 0`` both reduce to the paper's switching exactly.
 
@@ -18,9 +19,9 @@ Examples
 >>> dist = np.array([9.0, 10.5, 10.5, 12.0])
 >>> obstacle_on(dist, 10.0, np.array([False, False, True, True]), 0.1).tolist()
 [True, False, True, False]
->>> was_on = np.array([False, False, True, False])
->>> goal_on(np.array([4.0, 5.2, 5.2, 6.0]), 5.0, was_on, 0.1).tolist()
-[False, False, True, True]
+>>> was_on = np.array([False, True, True, False])
+>>> goal_on(np.array([4.8, 4.8, 4.4, 5.2]), 5.0, was_on, 0.1).tolist()
+[False, True, False, True]
 """
 
 from __future__ import annotations
@@ -53,11 +54,11 @@ def goal_on(
     previous: NDArray[np.bool_] | None,
     hysteresis: float,
 ) -> NDArray[np.bool_]:
-    """Goal activity: off within ``tolerance``, on again beyond ``(1 + hysteresis)`` times it."""
+    """Goal activity: on beyond ``tolerance``, off again within ``(1 - hysteresis)`` times it."""
     outside: NDArray[np.bool_] = dist > tolerance
     if previous is None or hysteresis == 0:
         return outside
-    out: NDArray[np.bool_] = (dist > (1.0 + hysteresis) * tolerance) | (previous & outside)
+    out: NDArray[np.bool_] = outside | (previous & (dist > (1.0 - hysteresis) * tolerance))
     return out
 
 

@@ -49,8 +49,8 @@ class NSBOptions:
     ----------
     hysteresis:
         Relative width ``h`` of the activation band: an obstacle task switches off only beyond
-        ``(1 + h)`` times its safe distance, a goal task back on only beyond ``(1 + h)`` times
-        the tolerance (0: the paper's switching).
+        ``(1 + h)`` times its safe distance, a goal task off only within ``(1 - h)`` times the
+        tolerance (0: the paper's switching).
     escape:
         Tangential escape of a robot whose goal lies (almost) straight behind an obstacle.
     """

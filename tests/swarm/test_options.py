@@ -91,9 +91,9 @@ def test_neighbour_rows_against_brute_force() -> None:
 
 @settings(max_examples=12)
 @given(
-    robots=st.integers(3, 9),
+    robots=st.integers(3, 12),
     seed=st.integers(0, 10_000),
-    n_obstacles=st.integers(0, 3),
+    n_obstacles=st.integers(0, 4),
     safe=st.floats(1.0, 3.0),
 )
 def test_safe_distance_respected_up_to_one_step(
@@ -102,7 +102,7 @@ def test_safe_distance_respected_up_to_one_step(
     rng = np.random.default_rng(seed)
     # start apart (the task only guards what it was given) and far from every obstacle: a
     # jittered lattice of spacing 2 safe, jitter below safe / 2, inside [0, 30]^2
-    cells = np.array([(i % 3, i // 3) for i in range(robots)], dtype=float)
+    cells = np.array([(i % 4, i // 4) for i in range(robots)], dtype=float)
     start = 2 * safe * cells + rng.uniform(0, safe / 2, (robots, 2))
     centres = rng.uniform(60, 140, (n_obstacles, 2))
     text = (
@@ -115,10 +115,10 @@ def test_safe_distance_respected_up_to_one_step(
     sc = scenario(tmp_path_factory.mktemp("safe"), text)
     run = simulate(sc)
     step = largest_step(run.frames)
-    # each robot of a pair moves at most one step's travel before the task acts
-    assert pair_gaps(run.frames).min() >= safe - 2 * step - 1e-9
+    # the collision filter keeps every distance (tests/swarm/test_safety.py: exactly)
+    assert pair_gaps(run.frames).min() >= safe - step
     if n_obstacles:
-        assert run.min_clearance.min() >= -step - 1e-9
+        assert run.min_clearance.min() >= -step
 
 
 def test_safety_keeps_the_swarm_apart_past_the_obstacles() -> None:
@@ -130,6 +130,7 @@ def test_safety_keeps_the_swarm_apart_past_the_obstacles() -> None:
     assert pair_gaps(paper.frames).min() < 0.5
     assert pair_gaps(safe.frames).min() >= 2 - 2 * largest_step(safe.frames)
     assert safe.metrics()["reached_goal"] == 1.0
+    assert pair_gaps(safe.frames).min() >= 2 - 1e-9 and safe.min_clearance.min() >= -1e-9
 
 
 # ----------------------------------------------------------------------------- centroid goal
@@ -225,6 +226,20 @@ def test_hysteresis_cuts_switches_without_losing_clearance() -> None:
     assert hyst["goal_switches"] * 20 < paper["goal_switches"]
     assert hyst["obstacle_switches"] * 2 < paper["obstacle_switches"]
     assert hyst["min_obstacle_clearance"] >= paper["min_obstacle_clearance"] - 0.05
+
+
+def test_hysteresis_goal_task_off_only_within_the_tolerance() -> None:
+    """Robots mode: a robot whose goal task is off is within the tolerance, so all arrive."""
+    over = ["robots.count=10", "time.steps=2500", "time.dt=0.1", "time.save_every=1"]
+    sc = load_scenario(EXAMPLES / "obstacles.yaml", overrides=[*over, "nsb.hysteresis=0.2"])
+    run = simulate(sc)
+    m = run.metrics()
+    assert m["arrival_time"] is not None and m["reached_goal"] == 1.0
+    dist = np.linalg.norm(run.frames - np.array(sc.goal.at), axis=2)  # type: ignore[union-attr]
+    inside = np.all(dist <= 25.0, axis=1)
+    assert run.frame_times[np.argmax(inside)] == pytest.approx(m["arrival_time"])
+    # once arrived the robots stay: the goal task pulls back whoever leaves the tolerance
+    assert inside[np.argmax(inside) :].mean() > 0.9
 
 
 # ----------------------------------------------------------------------------- deadlock
