@@ -33,7 +33,13 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-__all__ = ["close_pairs", "collision_filter", "neighbour_rows"]
+__all__ = [
+    "close_pairs",
+    "collision_filter",
+    "least_distance",
+    "neighbour_rows",
+    "pair_directions",
+]
 
 
 def close_pairs(positions: NDArray[np.float64], radius: float) -> NDArray[np.int64]:
@@ -56,6 +62,29 @@ def close_pairs(positions: NDArray[np.float64], radius: float) -> NDArray[np.int
     d = np.linalg.norm(p[pairs[:, 0]] - p[pairs[:, 1]], axis=1)
     out: NDArray[np.int64] = pairs[d < radius]
     return out
+
+
+def pair_directions(
+    positions: NDArray[np.float64], me: NDArray[np.int64], other: NDArray[np.int64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Unit vectors :math:`(p_i - p_j)/s_{ij}` and distances :math:`s_{ij}` of index pairs.
+
+    Two robots at the same point use :math:`\\mp e_1` (the lower index moves to
+    :math:`-e_1`), the convention of the swarm task.
+
+    >>> import numpy as np
+    >>> unit, dist = pair_directions(np.array([[0.0, 0.0], [0.0, 2.0], [0.0, 0.0]]),
+    ...                              np.array([0, 0]), np.array([1, 2]))
+    >>> unit.tolist(), dist.tolist()
+    ([[0.0, -1.0], [-1.0, 0.0]], [2.0, 0.0])
+    """
+    diff = positions[me] - positions[other]
+    dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+    unit = np.zeros_like(diff)
+    np.divide(diff, dist[:, None], out=unit, where=dist[:, None] > 0)
+    same = dist == 0
+    unit[same, 0] = np.where(me[same] < other[same], -1.0, 1.0)
+    return unit, dist
 
 
 def neighbour_rows(
@@ -92,12 +121,7 @@ def neighbour_rows(
     counts = np.bincount(me, minlength=n_rob)
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     slot = np.arange(me.size) - starts[me]
-    diff = p[me] - p[other]
-    dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-    unit = np.zeros_like(diff)
-    np.divide(diff, dist[:, None], out=unit, where=dist[:, None] > 0)
-    same = dist == 0
-    unit[same, 0] = np.where(me[same] < other[same], -1.0, 1.0)
+    unit, dist = pair_directions(p, me, other)
     rows = np.zeros((n_rob, int(counts.max()), dim))
     errors = np.zeros((n_rob, int(counts.max())))
     rows[me, slot] = unit
@@ -208,9 +232,10 @@ def collision_filter(
     reach = float(np.sqrt(np.einsum("ij,ij->i", nominal, nominal)).max())
     out = nominal.copy()
     for _ in range(_WIDEN):
-        out = _filter(
-            p, nominal, float(rate), reach, float(robot_safe_distance), obstacles, safe_distances
+        found = _constraints(
+            p, float(rate), reach, float(robot_safe_distance), obstacles, safe_distances
         )
+        out = _solve(nominal, *found)
         fastest = float(np.sqrt(np.einsum("ij,ij->i", out, out)).max())
         if fastest <= reach:
             break
@@ -218,22 +243,24 @@ def collision_filter(
     return out
 
 
-def _filter(
+def _constraints(
     p: NDArray[np.float64],
-    nominal: NDArray[np.float64],
     alpha: float,
     reach: float,
     safe: float,
     obstacles: NDArray[np.float64] | None,
     safe_distances: NDArray[np.float64] | None,
-) -> NDArray[np.float64]:
-    """:func:`collision_filter` with the constraints that speeds up to ``reach`` can break."""
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
+    """The bounds that speeds up to ``reach`` can break, as ``(first, second, rows, bound)``.
+
+    Bound ``k``: ``rows[k] . (v[first[k]] - v[second[k]]) >= bound[k]``, without the second
+    term where ``second[k] == -1`` (an obstacle).
+    """
     n_rob, dim = p.shape
-    # constraint k: rows[k] . v[first[k]] - rows[k] . v[second[k]] >= bound[k] (second -1: none)
-    first: list[NDArray[np.int64]] = []
-    second: list[NDArray[np.int64]] = []
-    rows: list[NDArray[np.float64]] = []
-    bound: list[NDArray[np.float64]] = []
+    first: list[NDArray[np.int64]] = [np.zeros(0, dtype=np.int64)]
+    second: list[NDArray[np.int64]] = [np.zeros(0, dtype=np.int64)]
+    rows: list[NDArray[np.float64]] = [np.zeros((0, dim))]
+    bound: list[NDArray[np.float64]] = [np.zeros(0)]
     if obstacles is not None and np.asarray(obstacles).size and safe_distances is not None:
         o = np.asarray(obstacles, dtype=np.float64).reshape(-1, dim)
         diff = p[:, None, :] - o[None, :, :]
@@ -249,22 +276,31 @@ def _filter(
         bound.append(-alpha * gap[i, m])
     if n_rob > 1:
         pairs = close_pairs(p, safe + 2.0 * reach / alpha + 1e-12 * safe)
-        i, j = pairs[:, 0], pairs[:, 1]
-        diff = p[i] - p[j]
-        dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-        unit = np.zeros_like(diff)
-        np.divide(diff, dist[:, None], out=unit, where=dist[:, None] > 0)
-        unit[dist == 0, 0] = -1.0  # the lower index moves to -e_1, as in neighbour_rows
-        first.append(i)
-        second.append(j)
+        unit, dist = pair_directions(p, pairs[:, 0], pairs[:, 1])
+        first.append(pairs[:, 0])
+        second.append(pairs[:, 1])
         rows.append(unit)
         bound.append(-alpha * (dist - safe))
-    if not first:
-        return nominal.copy()
-    a, b = np.concatenate(first), np.concatenate(second)
-    r, c = np.concatenate(rows), np.concatenate(bound)
+    return (
+        np.concatenate(first),
+        np.concatenate(second),
+        np.concatenate(rows),
+        np.concatenate(bound),
+    )
+
+
+def _solve(
+    nominal: NDArray[np.float64],
+    a: NDArray[np.int64],
+    b: NDArray[np.int64],
+    r: NDArray[np.float64],
+    c: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """The projection of ``nominal`` onto the bounds of :func:`_constraints`, group by group."""
+    n_rob, dim = nominal.shape
+    out = nominal.copy()
     if not a.size:
-        return nominal.copy()
+        return out
     pair = b >= 0
     b_or_a = np.where(pair, b, a)
     rate_now = np.einsum("kj,kj->k", r, nominal[a]) - np.where(
@@ -272,30 +308,22 @@ def _filter(
     )
     broken = rate_now < c
     if not broken.any():
-        return nominal.copy()
+        return out
     links = coo_matrix((np.ones(a.size), (a, b_or_a)), shape=(n_rob, n_rob))
     _, group = connected_components(links, directed=False)
-    out = nominal.copy()
     for label in np.unique(group[a[broken]]):
         members = np.flatnonzero(group == label)
         local = np.full(n_rob, -1)
         local[members] = np.arange(members.size)
         ks = np.flatnonzero(group[a] == label)
         g = np.zeros((ks.size, members.size * dim))
-        cols = local[a[ks], None] * dim + np.arange(dim)
-        np.put_along_axis(g, cols, r[ks], axis=1)
-        other = pair[ks]
-        cols_b = local[b_or_a[ks], None] * dim + np.arange(dim)
+        np.put_along_axis(g, local[a[ks], None] * dim + np.arange(dim), r[ks], axis=1)
         g_b = np.zeros_like(g)
-        np.put_along_axis(g_b, cols_b, r[ks], axis=1)
-        g -= np.where(other[:, None], g_b, 0.0)
+        np.put_along_axis(g_b, local[b_or_a[ks], None] * dim + np.arange(dim), r[ks], axis=1)
+        g -= np.where(pair[ks, None], g_b, 0.0)
         v0 = nominal[members].reshape(-1)
-        h = c[ks] - g @ v0
-        x = least_distance(g, h)
+        x = least_distance(g, c[ks] - g @ v0)
         if x is None:  # cannot all hold: no distance inside its safe distance may decrease
             x = least_distance(g, np.minimum(c[ks], 0.0) - g @ v0)
-        if x is not None:
-            out[members] = (v0 + x).reshape(-1, dim)
-        else:
-            out[members] = 0.0
+        out[members] = 0.0 if x is None else (v0 + x).reshape(-1, dim)
     return out

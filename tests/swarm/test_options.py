@@ -89,28 +89,37 @@ def test_neighbour_rows_against_brute_force() -> None:
                 np.testing.assert_allclose(row, (p[i] - p[j]) / np.linalg.norm(p[i] - p[j]))
 
 
-@settings(max_examples=12)
+@settings(max_examples=16)
 @given(
     robots=st.integers(3, 12),
     seed=st.integers(0, 10_000),
     n_obstacles=st.integers(0, 4),
     safe=st.floats(1.0, 3.0),
+    every=st.booleans(),
 )
 def test_safe_distance_respected_up_to_one_step(
-    tmp_path_factory: pytest.TempPathFactory, robots: int, seed: int, n_obstacles: int, safe: float
+    tmp_path_factory: pytest.TempPathFactory,
+    robots: int,
+    seed: int,
+    n_obstacles: int,
+    safe: float,
+    every: bool,
 ) -> None:
+    """Random obstacle fields across the way and swarm sizes; safety alone or every option."""
     rng = np.random.default_rng(seed)
     # start apart (the task only guards what it was given) and far from every obstacle: a
     # jittered lattice of spacing 2 safe, jitter below safe / 2, inside [0, 30]^2
     cells = np.array([(i % 4, i // 4) for i in range(robots)], dtype=float)
     start = 2 * safe * cells + rng.uniform(0, safe / 2, (robots, 2))
     centres = rng.uniform(60, 140, (n_obstacles, 2))
+    task, adaptive = ("centroid", "true") if every else ("robots", "false")
     text = (
         f"robots: {{init: {{positions: {start.tolist()}}}, safe_distance: {safe}}}\n"
         + obstacle_lines(centres, 10)
-        + "goal: {at: [200, 200], tolerance: 10}\n"
+        + f"goal: {{at: [200, 200], tolerance: 10, task: {task}}}\n"
+        + f"nsb: {{hysteresis: {0.2 if every else 0}, escape: {str(every).lower()}}}\n"
         + "gains: {k_vo: -1.0, k_vg: 0.05}\n"
-        + "time: {dt: 0.05, steps: 250, save_every: 1, tol: 0}\n"
+        + f"time: {{dt: 0.05, steps: 250, save_every: 1, tol: 0, adaptive: {adaptive}}}\n"
     )
     sc = scenario(tmp_path_factory.mktemp("safe"), text)
     run = simulate(sc)

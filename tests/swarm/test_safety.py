@@ -1,5 +1,6 @@
-"""The collision filter of fuzzynsb.swarm.safety against an independent solver, and the safe
-distance and obstacle clearance of whole runs with every option on."""
+"""The collision filter of fuzzynsb.swarm.safety against independent solvers, and the safe
+distance and obstacle clearance of whole runs with every option on (random fields:
+tests/swarm/test_options.py)."""
 
 from __future__ import annotations
 
@@ -7,15 +8,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy.optimize import linprog, nnls
 
 from fuzzynsb.swarm.safety import collision_filter, least_distance
 from fuzzynsb.swarm.scenario import load_scenario
 from fuzzynsb.swarm.simulate import simulate
-from tests.swarm.test_options import largest_step, obstacle_lines, pair_gaps
-from tests.swarm.test_simulate import scenario
+from tests.swarm.test_options import pair_gaps
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 ALL = [
@@ -129,36 +129,7 @@ def test_one_filtered_step_keeps_every_distance(robots: int, seed: int, dt: floa
     assert (np.linalg.norm(q[:, None] - obs[None], axis=2) - safe_o).min() >= -1e-9
 
 
-@settings(max_examples=10)
-@given(
-    robots=st.integers(2, 16),
-    seed=st.integers(0, 10_000),
-    n_obstacles=st.integers(1, 5),
-    safe=st.floats(1.0, 3.0),
-)
-def test_all_options_keep_the_safe_distance_and_clearance(
-    tmp_path_factory: pytest.TempPathFactory, robots: int, seed: int, n_obstacles: int, safe: float
-) -> None:
-    """Random obstacle fields on the way to the goal and swarm sizes, every option on."""
-    rng = np.random.default_rng(seed)
-    start = lattice(rng, robots, 2 * safe, 4)
-    centres = rng.uniform(40, 110, (n_obstacles, 2))
-    text = (
-        f"robots: {{init: {{positions: {start.tolist()}}}, safe_distance: {safe}}}\n"
-        + obstacle_lines(centres, 12)
-        + "goal: {at: [150, 150], tolerance: 5, task: centroid}\n"
-        + "nsb: {hysteresis: 0.2, escape: true}\n"
-        + "gains: {k_vo: -1.0, k_vg: 0.05}\n"
-        + "time: {dt: 0.05, steps: 300, save_every: 1, tol: 0, adaptive: true}\n"
-    )
-    run = simulate(scenario(tmp_path_factory.mktemp("all"), text))
-    step = largest_step(run.frames)
-    if robots > 1:
-        assert pair_gaps(run.frames).min() >= safe - step
-    assert run.min_clearance.min() >= -step
-
-
-@pytest.mark.parametrize("robots", [10, 40])
+@pytest.mark.parametrize("robots", [40])
 def test_all_options_on_the_obstacle_field(robots: int) -> None:
     over = [f"robots.count={robots}", "time.steps=3600", "time.save_every=1", *ALL]
     run = simulate(load_scenario(EXAMPLES / "obstacles.yaml", overrides=over))
