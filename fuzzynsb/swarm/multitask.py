@@ -63,8 +63,6 @@ Examples
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -165,31 +163,24 @@ def _contact_rows(
 _RELEASE_PASSES = 4
 
 
-@dataclass(frozen=True)
-class _Tasks:
-    """The lower-priority task velocities of one evaluation."""
-
-    v_g: NDArray[np.float64]
-    v_s: NDArray[np.float64]
-    g_hat: NDArray[np.float64]
-    centroid: bool
-    goal_on: bool
-
-
 def _compose(
     rows: NDArray[np.float64],
     errors: NDArray[np.float64],
     all_rows: NDArray[np.float64],
-    task: _Tasks,
+    lower: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]],
     *,
+    centroid: bool,
+    goal_active: bool,
     k_vo: float,
     rcond: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], bool]:
     """:math:`v_o + N_o v_g + [N_{og} v_s]` for the top-priority stack ``rows``.
 
-    The swarm task is projected with ``all_rows`` (the stack with the released rows too).
+    ``lower`` is ``(v_g, v_s, g_hat)``: the goal and swarm velocities and the goal rows (zero
+    with the centroid goal). The swarm task is projected with ``all_rows`` (the stack with the
+    released rows too); ``centroid``: the goal is the centroid's, ``goal_active``: it is on.
     """
-    v_g, v_s, g_hat = task.v_g, task.v_s, task.g_hat
+    v_g, v_s, g_hat = lower
     n_rob, dim = v_s.shape
     eye = np.eye(dim)
     busy = np.flatnonzero(np.any(rows != 0, axis=(1, 2))) if rows.size else np.zeros(0, int)
@@ -199,18 +190,18 @@ def _compose(
         v_o[busy], n_o = stack_velocity(rows[busy], errors[busy], k_vo, rcond=rcond)
         t[busy] = np.einsum("bij,bj->bi", n_o, v_g[busy])
     near = np.flatnonzero(np.any(all_rows != 0, axis=(1, 2))) if all_rows.size else np.zeros(0, int)
-    if task.centroid:
+    if centroid:
         n_s = np.broadcast_to(eye, (n_rob, dim, dim)).copy()
         if near.size:
             n_s[near] = eye[None] - gram_pinv(all_rows[near], rcond=rcond)[1]
         x = np.einsum("bij,bj->bi", n_s, v_s)
-        if task.goal_on:
+        if goal_active:
             s_inv = np.linalg.pinv(n_s.sum(axis=0), hermitian=True)
             x -= np.einsum("bij,j->bi", n_s, s_inv @ x.sum(axis=0))
         off = projects_away(n_s)
         return v_o + t + x, v_o, off
     swarm_term = v_s - g_hat * np.einsum("ij,ij->i", g_hat, v_s)[:, None]
-    off = dim == 1 and task.goal_on
+    off = dim == 1 and goal_active
     if near.size:
         n_og = null_projector(np.concatenate([all_rows[near], g_hat[near][:, None, :]], axis=1))
         swarm_term[near] = np.einsum("bij,bj->bi", n_og, v_s[near])
@@ -316,15 +307,14 @@ def multitask_velocity(
         if robot_safe_distance is not None and obstacle is not None:
             near = _contact_rows(p, *obstacle, v_g + v_s, alpha, near)
         v_e = escape_velocity(near, v_g + v_s)
-    task = _Tasks(
-        v_g=v_g + v_e, v_s=v_s, g_hat=g_hat, centroid=centroid, goal_on=bool(goal_active.any())
-    )
     for _ in range(_RELEASE_PASSES):
         velocity, v_o, swarm_off = _compose(
             np.where(free[:, :, None], 0.0, rows),
             np.where(free, 0.0, errors),
             rows,
-            task,
+            (v_g + v_e, v_s, g_hat),
+            centroid=centroid,
+            goal_active=bool(goal_active.any()),
             k_vo=k_vo,
             rcond=rcond,
         )

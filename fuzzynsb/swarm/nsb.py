@@ -151,12 +151,7 @@ def pinv_and_null_projector(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Batched Moore--Penrose pseudo-inverse :math:`J^{+}` and null projector :math:`I - J^{+}J`.
 
-    Parameters
-    ----------
-    jac:
-        Shape ``(B, m, n)``.
-    rcond:
-        Singular values at most ``rcond`` times the largest count as zero.
+    ``jac`` and ``rcond`` are as in :func:`gram_pinv`.
 
     Returns
     -------
