@@ -5,7 +5,9 @@ Run from the repository root (a few minutes on one core)::
     python examples/nsb_table.py > /tmp/nsb_table.rst
 
 Every row is one :func:`fuzzynsb.swarm.simulate.simulate` run of a scenario in ``examples/``
-with ``--set``-style overrides; the printed cells are the run's ``metrics()``.
+with ``--set``-style overrides; the printed cells are the run's ``metrics()``. The first table
+compares every option on the fields of :data:`FIELDS`; the second the paper's composition and
+all options together on every field with 10 and 40 robots (:data:`SIZES`).
 """
 
 from __future__ import annotations
@@ -42,6 +44,14 @@ FIELDS: list[tuple[str, str, list[str]]] = [
     ("behind, 20 robots", "behind.yaml", []),
     ("behind, 1 robot", "behind.yaml", ["robots={init: {positions: [[50, 50]]}}"]),
     ("forest, 20 robots", "forest.yaml", []),
+]
+
+
+#: The fields and swarm sizes of the second table (paper vs all).
+SIZES: list[tuple[str, str, list[str]]] = [
+    (f"{name}, {count} robots", f"{name}.yaml", [f"robots.count={count}"])
+    for name in ("obstacles", "behind", "forest")
+    for count in (10, 40)
 ]
 
 
@@ -84,18 +94,25 @@ HEADER = [
 ]
 
 
-def main() -> int:
-    """Print the table as an RST list-table (progress on stderr)."""
+def table(fields: list[tuple[str, str, list[str]]], options: dict[str, list[str]]) -> None:
+    """Print one RST list-table (progress on stderr)."""
     print(".. list-table::\n   :header-rows: 1\n")
     rows = [HEADER]
-    for label, name, base in FIELDS:
-        for option, extra in OPTIONS.items():
+    for label, name, base in fields:
+        for option, extra in options.items():
             start = time.perf_counter()
             run = simulate(load_scenario(EXAMPLES / name, overrides=[*base, *extra]))
             rows.append(row(label, option, run.metrics()))
             print(f"{label} / {option}: {time.perf_counter() - start:.1f} s", file=sys.stderr)
     for r in rows:
         print("   * - " + "\n     - ".join(r))
+    print()
+
+
+def main() -> int:
+    """Print both tables."""
+    table(FIELDS, OPTIONS)
+    table(SIZES, {key: OPTIONS[key] for key in ("paper", "all")})
     return 0
 
 

@@ -14,6 +14,12 @@ error decays at rate :math:`2|k_{vo}|`. Pairs are found with a k-d tree
 (:class:`scipy.spatial.cKDTree`), so the cost grows with the number of close pairs, not
 :math:`N^2`.
 
+The rows act only inside :math:`r_s`, and where they conflict with obstacle rows the stack
+gives a least-squares compromise, so on their own they do not keep the safe distance.
+:func:`collision_filter`, applied to the composed velocity last, does: it projects the
+velocities of all robots onto the barrier inequalities of every pair and obstacle, so that no
+distance at or beyond its safe distance falls below it in an Euler step.
+
 Examples
 --------
 >>> import numpy as np
