@@ -135,10 +135,6 @@ def neighbour_rows(
     return rows, errors
 
 
-#: Rounds of :func:`collision_filter` that widen the constraints to the speeds it returned.
-_WIDEN = 3
-
-
 def least_distance(g: NDArray[np.float64], h: NDArray[np.float64]) -> NDArray[np.float64] | None:
     """The shortest ``x`` with ``g @ x >= h``, or ``None`` when no ``x`` meets them.
 
@@ -202,7 +198,9 @@ def collision_filter(
     velocities break (:func:`least_distance`). Where the inequalities cannot all hold (robots
     that start inside safe distances), the bounds are clipped at 0: no distance below its safe
     distance decreases. Constraints that no speed up to the fastest robot's can break within
-    one unit of :math:`1/\\alpha` are left out (and widened if the result is faster).
+    one unit of :math:`1/\\alpha` are left out (and taken in if the result is faster). A
+    group whose least-distance solution does not meet its bounds to rounding, even clipped,
+    stands still.
 
     Parameters
     ----------
@@ -236,17 +234,15 @@ def collision_filter(
     if len(p) == 0:
         return nominal.copy()
     reach = float(np.sqrt(np.einsum("ij,ij->i", nominal, nominal)).max())
-    out = nominal.copy()
-    for _ in range(_WIDEN):
+    while True:  # widen until no robot is faster than the constraints assumed (finitely many)
         found = _constraints(
             p, float(rate), reach, float(robot_safe_distance), obstacles, safe_distances
         )
         out = _solve(nominal, *found)
         fastest = float(np.sqrt(np.einsum("ij,ij->i", out, out)).max())
         if fastest <= reach:
-            break
+            return out
         reach = fastest
-    return out
 
 
 def _constraints(
@@ -328,8 +324,13 @@ def _solve(
         np.put_along_axis(g_b, local[b_or_a[ks], None] * dim + np.arange(dim), r[ks], axis=1)
         g -= np.where(pair[ks, None], g_b, 0.0)
         v0 = nominal[members].reshape(-1)
+        scale = 1e-9 * (1.0 + float(np.abs(c[ks]).max()) + float(np.abs(v0).max()))
         x = least_distance(g, c[ks] - g @ v0)
-        if x is None:  # cannot all hold: no distance inside its safe distance may decrease
-            x = least_distance(g, np.minimum(c[ks], 0.0) - g @ v0)
+        if x is None or np.any(g @ (v0 + x) < c[ks] - scale):
+            # cannot all hold: no distance inside its safe distance may decrease
+            floor = np.minimum(c[ks], 0.0)
+            x = least_distance(g, floor - g @ v0)
+            if x is not None and np.any(g @ (v0 + x) < floor - scale):
+                x = None
         out[members] = 0.0 if x is None else (v0 + x).reshape(-1, dim)
     return out
