@@ -138,3 +138,22 @@ def test_all_options_on_the_obstacle_field(robots: int) -> None:
     assert pair_gaps(run.frames).min() >= 2 - 1e-9
     assert run.min_clearance.min() >= -1e-9
     assert run.metrics()["arrival_time"] is not None
+
+
+def test_a_push_out_does_not_push_into_an_obstacle() -> None:
+    """Standing robots 1.9 apart (inside r_s = 2) next to an obstacle 0.01 away: the push-out
+    is faster than any nominal speed, so the obstacle must be taken in afterwards."""
+    p = np.array([[0.0, 0.0], [1.9, 0.0]])
+    obs, safe_o = np.array([[3.91, 0.0]]), np.array([2.0])  # robot 1's clearance is 0.01
+    dt = 0.05
+    w = collision_filter(
+        p,
+        np.zeros_like(p),
+        rate=1 / dt,
+        robot_safe_distance=2.0,
+        obstacles=obs,
+        safe_distances=safe_o,
+    )
+    q = p + w * dt
+    assert np.linalg.norm(q[1] - obs[0]) - 2.0 >= -1e-12  # not pushed in
+    assert np.linalg.norm(q[0] - q[1]) >= 2.0 - 1e-12  # robot 0 moves for both
