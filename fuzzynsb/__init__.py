@@ -16,17 +16,16 @@ from fuzzynsb.io.lazy import lazy_exports
 
 __version__ = "0.1.0"
 
-if TYPE_CHECKING:  # for type checkers and IDEs; at run time see __getattr__
-    from fuzzynsb.errors import (
-        FuzzyNSBError,
-        InputError,
-        LimitError,
-        OptimizationError,
-        OutputError,
-        RuleFileError,
-        ScenarioError,
-        SimulationError,
-    )
+# Explicit re-exports (``import X as X``) for type checkers and IDEs; at run time see __getattr__.
+if TYPE_CHECKING:
+    from fuzzynsb.errors import FuzzyNSBError as FuzzyNSBError
+    from fuzzynsb.errors import InputError as InputError
+    from fuzzynsb.errors import LimitError as LimitError
+    from fuzzynsb.errors import OptimizationError as OptimizationError
+    from fuzzynsb.errors import OutputError as OutputError
+    from fuzzynsb.errors import RuleFileError as RuleFileError
+    from fuzzynsb.errors import ScenarioError as ScenarioError
+    from fuzzynsb.errors import SimulationError as SimulationError
 
 #: Where each lazily exported name lives.
 _EXPORTS: dict[str, str] = {
@@ -40,17 +39,7 @@ _EXPORTS: dict[str, str] = {
     "SimulationError": "fuzzynsb.errors",
 }
 
-__all__ = [
-    "FuzzyNSBError",
-    "InputError",
-    "LimitError",
-    "OptimizationError",
-    "OutputError",
-    "RuleFileError",
-    "ScenarioError",
-    "SimulationError",
-    "__version__",
-]
+__all__ = [*_EXPORTS, "__version__"]
 
 
 __getattr__, __dir__ = lazy_exports("fuzzynsb", _EXPORTS, globals(), __all__)
