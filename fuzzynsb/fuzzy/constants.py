@@ -35,7 +35,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import asdict, dataclass, fields
 from fractions import Fraction
-from typing import Any, Literal
+from typing import Any, Generic, Literal, TypeVar
 
 import numpy as np
 
@@ -87,24 +87,36 @@ class Conditions:
         return tuple(k for k, v in asdict(self).items() if not v)
 
 
-@dataclass(frozen=True)
-class ExactConstants:
-    """The constants as exact rationals (see :class:`DesignConstants`)."""
+#: The number type of a set of constants: exact rationals or floats.
+Number = TypeVar("Number", Fraction, float)
 
-    distance: Fraction
-    peaks: tuple[Fraction, ...]
-    centers: tuple[Fraction, ...]
-    slopes: tuple[Fraction, ...]
-    A_min: Fraction
-    A_max: Fraction
-    a_first: Fraction
-    a_last: Fraction
-    G_amin: Fraction
-    G_amax: Fraction
-    G_rmin: Fraction
-    G_rmax: Fraction
-    alpha: Fraction
-    beta: Fraction
+
+@dataclass(frozen=True)
+class _Constants(Generic[Number]):
+    """The design's sets and the constants of eqs. (5)-(7), all in one number type.
+
+    :class:`ExactConstants` holds them as rationals, :class:`DesignConstants` as floats.
+    """
+
+    distance: Number
+    peaks: tuple[Number, ...]
+    centers: tuple[Number, ...]
+    slopes: tuple[Number, ...]
+    A_min: Number
+    A_max: Number
+    a_first: Number
+    a_last: Number
+    G_amin: Number
+    G_amax: Number
+    G_rmin: Number
+    G_rmax: Number
+    alpha: Number
+    beta: Number
+
+
+@dataclass(frozen=True)
+class ExactConstants(_Constants[Fraction]):
+    """The constants as exact rationals (see :class:`DesignConstants`)."""
 
     def to_dict(self) -> dict[str, Any]:
         """Exact strings such as ``"1/50"``; lists for the tuples."""
@@ -115,7 +127,7 @@ class ExactConstants:
 
 
 @dataclass(frozen=True)
-class DesignConstants:
+class DesignConstants(_Constants[float]):
     """Derived constants of a design, with the method used to get them.
 
     ``status`` is ``"exact"`` when computed in rational arithmetic from the file's numbers,
@@ -124,21 +136,7 @@ class DesignConstants:
 
     status: Literal["exact", "numeric"]
     nf: int
-    distance: float
     defuzzify: str
-    peaks: tuple[float, ...]
-    centers: tuple[float, ...]
-    slopes: tuple[float, ...]
-    A_min: float
-    A_max: float
-    a_first: float
-    a_last: float
-    G_amin: float
-    G_amax: float
-    G_rmin: float
-    G_rmax: float
-    alpha: float
-    beta: float
     conditions: Conditions
     exact: ExactConstants | None
     warnings: tuple[str, ...]
@@ -146,23 +144,23 @@ class DesignConstants:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready mapping (the keys of ``fuzzynsb design --json``).
 
-        The numeric fields in order (tuples as lists), then ``exact``, ``conditions``, ``eq4``
-        and ``warnings``.
+        ``status``, ``nf``, ``distance``, ``defuzzify``, the other numeric fields in order
+        (tuples as lists), then ``exact``, ``conditions``, ``eq4`` and ``warnings``.
         """
-        out: dict[str, Any] = {}
-        for f in fields(self):
-            if f.name not in _NOT_PLAIN:
-                v = getattr(self, f.name)
-                out[f.name] = list(v) if isinstance(v, tuple) else v
+        out: dict[str, Any] = {
+            "status": self.status,
+            "nf": self.nf,
+            "distance": self.distance,
+            "defuzzify": self.defuzzify,
+        }
+        for f in fields(_Constants):  # "distance" is written again in its place above
+            v = getattr(self, f.name)
+            out[f.name] = list(v) if isinstance(v, tuple) else v
         out["exact"] = False if self.exact is None else self.exact.to_dict()
         out["conditions"] = asdict(self.conditions)
         out["eq4"] = self.conditions.eq4
         out["warnings"] = list(self.warnings)
         return out
-
-
-#: The :class:`DesignConstants` fields that :meth:`DesignConstants.to_dict` writes its own way.
-_NOT_PLAIN = frozenset({"conditions", "exact", "warnings"})
 
 
 #: The scalar constants of eqs. (5)-(7), in field order (floats in :class:`DesignConstants`).
