@@ -1,7 +1,7 @@
 """The compiled pair kernels (numba): eq. (8)'s field, the :math:`\\dot V` sum, pair extremes.
 
-One fused pass per robot ``i`` over every other robot ``j`` computes the distance
-:math:`s_{ij}`, the force :math:`F(s_{ij} - d)` from the design's exact piecewise form
+The kernels compute, fused in one pass over the pairs, the distance :math:`s_{ij}`, the force
+:math:`F(s_{ij} - d)` from the design's exact piecewise form
 (:attr:`fuzzynsb.fuzzy.design.Design.pieces`: affine or linear-fractional pieces, inputs
 clipped to the input universe), the gain and the sum
 
@@ -9,11 +9,23 @@ clipped to the input universe), the gain and the sum
 
     v_i = \\sum_{j \\ne i} F(s_{ij} - d)\\, \\frac{p_j - p_i}{s_{ij}},
 
-with no temporary array larger than the positions (memory :math:`O(N)`). Robots are spread
-over threads (``numba.prange``); each robot's sum runs over ``j = 0, 1, ..., N-1`` in that
-order in one thread, so **the result is bit-identical whatever the number of threads** (and
-whatever the number of rows per call). Coincident robots follow the rule of
-:mod:`fuzzynsb.swarm.dynamics` (direction :math:`\\operatorname{sign}(j - i)\\, e_1`).
+with no temporary array of more than :math:`O(N)` entries. By default (:func:`field`) each
+unordered pair :math:`\\{i, j\\}` is evaluated **once** and its term :math:`w_{ij}` added to
+robot ``i`` and subtracted from robot ``j`` (the term is antisymmetric, :math:`w_{ji} =
+-w_{ij}` exactly in floating point, as :math:`s_{ji}` and :math:`s_{ij}` are the same number):
+half the work of evaluating every ordered pair. The pairs are tiled in a fixed way
+(:func:`fuzzynsb.swarm.loops.pair_tiles`): rows in groups of 16, columns in blocks of 512, the
+row groups dealt to :data:`PAIR_CHUNKS` chunks, each chunk accumulating into its own
+``(3, N)`` buffer, and the buffers summed in chunk order. ``symmetric=False`` runs the row
+kernel instead (each robot against every other one, each ordered pair evaluated).
+
+**Determinism.** The tiling, the chunks and the order of every sum depend on ``N`` only, and the
+kernels are compiled without fast-math licences, so **the result is bit-identical whatever the
+number of threads**, whatever the number of rows per call, serial or parallel build. It
+differs from the row kernel and from the numpy path in the last bits (another order of
+addition; the tests bound the difference against exact and brute-force references).
+Coincident robots follow the rule of :mod:`fuzzynsb.swarm.dynamics` (direction
+:math:`\\operatorname{sign}(j - i)\\, e_1`).
 
 Designs without exact pieces (``defuzzify: centroid``, gaussian sets) and plain force
 functions have no table (:func:`force_table` returns ``None``); the callers then use the
@@ -59,10 +71,14 @@ from numpy.typing import NDArray
 
 from fuzzynsb.errors import InputError
 from fuzzynsb.fuzzy.design import Design, Piece
+from fuzzynsb.swarm import loops
 
 __all__ = [
     "BLOCK",
+    "JIT_OPTIONS",
+    "PAIR_CHUNKS",
     "PARALLEL_PAIRS",
+    "ROW_CHUNKS",
     "ROW_PAIRS",
     "ForceTable",
     "check_threads",
@@ -83,10 +99,15 @@ ROW_PAIRS = 1 << 24
 #: Ordered pairs from which the kernels run in parallel (below, one thread: no launch cost).
 PARALLEL_PAIRS = 1 << 18
 
-# The kernels below are plain Python until :func:`compiled` hands them to numba; that also
-# rebinds ``prange`` (and the helper ``_row_forces``) in this module's namespace to numba's, so
-# the loops run in parallel once compiled. Until then ``prange`` is ``range``.
-prange = range
+#: Chunks of the symmetric kernel (fixed, so the result does not depend on the thread count;
+#: its buffers take ``24 * PAIR_CHUNKS * N`` bytes, and it keeps up to this many threads busy).
+PAIR_CHUNKS = 8
+
+#: Row chunks of the other kernels (at most; fixed, as :data:`PAIR_CHUNKS`).
+ROW_CHUNKS = 64
+
+#: The bits of ``+inf`` as int64 (the kernels compare non-negative floats by their bits).
+_INF_BITS = 0x7FF0000000000000
 
 
 @dataclass(frozen=True)
@@ -153,164 +174,54 @@ def _table(pieces: tuple[Piece, ...], universe: tuple[float, float]) -> ForceTab
     return ForceTable(float(lo), float(hi), edges, coef)
 
 
-# --------------------------------------------------------------------------- kernels
+# --------------------------------------------------------------------------- compilation
 
+#: The options of every kernel (and of the benchmark's reference loop): no fast-math licence,
+#: so every build (parallel or serial, compiled in any process) performs the same IEEE
+#: operations in the order the source gives (the sums are split into fixed lanes by hand, see
+#: :mod:`fuzzynsb.swarm.loops`, so they still vectorise). ``error_model="numpy"``: a float
+#: division by zero would give inf or NaN instead of raising, which lets divisions vectorise
+#: (the kernels never divide by zero: a zero distance gets the gain 0).
+JIT_OPTIONS: dict[str, Any] = {"error_model": "numpy"}
 
-def _buffers(n: int) -> tuple[FloatArray, FloatArray, NDArray[np.int64]]:
-    return np.empty(n), np.empty(n), np.empty(n, dtype=np.int64)
-
-
-def _chunks(rows: int) -> int:
-    # a fixed number of row chunks (not the thread count): the threads stay balanced, and each
-    # row is computed the same way whatever the chunking, so results do not depend on it
-    return min(rows, 64)
-
-
-def _chunk(start: int, stop: int, chunks: int, c: int) -> tuple[int, int]:
-    rows = stop - start
-    return start + c * rows // chunks, start + (c + 1) * rows // chunks
-
-
-def _row_forces(
-    xyz: FloatArray,
-    i: int,
-    j0: int,
-    par: FloatArray,
-    s: FloatArray,
-    f: FloatArray,
-    piece: NDArray[np.int64],
-) -> None:
-    # s[j] = |p_j - p_i| and f[j] = F(s[j] - d) for j >= j0, in passes the compiler vectorises
-    x, y, z = xyz[0], xyz[1], xyz[2]
-    n = x.shape[0]
-    d, lo, hi = par[0], par[1], par[2]
-    n_edges = (par.shape[0] - 7) // 5  # K - 1 inner edges, then K rows of 4 coefficients
-    edges = par[3 : 3 + n_edges]
-    coef = par[3 + n_edges :].reshape((n_edges + 1, 4))
-    xi, yi, zi = x[i], y[i], z[i]
-    for j in range(j0, n):
-        dx = x[j] - xi
-        dy = y[j] - yi
-        dz = z[j] - zi
-        s[j] = math.sqrt(dx * dx + dy * dy + dz * dz)
-        f[j] = min(max(s[j] - d, lo), hi)  # the clipped input u
-        piece[j] = 0
-    for e in range(edges.shape[0]):
-        edge = edges[e]
-        for j in range(j0, n):
-            piece[j] += f[j] > edge
-    linear = True
-    for k in range(coef.shape[0]):
-        linear = linear and coef[k, 2] == 0.0 and coef[k, 3] == 1.0
-    if linear:
-        for j in range(j0, n):
-            k = piece[j]
-            f[j] = coef[k, 0] * f[j] + coef[k, 1]
-    else:
-        for j in range(j0, n):
-            k = piece[j]
-            f[j] = (coef[k, 0] * f[j] + coef[k, 1]) / (coef[k, 2] * f[j] + coef[k, 3])
-
-
-def _field_rows(xyz: FloatArray, start: int, stop: int, par: FloatArray, out: FloatArray) -> None:
-    # par = [d, lo, hi, edges..., coef...]; out[i] = (v_i, nearest distance), shape (N, 4)
-    x, y, z = xyz[0], xyz[1], xyz[2]
-    n = x.shape[0]
-    chunks = _chunks(stop - start)
-    for c in prange(chunks):  # buffers once per chunk: allocating per row stops the threads
-        s, f, piece = _buffers(n)
-        for i in range(*_chunk(start, stop, chunks, c)):
-            _row_forces(xyz, i, 0, par, s, f, piece)
-            s[i] = math.inf  # no self term, and not the nearest robot
-            xi, yi, zi = x[i], y[i], z[i]
-            a0 = 0.0
-            a1 = 0.0
-            a2 = 0.0
-            best = math.inf
-            zeros = 0
-            for j in range(n):
-                g = f[j] / s[j] if s[j] > 0.0 else 0.0
-                a0 += g * (x[j] - xi)
-                a1 += g * (y[j] - yi)
-                a2 += g * (z[j] - zi)
-                best = min(best, s[j])
-                zeros += s[j] == 0.0
-            if zeros:  # coincident robots: direction sign(j - i) e_1
-                for j in range(n):
-                    if s[j] == 0.0:
-                        a0 += f[j] if j > i else -f[j]
-            out[i, 0] = a0
-            out[i, 1] = a1
-            out[i, 2] = a2
-            out[i, 3] = best
-
-
-def _energy_rows(xyz: FloatArray, start: int, stop: int, par: FloatArray, out: FloatArray) -> None:
-    # row t pairs robot t with the robots after it and robot n-1-t with the robots after that
-    # one: every iteration does n-1 pairs, so the threads stay balanced.
-    n = xyz.shape[1]
-    chunks = _chunks(stop - start)
-    for c in prange(chunks):  # buffers once per chunk, as in _field_rows
-        s, f, piece = _buffers(n)
-        for t in range(*_chunk(start, stop, chunks, c)):
-            total = 0.0
-            for r in range(2):
-                i = t if r == 0 else n - 1 - t
-                if r == 1 and i <= t:
-                    break
-                _row_forces(xyz, i, i + 1, par, s, f, piece)
-                part = 0.0
-                for j in range(i + 1, n):
-                    part += f[j] * s[j]
-                total += part
-            out[t] = total
-
-
-def _extremes_rows(xyz: FloatArray, start: int, stop: int, out: FloatArray) -> None:
-    x, y, z = xyz[0], xyz[1], xyz[2]
-    n = x.shape[0]
-    for i in prange(start, stop):
-        xi, yi, zi = x[i], y[i], z[i]
-        near = math.inf
-        far = 0.0
-        for j in range(n):
-            dx = x[j] - xi
-            dy = y[j] - yi
-            dz = z[j] - zi
-            s2 = dx * dx + dy * dy + dz * dz
-            near = min(near, s2 if j != i else math.inf)
-            far = max(far, s2)
-        out[i, 0] = math.sqrt(near)
-        out[i, 1] = math.sqrt(far)
-
-
-#: numba's floating-point licences for the kernels: reassociation (so the sums vectorise, in an
-#: order fixed at compile time), contraction to FMA, reciprocals; never "no NaN" or "no inf".
-_FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
+_HELPERS = (
+    "_distances",
+    "_forces",
+    "_gains",
+    "_lanes",
+    "_row_sum",
+    "_scatter",
+    "_block",
+    "_block_gains",
+)
+_KERNELS = (
+    ("pairs", loops.pair_tiles),
+    ("field", loops.field_rows),
+    ("energy", loops.energy_rows),
+    ("extremes", loops.extremes_rows),
+)
 
 
 @functools.cache
 def compiled() -> dict[str, Callable[..., Any]]:
-    """Import numba and wrap the kernels (compiled on first call, cached on disk).
+    """Import numba and wrap the kernels of :mod:`fuzzynsb.swarm.loops` (compiled on first call).
 
-    Returns the dispatchers by name: ``field``, ``energy``, ``extremes``, and the same three
-    built without threads (``field-serial``, ...).
+    Returns the dispatchers by name: ``pairs`` (:func:`~fuzzynsb.swarm.loops.pair_tiles`),
+    ``field``, ``energy``, ``extremes``, and the same four built without threads
+    (``pairs-serial``, ...). Compiled code is cached on disk.
     """
     import numba
 
-    namespace = globals()
+    namespace = vars(loops)
     namespace["prange"] = numba.prange
-    helper = numba.njit(cache=True, inline="always", fastmath=_FASTMATH)
-    namespace["_row_forces"] = helper(_row_forces)
-    namespace["_buffers"] = helper(_buffers)
-    namespace["_chunks"] = helper(_chunks)
-    namespace["_chunk"] = helper(_chunk)
+    helper = numba.njit(cache=True, inline="always", **JIT_OPTIONS)
+    for name in _HELPERS:
+        namespace[name] = helper(namespace[name])
     out: dict[str, Callable[..., Any]] = {}
     for parallel in (True, False):
-        jit = numba.njit(cache=True, parallel=parallel, nogil=True, fastmath=_FASTMATH)
+        jit = numba.njit(cache=True, parallel=parallel, nogil=True, **JIT_OPTIONS)
         tag = "" if parallel else "-serial"
-        kernels = (("field", _field_rows), ("energy", _energy_rows), ("extremes", _extremes_rows))
-        for name, fn in kernels:
+        for name, fn in _KERNELS:
             out[name + tag] = jit(fn if parallel else _serial_copy(fn))
     return out
 
@@ -400,7 +311,12 @@ def _row_blocks(n: int, count: int) -> Iterator[tuple[int, int]]:
 
 
 def field(
-    positions: FloatArray, table: ForceTable, distance: float, *, workers: int | None = None
+    positions: FloatArray,
+    table: ForceTable,
+    distance: float,
+    *,
+    workers: int | None = None,
+    symmetric: bool = True,
 ) -> tuple[FloatArray, float]:
     """Eq. (8)'s field and the smallest pair distance, compiled (see the module docstring).
 
@@ -414,6 +330,9 @@ def field(
         ``d``.
     workers:
         Threads (default: numba's current count); the result does not depend on it.
+    symmetric:
+        Evaluate each unordered pair once and add its term to both robots (default), or each
+        robot's row of ordered pairs on its own (``False``: the row kernel, half as fast).
 
     Returns
     -------
@@ -426,13 +345,40 @@ def field(
         return np.zeros((n, dim), dtype=np.float64), math.inf
     if not np.all(np.isfinite(xyz)):
         raise InputError("positions are not finite", key="positions", expected="finite numbers")
-    out = np.empty((n, 4), dtype=np.float64)
-    kernel = _kernel("field", n * n)
     par = _params(table, distance)
     with threads(workers):
-        for lo, hi in _row_blocks(n, n):
-            kernel(xyz, lo, hi, par, out)
-    return np.ascontiguousarray(out[:, :dim]), float(out[:, 3].min())
+        if symmetric:
+            v, near = _pair_field(xyz, par)
+        else:
+            v, near = _row_field(xyz, par)
+    return np.ascontiguousarray(v[:dim].T), float(near.view(np.float64).min())
+
+
+def _pair_field(xyz: FloatArray, par: FloatArray) -> tuple[FloatArray, NDArray[np.int64]]:
+    # the symmetric kernel: fixed chunks, each with its own (3, N) buffer, summed in order
+    n = xyz.shape[1]
+    groups = -(-n // loops.ROWS)
+    chunks = min(PAIR_CHUNKS, groups)
+    buf = np.zeros((chunks, 3, n), dtype=np.float64)
+    near = np.full(chunks, _INF_BITS, dtype=np.int64)
+    kernel = _kernel("pairs", n * n)
+    step = 2 * chunks * max(1, ROW_PAIRS // (2 * chunks * loops.ROWS * n))  # whole rounds
+    for lo in range(0, groups, step):
+        kernel(xyz, par, lo, min(lo + step, groups), chunks, buf, near)
+    total = buf[0]
+    for c in range(1, chunks):
+        total += buf[c]
+    return total, near
+
+
+def _row_field(xyz: FloatArray, par: FloatArray) -> tuple[FloatArray, NDArray[np.int64]]:
+    n = xyz.shape[1]
+    out = np.empty((n, 3), dtype=np.float64)
+    near = np.empty(n, dtype=np.int64)
+    kernel = _kernel("field", n * n)
+    for lo, hi in _row_blocks(n, n):
+        kernel(xyz, lo, hi, min(hi - lo, ROW_CHUNKS), par, out, near)
+    return out.T, near
 
 
 def pair_energy(
@@ -477,7 +423,7 @@ def pair_energy(
     par = _params(table, distance)
     with threads(workers):
         for lo, hi in _row_blocks(n, half):
-            kernel(xyz, lo, hi, par, out)
+            kernel(xyz, lo, hi, min(hi - lo, ROW_CHUNKS), par, out)
     return float(math.fsum(out.tolist()))
 
 
@@ -529,9 +475,11 @@ def pair_extremes(positions: FloatArray, *, workers: int | None = None) -> tuple
             near = min(near, float(s2.min()))
         return math.sqrt(near), math.sqrt(far)
     xyz = _columns(p)
-    out = np.empty((n, 2), dtype=np.float64)
-    kernel = _kernel("extremes", n * n)
+    half = (n + 1) // 2
+    out = np.zeros((half, 2), dtype=np.int64)  # bits of squared distances, paired rows
+    kernel = _kernel("extremes", n * n // 2)
     with threads(workers):
-        for lo, hi in _row_blocks(n, n):
-            kernel(xyz, lo, hi, out)
-    return float(out[:, 0].min()), float(out[:, 1].max())
+        for lo, hi in _row_blocks(n, half):
+            kernel(xyz, lo, hi, min(hi - lo, ROW_CHUNKS), out)
+    near, far = out.view(np.float64).min(axis=0)[0], out.view(np.float64).max(axis=0)[1]
+    return math.sqrt(float(near)), math.sqrt(float(far))
