@@ -14,7 +14,7 @@ import pytest
 
 from fuzzynsb.errors import InputError
 from fuzzynsb.fuzzy.design import Design, load_design
-from fuzzynsb.swarm import kernel
+from fuzzynsb.swarm import kernel, loops
 from fuzzynsb.swarm.dynamics import min_pair_distance, numpy_pair_field, pair_field
 from fuzzynsb.theory.paper import diameter, vdot
 
@@ -113,6 +113,61 @@ def test_numpy_path_agrees_with_kernel(designs: dict[str, Design]) -> None:
     assert smin == pytest.approx(rmin, rel=1e-12)
 
 
+def exact_field(p: np.ndarray, design: Design) -> list[list[Fraction]]:
+    """Eq. (8) summed exactly in rationals: each term from the float distance, F exact."""
+    n, dim = p.shape
+    d = Fraction(design.distance)
+    lo, hi = (Fraction(v) for v in design.universe)
+    out = [[Fraction(0)] * dim for _ in range(n)]
+    for i in range(n):
+        for j in range(n):
+            if j == i:
+                continue
+            s = math.sqrt(sum(float(p[j, k] - p[i, k]) ** 2 for k in range(dim)))
+            f = design.force_exact(min(max(Fraction(s) - d, lo), hi))
+            for k in range(dim):
+                out[i][k] += f * (Fraction(p[j, k]) - Fraction(p[i, k])) / Fraction(s)
+    return out
+
+
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_symmetric_kernel_against_exact_rationals(designs: dict[str, Design], dim: int) -> None:
+    """Tiny N: each robot's velocity within 1e-13 of its terms' size from the exact sum."""
+    design = designs["paper"]
+    table = kernel.force_table(design.force)
+    assert table is not None
+    p = np.random.default_rng([7, dim]).uniform(0, 40, (9, dim))
+    for symmetric in (True, False):
+        got, _ = kernel.field(p, table, design.distance, symmetric=symmetric)
+        exact = exact_field(p, design)
+        for i in range(p.shape[0]):
+            s = np.sqrt(np.sum((p - p[i]) ** 2, axis=1))
+            s[i] = np.inf
+            size = float(np.sum(np.abs(design.force(s - design.distance))))
+            for k in range(dim):
+                assert abs(Fraction(got[i, k]) - exact[i][k]) <= Fraction(1e-13) * Fraction(size)
+
+
+def test_symmetric_kernel_across_blocks_and_chunks(designs: dict[str, Design]) -> None:
+    """N = 1100 (3 column blocks, 69 row groups over 8 chunks), coincident robots at the seams."""
+    rows, cols = loops.ROWS, loops.COLS
+    p = np.random.default_rng(4).uniform(0, 300, (1100, 2))
+    for a, b in ((rows - 1, rows), (cols - 1, cols), (cols, 2 * cols + 3), (0, 1099)):
+        p[b] = p[a]  # coincident pairs across a group seam, a block seam, far apart
+    for name in ("paper", "trapezoids"):
+        design = designs[name]
+        table = kernel.force_table(design.force)
+        assert table is not None
+        got, smin = kernel.field(p, table, design.distance)
+        rows_v, rows_min = kernel.field(p, table, design.distance, symmetric=False)
+        ref, rmin = full_matrix_field(p, design)
+        scale = float(np.abs(ref).max())
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(rows_v, ref, rtol=0, atol=1e-12 * scale)
+        assert smin == rmin == rows_min == 0.0
+        assert abs(float(got.sum(axis=0).max())) < 1e-9 * scale  # the centroid stays put
+
+
 def test_thread_count_and_serial_build_do_not_change_the_result(
     designs: dict[str, Design], monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -122,16 +177,24 @@ def test_thread_count_and_serial_build_do_not_change_the_result(
     p = np.random.default_rng(8).uniform(0, 400, (1200, 3))  # above PARALLEL_PAIRS
     assert p.shape[0] ** 2 >= kernel.PARALLEL_PAIRS
     one, m1 = kernel.field(p, table, design.distance, workers=1)
+    row, m4 = kernel.field(p, table, design.distance, workers=1, symmetric=False)
     e1 = kernel.pair_energy(p, table, design.distance, workers=1)
+    x1 = kernel.pair_extremes(p, workers=1)
     for w in range(2, kernel.max_threads() + 1):
         other, m2 = kernel.field(p, table, design.distance, workers=w)
         assert np.array_equal(one, other) and m1 == m2
+        other, m2 = kernel.field(p, table, design.distance, workers=w, symmetric=False)
+        assert np.array_equal(row, other) and m4 == m2
         assert kernel.pair_energy(p, table, design.distance, workers=w) == e1
+        assert kernel.pair_extremes(p, workers=w) == x1
     monkeypatch.setattr(kernel, "ROW_PAIRS", 7 * p.shape[0])  # 7 rows per call
     monkeypatch.setattr(kernel, "PARALLEL_PAIRS", 1 << 62)  # the serial build
     serial, m3 = kernel.field(p, table, design.distance)
     assert np.array_equal(one, serial) and m1 == m3
+    serial, m3 = kernel.field(p, table, design.distance, symmetric=False)
+    assert np.array_equal(row, serial) and m4 == m3
     assert kernel.pair_energy(p, table, design.distance) == e1
+    assert kernel.pair_extremes(p) == x1
     with pytest.raises(InputError, match="workers"):
         kernel.field(p, table, design.distance, workers=0)
 
