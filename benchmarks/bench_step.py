@@ -4,6 +4,7 @@ Run from the repository root::
 
     python benchmarks/bench_step.py            # sections 1-4 and 6 (a few minutes)
     python benchmarks/bench_step.py --quick    # skip N = 20,000
+    python benchmarks/bench_step.py --pairs    # only 2: the pair rates (about a minute)
     python benchmarks/bench_step.py --simulate # 7: a 20,000-robot, 10-step simulate, both paths
     python benchmarks/bench_step.py --big      # 8: 100,000 robots, one field, peak memory
     python benchmarks/bench_step.py --overlap  # only the overlapping-discs experiment (~1 min)
@@ -14,11 +15,13 @@ It measures, in the same process:
    (:func:`fuzzynsb.swarm.nsb.nsb_velocity`) against the paper's algorithm as it reads -- a Python
    loop over robots and pairs, one ``numpy.linalg.pinv`` per robot (kept only here, as the
    baseline); target: at least 100x faster;
-2. the pair field of eq. (8), ordered pair interactions per second (N (N - 1) per evaluation)
-   at N = 1,000, 5,000, 20,000 (2-D) and 5,000 (3-D), with 1 and 2 threads: the compiled kernel
-   (:func:`fuzzynsb.swarm.kernel.field`), the numpy path
-   (:func:`fuzzynsb.swarm.dynamics.numpy_pair_field`, one thread) and a plain reference loop
-   (below) compiled by numba with the same options, and the ratios;
+2. the pair field of eq. (8), ordered pair interactions per second (N (N - 1) per evaluation,
+   whether a kernel evaluates each ordered pair or each unordered pair once) at N = 1,000,
+   5,000, 20,000 (2-D) and 5,000 (3-D), with 1 and 2 threads: the symmetric kernel
+   (:func:`fuzzynsb.swarm.kernel.field`, the default), the row kernel (``symmetric=False``),
+   the numpy path (:func:`fuzzynsb.swarm.dynamics.numpy_pair_field`, one thread) and a plain
+   reference loop (below) compiled by numba with the kernels' options and with fast math,
+   and the ratios;
 3. N = 20,000 in 2-D: peak memory of one full NSB velocity evaluation (target <= 2 GiB);
 4. N = 20,000, a 2-step ``simulate()``;
 6. the kernels' compile time: first call in a fresh process with an empty cache (cold), then
@@ -203,51 +206,63 @@ def reference_loop(p, d, lo, hi, edges, coef):
 """
 
 
-def reference_loop() -> Callable[..., NDArray[np.float64]]:
-    """The plain reference loop, compiled by numba with the kernels' options."""
+#: The fast-math licences a plain loop would typically be given (the kernels use none).
+FAST_MATH = {"reassoc", "contract", "arcp", "nsz"}
+
+
+def reference_loop(*, fast_math: bool = False) -> Callable[..., NDArray[np.float64]]:
+    """The plain reference loop, compiled by numba with the kernels' options (or fast math)."""
     import numba
 
     scope: dict[str, Any] = {"np": np, "math": math, "prange": numba.prange}
     exec(_reference_source(), scope)  # a plain function for numba to compile
-    jit = numba.njit(parallel=True, fastmath=kernel._FASTMATH)
+    options = dict(kernel.JIT_OPTIONS, fastmath=FAST_MATH) if fast_math else kernel.JIT_OPTIONS
+    jit = numba.njit(parallel=True, **options)
     fn: Callable[..., NDArray[np.float64]] = jit(scope["reference_loop"])
     return fn
 
 
 def pair_rates(design: Any, quick: bool) -> None:
-    """Section 2: ordered pairs per second of the kernel, numpy path and reference loop."""
+    """Section 2: ordered pairs per second of the kernels, numpy path and reference loops."""
     import numba
 
     table = kernel.force_table(design.force)
     if table is None:
         raise SystemExit("the design has no exact pieces")
     d = design.distance
-    ref = reference_loop()
+    refs = (reference_loop(), reference_loop(fast_math=True))
     rng = np.random.default_rng(2)
     cases = [(1000, 2), (5000, 2), (20000, 2), (5000, 3)]
     if quick:
         cases = [c for c in cases if c[0] < 20000]
     load = os.getloadavg()[0]
     print(f"[2] pair field, ordered pairs per second (load average {load:.1f} on "
-          f"{os.cpu_count()} cores)")  # fmt: skip
-    print("        N  n  threads      kernel   numpy path   reference  kernel/ref  kernel/numpy")
+          f"{os.cpu_count()} cores); ref: the reference loop with the kernels' options, "
+          "ref-fm: with fast math; ratios against the faster reference")  # fmt: skip
+    print("        N  n  thr   symmetric  row kernel  numpy path         ref      ref-fm"
+          "   sym/ref  rows/ref  sym/rows")  # fmt: skip
     for n_rob, dim in cases:
         side = 1.5 * d * n_rob ** (1.0 / dim)
         p = rng.uniform(0, side, (n_rob, dim))
         pairs = n_rob * (n_rob - 1)
-        ref(p[:50], d, table.lo, table.hi, table.edges, table.coef)  # compile outside the timing
+        args = (d, table.lo, table.hi, table.edges, table.coef)
+        for ref in refs:
+            ref(p[:50], *args)  # compile outside the timing
+        sym = functools.partial(kernel.field, p, table, d)
+        rows = functools.partial(kernel.field, p, table, d, symmetric=False)
+        sym(), rows()  # load both builds outside the timing
         t_np = _best(functools.partial(numpy_pair_field, p, design.force, d), 2)
         for threads in (1, 2):
             numba.set_num_threads(min(threads, kernel.max_threads()))
-            t_k = _best(functools.partial(kernel.field, p, table, d), 3)
-            t_r = _best(
-                functools.partial(ref, p, d, table.lo, table.hi, table.edges, table.coef), 2
-            )
-            v, _ = kernel.field(p, table, d)
-            diff = float(np.abs(v - ref(p, d, table.lo, table.hi, table.edges, table.coef)).max())
-            print(f"    {n_rob:5d}  {dim}  {threads:7d}  {pairs / t_k:10.3g}   {pairs / t_np:10.3g}"
-                  f"  {pairs / t_r:10.3g}  {t_r / t_k:10.2f}  {t_np / t_k:12.2f}"
-                  f"   (max |kernel - ref| {diff:.1e})")  # fmt: skip
+            t_s, t_k = _best(sym, 3), _best(rows, 3)
+            t_r = [_best(functools.partial(ref, p, *args), 2) for ref in refs]
+            v, _ = sym()
+            diff = float(np.abs(v - refs[0](p, *args)).max() / np.abs(v).max())
+            best = min(t_r)
+            print(f"    {n_rob:5d}  {dim}  {threads:3d}  {pairs / t_s:10.3g}  {pairs / t_k:10.3g}"
+                  f"  {pairs / t_np:10.3g}  {pairs / t_r[0]:10.3g}  {pairs / t_r[1]:10.3g}"
+                  f"  {best / t_s:8.2f}  {best / t_k:8.2f}  {t_k / t_s:8.2f}"
+                  f"   (max |sym - ref| / max |v| {diff:.1e})")  # fmt: skip
     numba.set_num_threads(kernel.max_threads())
 
 
@@ -351,7 +366,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--overlap", action="store_true", help="only the overlapping-discs experiment")
     ap.add_argument("--simulate", action="store_true", help="only the 20,000-robot simulate")
     ap.add_argument("--big", action="store_true", help="only 100,000 robots for one step")
+    ap.add_argument("--pairs", action="store_true", help="only the pair rates (section 2)")
     args = ap.parse_args(argv)
+    if args.pairs:
+        pair_rates(load_design(ROOT / "examples" / "paper.yaml"), args.quick)
+        return 0
     if args.overlap:
         return overlap_experiment()
     if args.simulate:

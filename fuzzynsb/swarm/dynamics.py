@@ -10,8 +10,8 @@ The aggregation dynamics are
 with ``F`` the fuzzy force and ``d = sigma_s*`` the desired distance. When ``F`` is a design's
 force with an exact piecewise form (``design.force``, with
 :attr:`~fuzzynsb.fuzzy.design.Design.pieces`; 1-3 dimensions), :func:`pair_field` runs the
-compiled kernel of :mod:`fuzzynsb.swarm.kernel`
-(memory :math:`O(N)`, parallel over robots, bit-identical for any number of threads). Any other
+compiled kernel of :mod:`fuzzynsb.swarm.kernel` (each unordered pair once, memory
+:math:`O(N)`, parallel, bit-identical for any number of threads). Any other
 force (centroid designs, gaussian sets, a plain function) takes the numpy path
 (:func:`numpy_pair_field`): the pair terms are antisymmetric, so each unordered pair ``i < j``
 is evaluated once and added to robot ``i`` and subtracted from robot ``j``; pairs are processed

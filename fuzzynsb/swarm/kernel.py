@@ -191,6 +191,8 @@ _HELPERS = (
     "_lanes",
     "_row_sum",
     "_scatter",
+    "_share",
+    "_partner",
     "_block",
     "_block_gains",
 )

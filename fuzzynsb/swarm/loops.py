@@ -166,6 +166,18 @@ def _scatter(g: FloatArray, c: FloatArray, ci: float, out: FloatArray, w: FloatA
     return _lanes(w[: g.shape[0]])
 
 
+def _share(start: int, stop: int, chunks: int, c: int) -> tuple[int, int]:
+    # chunk c's rows of start..stop
+    rows = stop - start
+    return start + c * rows // chunks, start + (c + 1) * rows // chunks
+
+
+def _partner(t: int, n: int) -> int:
+    # row t is paired with row n - 1 - t (when that is a later row; else n - 1, which has no
+    # robots after it), so every t has n - 1 pairs j > i over its two rows
+    return n - 1 - t if n - 1 - t > t else n - 1
+
+
 def _block(xyz: FloatArray, i: int, j0: int, j1: int, par: FloatArray, work: FloatArray) -> None:
     # distances and F of robot i against robots j0..j1 (< j0 + COLS) into work's rows 0 (s)
     # and 1 (F); rows 2 and 3 are scratch
@@ -233,10 +245,9 @@ def field_rows(xyz: FloatArray, start: int, stop: int, chunks: int, par: FloatAr
     """Robots ``start..stop`` against every other one: ``out[i] = v_i``, ``near[i]`` its bits."""
     x, y, z = xyz[0], xyz[1], xyz[2]
     n = x.shape[0]
-    rows = stop - start
     for c in prange(chunks):
         work = np.empty((5, COLS))
-        for i in range(start + c * rows // chunks, start + (c + 1) * rows // chunks):
+        for i in range(*_share(start, stop, chunks, c)):
             a0 = 0.0
             a1 = 0.0
             a2 = 0.0
@@ -267,15 +278,11 @@ def energy_rows(xyz: FloatArray, start: int, stop: int, chunks: int, par: FloatA
     (of ``t`` in ``start..stop``) stay balanced.
     """
     n = xyz.shape[1]
-    rows = stop - start
     for c in prange(chunks):
         work = np.empty((5, COLS))
-        for t in range(start + c * rows // chunks, start + (c + 1) * rows // chunks):
+        for t in range(*_share(start, stop, chunks, c)):
             total = 0.0
-            for r in range(2):
-                i = t if r == 0 else n - 1 - t
-                if r == 1 and i <= t:
-                    break
+            for i in (t, _partner(t, n)):
                 for j0 in range(i + 1, n, COLS):
                     j1 = min(j0 + COLS, n)
                     _block(xyz, i, j0, j1, par, work)
@@ -293,17 +300,13 @@ def extremes_rows(xyz: FloatArray, start: int, stop: int, chunks: int, out: IntA
     """
     x, y, z = xyz[0], xyz[1], xyz[2]
     n = x.shape[0]
-    rows = stop - start
     for c in prange(chunks):
         s2 = np.empty(COLS)
         bits = s2.view(np.int64)
-        for t in range(start + c * rows // chunks, start + (c + 1) * rows // chunks):
+        for t in range(*_share(start, stop, chunks, c)):
             near = _INF_BITS
             far = 0
-            for r in range(2):
-                i = t if r == 0 else n - 1 - t
-                if r == 1 and i <= t:
-                    break
+            for i in (t, _partner(t, n)):
                 for j0 in range(i + 1, n, COLS):
                     j1 = min(j0 + COLS, n)
                     xs, ys, zs = x[j0:j1], y[j0:j1], z[j0:j1]
