@@ -271,3 +271,14 @@ def test_importing_compiles_nothing() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
     )
     assert out.stdout.strip() == "False"
+
+
+def test_parallel_and_serial_builds_are_distinct_cache_entries() -> None:
+    """numba's disk cache keys a function by its name, not ``parallel=``: the names differ."""
+    builds = kernel.compiled()
+    for name in ("pairs", "field", "energy", "extremes"):
+        par, ser = builds[name], builds[name + "-serial"]
+        assert par.targetoptions["parallel"] is True  # type: ignore[attr-defined]
+        assert not ser.targetoptions.get("parallel")  # type: ignore[attr-defined]
+        assert par.py_func.__qualname__ != ser.py_func.__qualname__  # type: ignore[attr-defined]
+        assert par.py_func.__code__ is ser.py_func.__code__  # type: ignore[attr-defined]
