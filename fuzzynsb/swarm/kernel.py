@@ -34,11 +34,11 @@ blocked numpy path of :mod:`fuzzynsb.swarm.dynamics` (memory :math:`O(\\text{chu
 Compilation
 -----------
 Importing this module neither imports numba nor compiles anything: the kernels are compiled on
-their first call (several seconds, see ``docs/performance.rst``) and cached on disk (``cache=True``: numba's cache next to
-this file, or in the user's cache directory when that is read-only), so a later process loads
-them in a fraction of a second. The rows are processed a block at a time
-(:data:`ROW_PAIRS` pairs per call), so Ctrl-C stops a large evaluation within a fraction of a
-second and no thread keeps working afterwards.
+their first call (several seconds, see ``docs/performance.rst``) and cached on disk
+(``cache=True``: numba's cache next to this file, or in the user's cache directory when that is
+read-only), so a later process loads them in a fraction of a second. The rows are processed a
+block at a time (:data:`ROW_PAIRS` pairs per call), so Ctrl-C stops a large evaluation within a
+fraction of a second and no thread keeps working afterwards.
 
 Examples
 --------
