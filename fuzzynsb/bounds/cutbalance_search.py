@@ -25,6 +25,7 @@ the centroid (the widest found is 17.66):
 from __future__ import annotations
 
 import math
+import threading
 import warnings
 from fractions import Fraction
 from typing import Any
@@ -77,12 +78,24 @@ def _sdp(
     )
     s = y - t * e00 - z - _EPS * np.eye(n)
     prob = cp.Problem(cp.Maximize(t), [(s + s.T) / 2 >> 0, z >= 0, cp.sum(lam) == 1, t <= 1])
-    try:
-        with warnings.catch_warnings():
-            # "solution may be inaccurate": harmless, every cell is checked exactly afterwards
-            warnings.simplefilter("ignore", UserWarning)
+    failed: list[BaseException] = []
+
+    def solve() -> None:
+        try:
             prob.solve(solver="CLARABEL")
-    except cp.error.SolverError:
+        except cp.error.SolverError as exc:
+            failed.append(exc)
+
+    # The solver runs in compiled code that does not look at signals; a worker thread keeps
+    # the main thread free to take Ctrl-C at once (the abandoned solve ends with the process).
+    worker = threading.Thread(target=solve, name="cut-balance-sdp", daemon=True)
+    with warnings.catch_warnings():
+        # "solution may be inaccurate": harmless, every cell is checked exactly afterwards
+        warnings.simplefilter("ignore", UserWarning)
+        worker.start()
+        while worker.is_alive():
+            worker.join(0.05)
+    if failed:
         return None
     if prob.status not in ("optimal", "optimal_inaccurate") or t.value is None or t.value <= 0:
         return None
