@@ -297,6 +297,13 @@ def cut_matrices(
 
 
 def cell_failures(cell: CellCertificate, force: ExactForce, robots: int) -> set[str]:
+    """Names of the conditions one cell fails (empty: no equilibrium of ``robots`` robots has
+    its farthest radius in the cell).
+
+    Re-derives the cut forms from ``force``'s pieces (:func:`cut_matrices`), builds :math:`W`
+    from the cell's rationals and checks ``cell-shape``, ``cell-size``, ``lambda-sign``,
+    ``tau-sign``, ``margin-sign`` and ``dominance`` exactly.
+    """
     bad: set[str] = set()
     if not (0 < cell.r_lo <= cell.r_hi and cell.width > 0):
         return {"cell-shape"}
@@ -343,7 +350,7 @@ def explain_cut_balance(
     """Names of the failed conditions of ``cert`` (empty: it proves its bound).
 
     ``start-eventual`` (``eventual`` is a proved eventual certificate of the same ``N`` that
-    :func:`~fuzzynsb.bounds.eventual.check_eventual` accepts, and ``top`` is at most its bound),
+    :func:`~fuzzynsb.bounds.eventual.check_eventual` accepts, and ``top`` is at least its bound),
     ``cell-cover`` (cells contiguous from ``bound`` to at least ``top``), and per cell
     ``cell-shape``, ``cell-size``, ``lambda-sign``, ``tau-sign``, ``margin-sign``,
     ``dominance``.

@@ -57,8 +57,12 @@ def _exact(x: float) -> Fraction:
 
 def _sdp(
     mf: list[FloatArray], lf: FloatArray, hf: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, float] | None:
-    """Float multipliers ``(lambda, tau, kappa, Z, t)`` with ``t > 0``, or ``None``."""
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, float] | None:
+    r"""Float ``(lambda, tau, kappa, Y, Z, t)`` with ``t > 0``, or ``None``.
+
+    ``Y`` is the combined form :math:`\sum_a\lambda_a M_a - \operatorname{sym}(\tau l^\top) -
+    \operatorname{sym}(\kappa h^\top)` at the solution.
+    """
     import cvxpy
 
     cp: Any = cvxpy  # cvxpy's partial annotations do not cover its expression algebra
@@ -103,6 +107,7 @@ def _sdp(
         np.maximum(np.asarray(lam.value, float), 0.0),
         np.maximum(np.asarray(tau.value, float), 0.0),
         np.asarray(kap.value, float),
+        np.asarray(y.value, float),
         np.maximum(np.asarray(z.value, float), 0.0),
         float(t.value),
     )
@@ -118,25 +123,16 @@ def prove_cell(
     exact check.
     """
     mats, l_row, h_row = cut_matrices(force, robots, r_lo, r_hi, width)
-    k_max = len(mats)
-    n = k_max + 1
     mf = [np.array(M, dtype=float) for M in mats]
     lf = np.array(l_row, dtype=float)
     hf = np.array(h_row, dtype=float)
     found = _sdp(mf, lf, hf)
     if found is None:
         return None
-    lam, tau, kap, z, t = found
-    e00 = np.zeros((n, n))
-    e00[0, 0] = 1.0
-    yf: FloatArray = np.einsum("a,aij->ij", lam, np.array(mf))
-    yf = (
-        yf
-        - (np.outer(tau, lf) + np.outer(lf, tau)) / 2
-        - (np.outer(kap, hf) + np.outer(hf, kap)) / 2
-    )
+    lam, tau, kap, y, z, t = found
     margin = t / 2
-    sf = yf - margin * e00 - z
+    sf = y - z
+    sf[0, 0] -= margin
     vals, vecs = np.linalg.eigh((sf + sf.T) / 2)
     gram = vecs * np.sqrt(np.maximum(vals - _EPS / 2, 0.0))
     cell = CellCertificate(

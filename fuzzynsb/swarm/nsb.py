@@ -98,6 +98,7 @@ __all__ = [
     "no_obstacle_rows",
     "nsb_velocity",
     "null_projector",
+    "obstacle_directions",
     "obstacle_rows",
     "obstacle_task",
     "pinv_and_null_projector",
@@ -275,19 +276,34 @@ def obstacle_rows(
     active:
         Shape ``(N, M)``: :math:`\\sigma_{o,m} < \\sigma^*_{o,m}`.
     """
-    p = np.asarray(positions, dtype=np.float64)
-    o = np.asarray(obstacles, dtype=np.float64).reshape(-1, p.shape[1])
     safe = np.asarray(safe_distances, dtype=np.float64).reshape(-1)
-    diff = p[:, None, :] - o[None, :, :]
-    dist = np.sqrt(np.einsum("imk,imk->im", diff, diff))
+    unit, dist = obstacle_directions(positions, obstacles)
     active = dist < safe[None, :]
-    rows = np.zeros_like(diff)
-    np.divide(diff, dist[:, :, None], out=rows, where=(active & (dist > 0))[:, :, None])
-    on_centre = active & (dist == 0)
-    if np.any(on_centre):
-        rows[on_centre, 0] = 1.0
+    rows = np.where(active[:, :, None], unit, 0.0)
     errors = np.where(active, dist - safe[None, :], 0.0)
     return rows, errors, active
+
+
+def obstacle_directions(
+    positions: NDArray[np.float64], obstacles: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    r"""Unit vectors :math:`(p_i - p_{o,m})/\sigma_{o,m}` and distances, robot by obstacle.
+
+    Shapes ``(N, M, n)`` and ``(N, M)``; a robot exactly on a centre gets :math:`+e_1`.
+
+    >>> import numpy as np
+    >>> unit, dist = obstacle_directions(np.array([[0.0, 2.0], [1.0, 1.0]]), np.array([[1.0, 1.0]]))
+    >>> unit.tolist(), dist.round(12).tolist()
+    ([[[-0.7071067811865475, 0.7071067811865475]], [[1.0, 0.0]]], [[1.414213562373], [0.0]])
+    """
+    p = np.asarray(positions, dtype=np.float64)
+    o = np.asarray(obstacles, dtype=np.float64).reshape(-1, p.shape[1])
+    diff = p[:, None, :] - o[None, :, :]
+    dist = np.sqrt(np.einsum("imk,imk->im", diff, diff))
+    unit = np.zeros_like(diff)
+    np.divide(diff, dist[:, :, None], out=unit, where=(dist > 0)[:, :, None])
+    unit[dist == 0, 0] = 1.0
+    return unit, dist
 
 
 @dataclass(frozen=True)

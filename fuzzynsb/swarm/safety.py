@@ -39,6 +39,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from fuzzynsb.swarm.nsb import obstacle_directions
+
 __all__ = [
     "close_pairs",
     "collision_filter",
@@ -264,17 +266,12 @@ def _constraints(
     rows: list[NDArray[np.float64]] = [np.zeros((0, dim))]
     bound: list[NDArray[np.float64]] = [np.zeros(0)]
     if obstacles is not None and np.asarray(obstacles).size and safe_distances is not None:
-        o = np.asarray(obstacles, dtype=np.float64).reshape(-1, dim)
-        diff = p[:, None, :] - o[None, :, :]
-        dist = np.sqrt(np.einsum("imk,imk->im", diff, diff))
+        unit, dist = obstacle_directions(p, np.asarray(obstacles))
         gap = dist - np.asarray(safe_distances, dtype=np.float64).reshape(1, -1)
         i, m = np.nonzero(alpha * gap <= reach)
-        unit = np.zeros((i.size, dim))
-        np.divide(diff[i, m], dist[i, m, None], out=unit, where=dist[i, m, None] > 0)
-        unit[dist[i, m] == 0, 0] = 1.0
         first.append(i)
         second.append(np.full(i.size, -1))
-        rows.append(unit)
+        rows.append(unit[i, m])
         bound.append(-alpha * gap[i, m])
     if n_rob > 1:
         pairs = close_pairs(p, safe + 2.0 * reach / alpha + 1e-12 * safe)
