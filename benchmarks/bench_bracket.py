@@ -15,12 +15,15 @@ Run from the repository root (several minutes for the full table)::
 
 With ``--cut-balance`` it also certifies (and re-checks exactly) the cut-balance bound over
 equilibria of ``docs/eventual.rst`` and prints it, the ratio of the smaller certified end to
-the widest equilibrium, and its seconds.
+the widest equilibrium, and its seconds: in dimension 1 the bound for robots on a line (exact
+pair terms), in dimensions 2 and 3 the projected one (computed once, it holds in every
+dimension).
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import time
 from pathlib import Path
 
@@ -67,16 +70,20 @@ def main(argv: list[str] | None = None) -> int:
             t_bound = time.perf_counter() - t0
             r_star = f"{cert.bound:9.3f}" if checked and cert.bound is not None else f"{'-':>9}"
             bound = float(ev.bound) if ev.bound is not None else float("nan")
-            cut, t_cut = float("nan"), 0.0
-            if args.cut_balance:
+            start = cert if checked else vdot_sum_sq_bound(design, n)
+            cuts: dict[bool, tuple[float, float]] = {}
+            for line in sorted({dim == 1 for dim in args.dims} if args.cut_balance else ()):
                 t0 = time.perf_counter()
-                cb = certify_cut_balance(design, ev)
+                cb = certify_cut_balance(design, ev, line=line)
                 t_cut = time.perf_counter() - t0
-                if cb.bound is not None and check_cut_balance(
-                    cb, design, cert if checked else vdot_sum_sq_bound(design, n), ev
-                ):
-                    cut = float(cb.bound)
+                ok = cb.bound is not None and check_cut_balance(cb, design, start, ev)
+                cuts[line] = (
+                    float(cb.bound) if ok and cb.bound is not None else float("nan"),
+                    t_cut,
+                )
             for dim in args.dims:
+                cut, t_cut = cuts.get(dim == 1, (float("nan"), 0.0))
+                best = bound if math.isnan(cut) else min(cut, bound)
                 t0 = time.perf_counter()
                 eq = find_equilibria(design, robots=n, dim=dim, seed=args.seed)
                 t_eq = time.perf_counter() - t0
@@ -85,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
                     f"{'R*' if checked else 'V':>6} {eq.worst_radius:9.3f} {eq.stable!s:>6} "
                     f"{bound / eq.worst_radius:6.2f} {t_bound:7.1f} {t_eq:8.1f}"
                     + (
-                        f" {cut:9.3f} {min(cut, bound) / eq.worst_radius:6.2f} {t_cut:7.1f}"
+                        f" {cut:9.3f} {best / eq.worst_radius:6.2f} {t_cut:7.1f}"
                         if args.cut_balance
                         else ""
                     ),

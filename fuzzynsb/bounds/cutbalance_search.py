@@ -27,18 +27,23 @@ from __future__ import annotations
 import math
 import threading
 import warnings
+from collections.abc import Sequence
 from fractions import Fraction
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynsb.bounds.certificate import ExactForce
 from fuzzynsb.bounds.cutbalance import (
+    Cell,
     CellCertificate,
     CutBalanceCertificate,
+    EnumeratedCell,
     cell_failures,
-    cut_matrices,
+    cut_weights,
+    enumerate_cell,
+    model_rows,
 )
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.polynomial import short_rational
@@ -47,6 +52,9 @@ __all__ = ["certify_cut_balance", "prove_cell"]
 
 FloatArray = NDArray[np.float64]
 _Q = Fraction
+#: Window count from which a cell tries SCS before Clarabel (:func:`prove_cell`).
+FAST_FROM = 60
+
 #: Diagonal margin the semidefinite programme keeps, so that rounding stays inside.
 _EPS = 1e-6
 
@@ -55,87 +63,121 @@ def _exact(x: float) -> Fraction:
     return Fraction(float(x))
 
 
-def _sdp(
-    mf: list[FloatArray], lf: FloatArray, hf: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, float] | None:
-    r"""Float ``(lambda, tau, kappa, Y, Z, t)`` with ``t > 0``, or ``None``.
+#: The programmes a cell may try (:func:`_solve`).
+Kind = Literal["lp", "sdp-fast", "sdp"]
 
-    ``Y`` is the combined form :math:`\sum_a\lambda_a M_a - \operatorname{sym}(\tau l^\top) -
-    \operatorname{sym}(\kappa h^\top)` at the solution.
+Found = tuple[FloatArray, FloatArray, FloatArray, FloatArray, float]
+
+
+def _run(prob: Any, **opts: Any) -> bool:
+    """Solve ``prob`` in a worker thread; ``False`` if the solver gave up.
+
+    The solvers run in compiled code that does not look at signals; the worker keeps the main
+    thread free to take Ctrl-C at once (the abandoned solve ends with the process).
     """
     import cvxpy
 
-    cp: Any = cvxpy  # cvxpy's partial annotations do not cover its expression algebra
-    k_max, n = len(mf), len(lf)
-    lam = cp.Variable(k_max, nonneg=True)
-    tau = cp.Variable(n, nonneg=True)
-    kap = cp.Variable(n)
-    z = cp.Variable((n, n), symmetric=True)
-    t = cp.Variable()
-    e00 = np.zeros((n, n))
-    e00[0, 0] = 1.0
-    y = sum(lam[a] * mf[a] for a in range(k_max))
-    y = (
-        y
-        - (cp.outer(tau, lf) + cp.outer(lf, tau)) / 2
-        - (cp.outer(kap, hf) + cp.outer(hf, kap)) / 2
-    )
-    s = y - t * e00 - z - _EPS * np.eye(n)
-    prob = cp.Problem(cp.Maximize(t), [(s + s.T) / 2 >> 0, z >= 0, cp.sum(lam) == 1, t <= 1])
     failed: list[BaseException] = []
 
     def solve() -> None:
         try:
-            prob.solve(solver="CLARABEL")
-        except cp.error.SolverError as exc:
+            prob.solve(**opts)
+        except cvxpy.error.SolverError as exc:
             failed.append(exc)
 
-    # The solver runs in compiled code that does not look at signals; a worker thread keeps
-    # the main thread free to take Ctrl-C at once (the abandoned solve ends with the process).
-    worker = threading.Thread(target=solve, name="cut-balance-sdp", daemon=True)
+    worker = threading.Thread(target=solve, name="cut-balance-solve", daemon=True)
     with warnings.catch_warnings():
         # "solution may be inaccurate": harmless, every cell is checked exactly afterwards
         warnings.simplefilter("ignore", UserWarning)
         worker.start()
         while worker.is_alive():
             worker.join(0.05)
-    if failed:
+    return not failed
+
+
+def _solve(weights: FloatArray, lf: FloatArray, hf: FloatArray, kind: Kind) -> Found | None:
+    r"""Float ``(lambda, tau, kappa, P, t)`` with ``t > 0``, or ``None``.
+
+    The combined form :math:`Y = \sum_a\lambda_a M_a - \operatorname{sym}(\tau l^\top) -
+    \operatorname{sym}(\kappa h^\top)` is built from the pair weights and the prefix sums of
+    :math:`\lambda` (:func:`~fuzzynsb.bounds.cutbalance.cut_weights`). ``P`` is the part of
+    :math:`Y` the certificate's Gram matrix must cover:
+
+    * ``"sdp-fast"`` (SCS, first order) and ``"sdp"`` (Clarabel, interior point): maximise
+      :math:`t` with :math:`Y - tE_{00} - Z - \epsilon I \succeq 0`, :math:`Z \ge 0`
+      elementwise; ``P`` is :math:`Y - Z`;
+    * ``"lp"``: :math:`Y - tE_{00}` itself passes the dominance test with a small slack; no
+      Gram part (``P`` is zero). Much faster and weaker: it proves the cells far above every
+      equilibrium.
+    """
+    import cvxpy
+
+    cp: Any = cvxpy  # cvxpy's partial annotations do not cover its expression algebra
+    n = len(lf)
+    lam = cp.Variable(n - 1, nonneg=True)
+    tau = cp.Variable(n, nonneg=True)
+    kap = cp.Variable(n)
+    t = cp.Variable()
+    prefix = cp.hstack([np.zeros(1), cp.cumsum(lam)])
+    ones = np.ones((n, 1))
+    gaps = (
+        ones @ cp.reshape(prefix, (1, n), order="C")
+        - cp.reshape(prefix, (n, 1), order="C") @ ones.T
+    )
+    upper = cp.multiply(weights, gaps)  # S_bc (Lambda_c - Lambda_b) above the diagonal
+    y = (
+        upper
+        + upper.T
+        - (cp.outer(tau, lf) + cp.outer(lf, tau)) / 2
+        - (cp.outer(kap, hf) + cp.outer(hf, kap)) / 2
+    )
+    e00 = np.zeros((n, n))
+    e00[0, 0] = 1.0
+    cons: list[Any] = [cp.sum(lam) == 1, t <= 1]
+    z = None
+    if kind == "lp":
+        w = y - t * e00
+        m = cp.Variable((n, n), nonneg=True)
+        off = cp.sum(cp.multiply(m, 1 - np.eye(n)), axis=1)
+        cons += [m >= -w, cp.diag(w) - off >= _EPS / 10]
+    else:
+        z = cp.Variable((n, n), symmetric=True)
+        part = y - t * e00 - z - _EPS * np.eye(n)
+        cons += [(part + part.T) / 2 >> 0, z >= 0]
+    prob = cp.Problem(cp.Maximize(t), cons)
+    opts: dict[str, Any] = {"solver": "CLARABEL"}
+    if kind == "sdp-fast":
+        opts = {"solver": "SCS", "eps_abs": 1e-8, "eps_rel": 1e-8, "max_iters": 200_000}
+    if not _run(prob, **opts):
         return None
     if prob.status not in ("optimal", "optimal_inaccurate") or t.value is None or t.value <= 0:
         return None
+    yv = np.asarray(y.value, float)
+    part_v = np.zeros((n, n)) if z is None else yv - np.maximum(np.asarray(z.value, float), 0.0)
     return (
         np.maximum(np.asarray(lam.value, float), 0.0),
         np.maximum(np.asarray(tau.value, float), 0.0),
         np.asarray(kap.value, float),
-        np.asarray(y.value, float),
-        np.maximum(np.asarray(z.value, float), 0.0),
+        part_v,
         float(t.value),
     )
 
 
-def prove_cell(
-    force: ExactForce, robots: int, r_lo: Fraction, r_hi: Fraction, width: Fraction
-) -> CellCertificate | None:
-    """Prove one cell: no equilibrium has its farthest radius in ``[r_lo, r_hi]``.
-
-    Returns the exactly checked :class:`~fuzzynsb.bounds.cutbalance.CellCertificate`, or
-    ``None`` when the semidefinite programme finds no multipliers or the rounded ones fail the
-    exact check.
-    """
-    mats, l_row, h_row = cut_matrices(force, robots, r_lo, r_hi, width)
-    mf = [np.array(M, dtype=float) for M in mats]
-    lf = np.array(l_row, dtype=float)
-    hf = np.array(h_row, dtype=float)
-    found = _sdp(mf, lf, hf)
-    if found is None:
-        return None
-    lam, tau, kap, y, z, t = found
+def _round(
+    found: Found, kind: Kind, r_lo: Fraction, r_hi: Fraction, width: Fraction
+) -> CellCertificate:
+    """The float solution as a cell certificate with exact binary rationals."""
+    lam, tau, kap, part, t = found
     margin = t / 2
-    sf = y - z
-    sf[0, 0] -= margin
-    vals, vecs = np.linalg.eigh((sf + sf.T) / 2)
-    gram = vecs * np.sqrt(np.maximum(vals - _EPS / 2, 0.0))
-    cell = CellCertificate(
+    if kind == "lp":
+        gram = np.zeros((len(tau), 0))
+    else:
+        part = (part + part.T) / 2
+        part[0, 0] -= margin
+        vals, vecs = np.linalg.eigh(part)
+        keep = vals > _EPS / 2
+        gram = vecs[:, keep] * np.sqrt(vals[keep] - _EPS / 2)
+    return CellCertificate(
         r_lo=r_lo,
         r_hi=r_hi,
         width=width,
@@ -145,18 +187,64 @@ def prove_cell(
         margin=short_rational(margin, up=False, digits=6),
         gram=tuple(tuple(_exact(x) for x in row) for row in gram),
     )
-    return None if cell_failures(cell, force, robots) else cell
+
+
+def _kinds(windows: int, *, lp: bool) -> tuple[Kind, ...]:
+    """The programmes a cell of ``windows`` windows tries, in order (see :func:`prove_cell`)."""
+    sdp: tuple[Kind, ...] = ("sdp",) if windows < FAST_FROM else ("sdp-fast", "sdp")
+    return ("lp", *sdp) if lp else sdp
+
+
+def prove_cell(
+    force: ExactForce,
+    robots: int,
+    r_lo: Fraction,
+    r_hi: Fraction,
+    width: Fraction,
+    *,
+    line: bool = False,
+    kinds: Sequence[Kind] | None = None,
+) -> CellCertificate | None:
+    """Prove one cell: no equilibrium has its farthest radius in ``[r_lo, r_hi]``.
+
+    Tries the programmes of ``kinds`` in turn (:func:`_solve`; by default ``lp``, then
+    ``sdp`` below :data:`FAST_FROM` windows, ``sdp-fast`` and ``sdp`` from there: measured, the
+    interior-point solver is faster on small cells and SCS on large ones) and returns the first
+    certificate whose rounded numbers pass the exact check
+    (:func:`~fuzzynsb.bounds.cutbalance.cell_failures`), or ``None``. The linear programme is
+    fast and weak, so its failure leads to the next kind; a semidefinite programme that finds
+    no positive margin ends the search (the other one solves the same programme), and one whose
+    rounded numbers fail the check leads to the next kind.
+    """
+    weights = np.array(cut_weights(force, robots, r_hi, width, line=line), dtype=float)
+    l_row, h_row = model_rows(robots, r_lo, r_hi, width)
+    lf = np.array(l_row, dtype=float)
+    hf = np.array(h_row, dtype=float)
+    if kinds is None:
+        kinds = _kinds(len(lf) - 1, lp=True)
+    for kind in kinds:
+        found = _solve(weights, lf, hf, kind)
+        if found is None:
+            if kind == "lp":
+                continue
+            return None
+        cell = _round(found, kind, r_lo, r_hi, width)
+        if not cell_failures(cell, force, robots, line=line):
+            return cell
+    return None
 
 
 def certify_cut_balance(
     force: ExactForce,
     eventual: EventualCertificate,
     *,
-    windows: tuple[int, ...] = (60,),
+    windows: tuple[int, ...] = (60, 90),
     min_width: float = 0.1,
     ratio: float = 1.25,
     min_ratio: float = 1.02,
-    max_cells: int = 60,
+    max_cells: int = 120,
+    line: bool = False,
+    enumerate_nodes: int = 200_000,
 ) -> CutBalanceCertificate:
     r"""Prove that every equilibrium's farthest radius is below some :math:`\hat R`.
 
@@ -178,6 +266,14 @@ def certify_cut_balance(
         (square root of its ratio) down to ``min_ratio``, where the search stops.
     max_cells:
         Budget of cells (a count, not a time).
+    line:
+        Robots on a line (dimension 1): the exact pair terms instead of the projected bounds,
+        so the bound is lower but holds for the line only.
+    enumerate_nodes:
+        Below the last cell the programmes prove, cells are tried by exhaustion
+        (:func:`~fuzzynsb.bounds.cutbalance.enumerate_cell`, the first window count) with this
+        many nodes each (a count, not a time): exact, and much tighter for small swarms, whose
+        count vectors are few. ``0`` turns it off.
 
     Returns
     -------
@@ -188,33 +284,50 @@ def certify_cut_balance(
     robots = eventual.robots
     if eventual.status != "proved" or eventual.bound is None:
         return CutBalanceCertificate(
-            robots, "not-proved", None, _Q(0), (), "the eventual bound is not proved"
+            robots, "not-proved", None, _Q(0), (), "the eventual bound is not proved", line
         )
     top = eventual.bound
     d = float(force.distance_exact)
-    cells: list[CellCertificate] = []
+    cells: list[Cell] = []
     r_hi = top
     tries = 0
+    first = ratio  # the widest cell worth trying: the last one proved (lower cells are harder)
+    lp = True
+    enumerating = False
     while tries < max_cells:
-        step = ratio
-        proved = None
+        step = first
+        proved: Cell | None = None
         while step >= min_ratio and proved is None and tries < max_cells:
             r_lo = short_rational(float(r_hi) / step, up=False, digits=6)
-            for count in windows:
+            for count in windows[:1] if enumerating else windows:
                 tries += 1
                 w = max(float(r_hi) / (count / 2), min_width * d)
                 width = short_rational(w, up=True, digits=4)
-                proved = prove_cell(force, robots, r_lo, r_hi, width)
+                if enumerating:
+                    got = enumerate_cell(
+                        force, robots, r_lo, r_hi, width, line=line, max_nodes=enumerate_nodes
+                    )
+                    if got.status == "empty":
+                        proved = EnumeratedCell(r_lo, r_hi, width, got.nodes)
+                else:
+                    kinds = _kinds(math.ceil(2 * r_hi / width), lp=lp)
+                    proved = prove_cell(force, robots, r_lo, r_hi, width, line=line, kinds=kinds)
                 if proved is not None or w == min_width * d or tries >= max_cells:
                     break
-            step = math.sqrt(step)
+            if proved is None:
+                step = math.sqrt(step)
         if proved is None:
-            break
+            if enumerating or enumerate_nodes <= 0:
+                break
+            enumerating, first = True, min(first, math.sqrt(ratio))
+            continue
+        if isinstance(proved, CellCertificate) and proved.gram and proved.gram[0]:
+            lp = False  # the linear programme no longer suffices
+        first = step
         cells.append(proved)
         r_hi = proved.r_lo
     if not cells:
-        return CutBalanceCertificate(
-            robots, "not-proved", None, top, (), "no cell below the eventual bound could be proved"
-        )
+        why = "no cell below the eventual bound could be proved"
+        return CutBalanceCertificate(robots, "not-proved", None, top, (), why, line)
     cells.reverse()
-    return CutBalanceCertificate(robots, "proved", cells[0].r_lo, top, tuple(cells))
+    return CutBalanceCertificate(robots, "proved", cells[0].r_lo, top, tuple(cells), line=line)

@@ -154,7 +154,8 @@ def format_report(report: VerifyReport) -> str:
     if cb is not None:
         if cb.bound is not None:
             lines.append(
-                f"  equilibria: every equilibrium has max|e_i| < {_f(float(cb.bound), 6)}  "
+                f"  equilibria: every equilibrium{' on the line' if cb.line else ''} has "
+                f"max|e_i| < {_f(float(cb.bound), 6)}  "
                 f"status = {cb.status} ({len(cb.cells)} cell{'' if len(cb.cells) == 1 else 's'});"
                 " limsup <= it if the robots stay apart"
             )

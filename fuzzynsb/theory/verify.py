@@ -321,6 +321,8 @@ def verify_design(
     equilibrium_bound:
         Also certify the cut-balance bound over equilibria
         (:func:`fuzzynsb.bounds.cutbalance_search.certify_cut_balance`; seconds to minutes).
+        With ``dim == 1`` it uses the exact pair terms of robots on a line (lower, for the line
+        only).
 
     Returns
     -------
@@ -338,7 +340,9 @@ def verify_design(
     vb = vdot_sum_sq_bound(design, robots)
     eventual = _eventual(design, cert if checked else None, vb)
     equilibria = _equilibria(design, robots, dim, starts=equilibrium_starts, seed=seed)
-    cut_balance = certify_cut_balance(design, eventual) if equilibrium_bound else None
+    cut_balance = (
+        certify_cut_balance(design, eventual, line=dim == 1) if equilibrium_bound else None
+    )
     ctx = LemmaContext(
         design=design,
         robots=robots,

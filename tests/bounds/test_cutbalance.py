@@ -8,6 +8,7 @@ for the model, and forged certificates, one per condition, for the checker.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from fractions import Fraction as Q
 
@@ -17,12 +18,16 @@ import pytest
 from fuzzynsb.bounds.cutbalance import (
     CellCertificate,
     CutBalanceCertificate,
+    EnumeratedCell,
     cell_failures,
+    combined_form,
     cut_matrices,
+    cut_weights,
+    enumerate_cell,
     explain_cut_balance,
     pair_lower_bounds,
 )
-from fuzzynsb.bounds.cutbalance_search import prove_cell
+from fuzzynsb.bounds.cutbalance_search import certify_cut_balance, prove_cell
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.theory.equilibria import find_equilibria
@@ -33,11 +38,27 @@ def weak() -> Design:
     return load_design("examples/weak.yaml")
 
 
-@pytest.fixture(scope="module")
-def cell(weak: Design) -> CellCertificate:
-    got = prove_cell(weak, 5, Q(40), Q(50), Q(4))
+@pytest.fixture(scope="module", params=["lp", "sdp-fast", "sdp"])
+def cell(weak: Design, request: pytest.FixtureRequest) -> CellCertificate:
+    """A proved cell from each programme (the linear one has no Gram part)."""
+    got = prove_cell(weak, 5, Q(40), Q(50), Q(4), kinds=(request.param,))
     assert got is not None
+    assert (len(got.gram[0]) == 0) == (request.param == "lp")
     return got
+
+
+def test_combined_form_is_the_sum_of_the_cut_forms(weak: Design) -> None:
+    """The prefix-sum form the checker uses equals the sum of the cut matrices, exactly."""
+    r_lo, r_hi, width = Q(20), Q(25), Q(5, 2)
+    mats, _, _ = cut_matrices(weak, 7, r_lo, r_hi, width)
+    rng = np.random.default_rng(1)
+    lam = [Q(int(x), 97) for x in rng.integers(0, 50, len(mats))]
+    n = len(mats[0])
+    summed = [
+        [sum((x * M[i][j] for x, M in zip(lam, mats, strict=True)), Q(0)) for j in range(n)]
+        for i in range(n)
+    ]
+    assert combined_form(cut_weights(weak, 7, r_hi, width), lam) == summed
 
 
 @pytest.mark.parametrize("name", ["weak", "wiggly", "paper", "trapezoids"])
@@ -104,9 +125,9 @@ def test_proved_cell_passes_and_excludes_no_equilibrium(
 
 
 def _gram_bumped(cell: CellCertificate) -> CellCertificate:
-    g = [list(r) for r in cell.gram]
-    g[0][0] += 10
-    return dataclasses.replace(cell, gram=tuple(tuple(r) for r in g))
+    """One more Gram column, 10 in the first row: W_00 drops by 100."""
+    g = [(*r, Q(10) if i == 0 else Q(0)) for i, r in enumerate(cell.gram)]
+    return dataclasses.replace(cell, gram=tuple(g))
 
 
 FORGERIES = {
@@ -167,3 +188,144 @@ def test_certificate_conditions(
     assert explain_cut_balance(
         dataclasses.replace(ok, status="not-proved"), weak, _Start(), _eventual(Q(50))
     ) == ("status",)
+
+
+@pytest.mark.parametrize("name", ["weak", "wiggly", "paper", "trapezoids"])
+def test_line_pair_bounds_are_below_every_line_term(name: str) -> None:
+    """On a line the pair term is F(delta - d): its bound against the float force."""
+    design = load_design(f"examples/{name}.yaml")
+    r_hi, width = Q(30), Q(3)
+    C = pair_lower_bounds(design, r_hi, width, line=True)
+    planar = pair_lower_bounds(design, r_hi, width)
+    k_max = math.ceil(2 * r_hi / width)
+    lo = [0.0] + [float((c - 1) * width) for c in range(1, k_max + 1)]
+    hi = [0.0] + [float(min(c * width, 2 * r_hi)) for c in range(1, k_max + 1)]
+    d = float(design.distance)
+    rng = np.random.default_rng(2)
+    for (b, c), bound in C.items():
+        p, q = max(lo[c] - hi[b], 0.0), min(hi[c] - lo[b], float(2 * r_hi))
+        delta = np.concatenate([rng.uniform(max(p, 1e-9), q, 40), [max(p, 1e-9), q]])
+        terms = np.asarray(design.force(delta - d), float)
+        assert terms.min() >= float(bound) - 1e-12, (b, c)
+        assert terms.min() <= float(bound) + 0.05, (b, c)  # and it is close to attained
+        assert bound >= planar[(b, c)]  # never weaker than the projected bound
+
+
+def test_line_equilibria_satisfy_the_line_model(weak: Design) -> None:
+    res = find_equilibria(weak, robots=6, dim=1, starts=4)
+    assert res.status == "found"
+    for eq in res.equilibria:
+        e = np.array(eq.positions, float)
+        e = e - e.mean(axis=0)
+        R = float(np.abs(e).max())
+        r_lo, r_hi, width = (
+            Q(R * 0.9).limit_denominator(1000),
+            Q(R * 1.1).limit_denominator(1000),
+            Q(3, 2),
+        )
+        mats, _, _ = cut_matrices(weak, len(e), r_lo, r_hi, width, line=True)
+        v, _ = _window_vector(e, r_lo, r_hi, width)
+        for M in mats:
+            assert v @ np.array(M, float) @ v <= 1e-9
+
+
+def test_a_line_cell_holds_for_the_line_only() -> None:
+    """The checker uses the model the certificate names: a line cell fails the planar check."""
+    wiggly = load_design("examples/wiggly.yaml")
+    cell = prove_cell(wiggly, 5, Q(15), Q(16), Q(1), line=True)
+    assert cell is not None
+    assert cell_failures(cell, wiggly, 5, line=True) == set()
+    assert "dominance" in cell_failures(cell, wiggly, 5)
+    assert prove_cell(wiggly, 5, Q(15), Q(16), Q(1)) is None
+
+
+def _brute_force(design: Design, robots: int, r_lo: Q, r_hi: Q, width: Q) -> list[tuple[int, ...]]:
+    """Every count vector that satisfies the cell's model, from the cut matrices, exactly."""
+    mats, l_row, h_row = cut_matrices(design, robots, r_lo, r_hi, width)
+    k_max = len(l_row) - 1
+    found = []
+    for combo in itertools.combinations_with_replacement(range(1, k_max + 1), robots - 1):
+        counts = [1] + [0] * k_max
+        for c in combo:
+            counts[c] += 1
+        v = [Q(1)] + [Q(x, robots) for x in counts[1:]]
+        assert sum(a * b for a, b in zip(h_row, v, strict=True)) == 0
+        if sum(a * b for a, b in zip(l_row, v, strict=True)) < 0:
+            continue
+        if all(
+            sum(v[i] * M[i][j] * v[j] for i in range(k_max + 1) for j in range(k_max + 1)) <= 0
+            for M in mats
+        ):
+            found.append(tuple(counts))
+    return found
+
+
+@pytest.mark.parametrize(
+    ("name", "robots", "r_lo", "r_hi", "width", "verdict"),
+    [
+        ("weak", 4, Q(15), Q(16), Q(5, 2), "point"),
+        ("weak", 4, Q(16), Q(17), Q(5, 2), "empty"),
+        ("weak", 5, Q(16), Q(17), Q(3), "point"),
+        ("wiggly", 4, Q(15), Q(16), Q(2), "point"),
+        ("wiggly", 4, Q(16), Q(17), Q(2), "empty"),
+        ("paper", 4, Q(12), Q(13), Q(2), "point"),
+        ("paper", 4, Q(13), Q(14), Q(2), "empty"),
+    ],
+)
+def test_enumeration_agrees_with_brute_force(
+    name: str, robots: int, r_lo: Q, r_hi: Q, width: Q, verdict: str
+) -> None:
+    """The pruned search finds the model empty exactly when trying every vector does."""
+    design = load_design(f"examples/{name}.yaml")
+    every = _brute_force(design, robots, r_lo, r_hi, width)
+    assert bool(every) == (verdict == "point")
+    got = enumerate_cell(design, robots, r_lo, r_hi, width, max_nodes=10**6)
+    assert got.status == verdict
+    assert got.point is None or got.point in every
+
+
+@pytest.mark.parametrize(
+    ("name", "robots", "dim"), [("weak", 5, 1), ("weak", 5, 2), ("wiggly", 4, 2)]
+)
+def test_no_cell_around_an_equilibrium_is_empty(name: str, robots: int, dim: int) -> None:
+    """Soundness: the model of a cell around a real equilibrium's radius is never empty."""
+    design = load_design(f"examples/{name}.yaml")
+    res = find_equilibria(design, robots=robots, dim=dim, starts=4)
+    assert res.status == "found"
+    for eq in res.equilibria:
+        r_lo, r_hi = (
+            Q(eq.radius * 0.99).limit_denominator(100),
+            Q(eq.radius * 1.01).limit_denominator(100),
+        )
+        for line in (False, True) if dim == 1 else (False,):
+            got = enumerate_cell(design, robots, r_lo, r_hi, Q(1), line=line, max_nodes=10**6)
+            assert got.status == "point", (eq.radius, line)
+
+
+def test_enumerated_cells_are_checked(weak: Design) -> None:
+    got = enumerate_cell(weak, 5, Q(39, 2), Q(41, 2), Q(1), max_nodes=10**6)
+    assert got.status == "empty"
+    cell = EnumeratedCell(Q(39, 2), Q(41, 2), Q(1), got.nodes)
+    assert cell_failures(cell, weak, 5) == set()
+    # too small a budget, a cell that holds an equilibrium (17.66), a malformed cell
+    assert cell_failures(dataclasses.replace(cell, nodes=got.nodes // 2), weak, 5) == {
+        "enumeration"
+    }
+    around = enumerate_cell(weak, 5, Q(17), Q(18), Q(1), max_nodes=10**6)
+    assert around.status == "point"
+    wide = EnumeratedCell(Q(17), Q(18), Q(1), 10**6)
+    assert cell_failures(wide, weak, 5) == {"enumeration"}
+    assert cell_failures(dataclasses.replace(cell, r_lo=Q(22)), weak, 5) == {"cell-shape"}
+
+
+def test_enumeration_extends_the_bound_for_small_swarms(weak: Design) -> None:
+    """Below where the programmes stop, exhaustion proves more (weak, N = 3: the programmes
+    stop at 17.19, the widest equilibrium is 9.76). The cells start from a stand-in bound."""
+    ev = _eventual(Q(14), robots=3)
+    assert certify_cut_balance(weak, ev, enumerate_nodes=0).status == "not-proved"
+    got = certify_cut_balance(weak, ev)
+    assert got.status == "proved" and got.bound is not None
+    assert 9.76 < got.bound < 11
+    assert all(isinstance(c, EnumeratedCell) for c in got.cells)
+    assert all(not cell_failures(c, weak, 3) for c in got.cells)
+    assert got.cells[-1].r_hi == Q(14)

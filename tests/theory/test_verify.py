@@ -184,16 +184,21 @@ def test_entry_time_holds_along_a_simulation() -> None:
     assert radius(p) <= r1 + 1e-2 * d
 
 
-def test_equilibrium_bound_in_the_report() -> None:
-    """``--equilibrium-bound``: a proved bound over equilibria between the two other ends."""
+@pytest.mark.parametrize("dim", [1, 2])
+def test_equilibrium_bound_in_the_report(dim: int) -> None:
+    """``--equilibrium-bound``: a proved bound over equilibria between the two other ends
+    (in dimension 1 with the exact pair terms of the line)."""
     from fuzzynsb.bounds.cutbalance import check_cut_balance
 
     design = load_design(EXAMPLES / "wiggly.yaml")
-    rep = verify_design(design, 5, 1, seed=0, counts=Counts(20, 2, 2000, 1), equilibrium_bound=True)
+    rep = verify_design(
+        design, 5, dim=dim, seed=0, counts=Counts(20, 2, 2000, 1), equilibrium_bound=True
+    )
     d = rep.to_dict()
     cb, ev, eq = d["equilibrium_bound"], d["eventual"], d["equilibria"]
     assert {"bound", "status", "theorem", "statement", "assumptions", "certificate"} <= set(cb)
     assert cb["status"] == "proved"
+    assert cb["line"] == (dim == 1)
     assert eq["worst_radius"] < cb["bound"] < ev["bound"]
     assert d["bracket_equilibria"] == pytest.approx(cb["bound"] / eq["worst_radius"])
     start = rep.certificate if rep.certificate_checked else rep.vbound
