@@ -34,6 +34,10 @@ A certificate gives rationals :math:`\lambda_a \ge 0`, :math:`\tau_b \ge 0`, :ma
 has :math:`W_{ii} \ge \sum_{j\ne i} \max(0, -W_{ij})` for every :math:`i` (then
 :math:`v^\top W v \ge 0` for every :math:`v \ge 0`). For a feasible :math:`v` this gives
 :math:`\sum_a \lambda_a v^\top M_a v \ge t > 0`, so some cut inequality fails.
+
+For small swarms the counts :math:`n_c` are few whole numbers, and an :class:`EnumeratedCell`
+proves a cell by exhaustion instead: :func:`enumerate_cell` searches every count vector, in
+exact integer arithmetic, and finds none that satisfies the model.
 """
 
 from __future__ import annotations
