@@ -7,10 +7,11 @@ validation of the force (:mod:`~fuzzynsb.bounds.certificate`), its search
 (:mod:`~fuzzynsb.bounds.check`) and its sympy re-check (:mod:`~fuzzynsb.bounds.recheck`),
 the V-based bound (:mod:`~fuzzynsb.bounds.vbound`), and the eventual radius: its certificate
 and exact checker (:mod:`~fuzzynsb.bounds.eventual`) and its search
-(:mod:`~fuzzynsb.bounds.eventual_search`), and the cut-balance bound over equilibria: its model,
-certificate and exact checker (:mod:`~fuzzynsb.bounds.cutbalance`) and its search
-(:mod:`~fuzzynsb.bounds.cutbalance_search`, semidefinite programmes in cvxpy). Nothing here
-is reported as proved unless an exact check has passed.
+(:mod:`~fuzzynsb.bounds.eventual_search`), and the cut-balance bound over equilibria: its
+window model (:mod:`~fuzzynsb.bounds.cutmodel`), certificates, exhaustive enumeration and exact
+checker (:mod:`~fuzzynsb.bounds.cutbalance`) and its search
+(:mod:`~fuzzynsb.bounds.cutbalance_search`, linear and semidefinite programmes in cvxpy).
+Nothing here is reported as proved unless an exact check has passed.
 
 May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`, numpy, scipy and
 cvxpy (the searches only), sympy.

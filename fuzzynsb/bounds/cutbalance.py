@@ -17,7 +17,8 @@ The model of one cell, with :math:`N` robots, window width :math:`w` and
 :math:`R - u\cdot e_j` lies in window :math:`c` (depths :math:`[(c-1)w, cw)`, the last one
 closed at :math:`2R_b`); window 0 is the farthest robot itself, at depth 0. Then
 
-* cut :math:`a = 0, \dots, K-1`: :math:`v^\top M_a v \le 0` (:func:`cut_matrices`);
+* cut :math:`a = 0, \dots, K-1`: :math:`v^\top M_a v \le 0`
+  (:func:`~fuzzynsb.bounds.cutmodel.cut_matrices`);
 * count: :math:`h\cdot v = 0` with :math:`h = (-(N-1)/N, 1, \dots, 1)`;
 * centroid: :math:`l\cdot v \ge 0` with :math:`l = (-R_a, \bar\delta_1, \dots, \bar\delta_K)`,
   :math:`\bar\delta_c = \min(cw, 2R_b)` the deepest depth of window :math:`c`;
@@ -49,7 +50,14 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Literal
 
-from fuzzynsb.bounds.certificate import ExactForce, PieceLike, piece_value, usable_pieces
+from fuzzynsb.bounds.certificate import ExactForce
+from fuzzynsb.bounds.cutmodel import (
+    Matrix,
+    combined_form,
+    cut_weights,
+    model_rows,
+    pair_lower_bounds,
+)
 from fuzzynsb.bounds.eventual import EventualCertificate, Start, check_eventual
 
 __all__ = [
@@ -60,13 +68,8 @@ __all__ = [
     "Enumeration",
     "cell_failures",
     "check_cut_balance",
-    "combined_form",
-    "cut_matrices",
-    "cut_weights",
     "enumerate_cell",
     "explain_cut_balance",
-    "model_rows",
-    "pair_lower_bounds",
 ]
 
 THEOREM = "cut-balance bound on equilibria (docs/eventual.rst, 'A bound over equilibria')"
@@ -93,7 +96,6 @@ ASSUMPTIONS: tuple[str, ...] = (
 )
 
 _Q = Fraction
-Matrix = tuple[tuple[Fraction, ...], ...]
 
 
 @dataclass(frozen=True)
@@ -229,183 +231,6 @@ class CutBalanceCertificate:
         }
 
 
-# --------------------------------------------------------------------------- exact F
-
-
-def _force_at(pieces: Sequence[PieceLike], u: Fraction) -> Fraction:
-    if u <= pieces[0].lo:
-        return piece_value(pieces[0], pieces[0].lo)
-    for pc in pieces:
-        if u <= pc.hi:
-            return piece_value(pc, u)
-    return piece_value(pieces[-1], pieces[-1].hi)
-
-
-def _force_min(pieces: Sequence[PieceLike], d: Fraction, s1: Fraction, s2: Fraction) -> Fraction:
-    """Exact :math:`\\min F(s - d)` over :math:`s \\in [s_1, s_2]`.
-
-    Each piece is linear-fractional with a positive denominator, hence monotone, and F is
-    constant outside the universe: the minimum is at an end or at a breakpoint inside.
-    """
-    us = {s1 - d, s2 - d}
-    for pc in pieces:
-        for b in (pc.lo, pc.hi):
-            if s1 - d < b < s2 - d:
-                us.add(b)
-    return min(_force_at(pieces, u) for u in us)
-
-
-def pair_lower_bounds(
-    force: ExactForce, r_hi: Fraction, width: Fraction, *, line: bool = False
-) -> dict[tuple[int, int], Fraction]:
-    r"""Exact lower bounds :math:`C_{bc}` of the cut term of a pair in windows :math:`b < c`.
-
-    A pair whose projected distance is :math:`\Delta` and whose distance is
-    :math:`s \in [\Delta, 2R_b]` contributes :math:`g(s)\Delta` (:math:`g(s) = F(s-d)/s`) to a
-    cut balance. For :math:`\Delta \in [p, q]` two lower bounds hold:
-
-    * :math:`g(s)\Delta \ge \min(0, F(s - d))` (if :math:`g(s) < 0`, :math:`\Delta \le s`);
-    * for :math:`p > 0`, :math:`g(s)\Delta \ge \min(p m, q m)`, :math:`m` a lower bound of
-      :math:`g` on :math:`[p, 2R_b]`, found exactly on sub-intervals of width :math:`w/2`
-      (:math:`F(s-d)/s \ge \min F / s_2` where :math:`\min F \ge 0`, else :math:`\min F/s_1`).
-
-    :math:`C_{bc}` is the larger. With ``line`` (robots on a line, dimension 1) the distance
-    *is* the projected distance, :math:`s = \Delta`, and the term is :math:`F(\Delta - d)`:
-    :math:`C_{bc}` is its exact minimum over :math:`[p, q]`. Window 0 is depth 0; window
-    :math:`c \ge 1` is depths :math:`[(c-1)w, \min(cw, 2R_b)]`, so :math:`[p, q] =
-    [\max(lo_c - hi_b, 0), \min(hi_c - lo_b, 2R_b)]`. Keys are ``(b, c)`` for ``0 <= b < c <= K``.
-
-    Examples
-    --------
-    >>> from fuzzynsb.fuzzy.design import load_design
-    >>> C = pair_lower_bounds(load_design("examples/paper.yaml"), Fraction(20), Fraction(5))
-    >>> C[(0, 1)], C[(0, 8)] > 0
-    (Fraction(-1, 1), True)
-    """
-    got = usable_pieces(force)
-    if isinstance(got, str):
-        raise ValueError(got)
-    pieces, d = got
-    top = 2 * r_hi
-    k_max = math.ceil(top / width)
-    lo = [_Q(0)] + [(c - 1) * width for c in range(1, k_max + 1)]
-    hi = [_Q(0)] + [min(c * width, top) for c in range(1, k_max + 1)]
-    spans = {
-        (b, c): (max(lo[c] - hi[b], _Q(0)), min(hi[c] - lo[b], top))
-        for b in range(k_max + 1)
-        for c in range(b + 1, k_max + 1)
-    }
-    if line:
-        return {key: _force_min(pieces, d, p, q) for key, (p, q) in spans.items()}
-    # sub-intervals [s_k, s_{k+1}] of width w/2 (the last one clipped at 2 R_b)
-    step = width / 2
-    grid = [min(step * k, top) for k in range(2 * k_max + 1)]
-    grid = sorted(set(grid))
-    f_low = [_force_min(pieces, d, a, b) for a, b in itertools.pairwise(grid)]
-    g_low: list[Fraction | None] = [
-        None if a == 0 else (f / b if f >= 0 else f / a)
-        for (a, b), f in zip(itertools.pairwise(grid), f_low, strict=True)
-    ]
-    n_sub = len(f_low)
-    # suffix minima: over the sub-intervals from k to the end (g only from s > 0 on)
-    suffix_f: list[Fraction] = list(f_low)
-    suffix_g: list[Fraction | None] = list(g_low)
-    for k in range(n_sub - 2, -1, -1):
-        suffix_f[k] = min(suffix_f[k], suffix_f[k + 1])
-        gk, gn = suffix_g[k], suffix_g[k + 1]
-        suffix_g[k] = None if gk is None or gn is None else min(gk, gn)
-    index = {s: k for k, s in enumerate(grid)}
-
-    def lower(p: Fraction, q: Fraction) -> Fraction:
-        k = index[p]
-        bound_a = min(_Q(0), suffix_f[k])
-        m = suffix_g[k]
-        if p > 0 and m is not None:
-            return max(bound_a, min(p * m, q * m))
-        return bound_a
-
-    return {key: lower(p, q) for key, (p, q) in spans.items()}
-
-
-def cut_weights(
-    force: ExactForce, robots: int, r_hi: Fraction, width: Fraction, *, line: bool = False
-) -> Matrix:
-    r"""The pair weights :math:`S_{bc}` of the cut forms, one per pair of windows :math:`b < c`.
-
-    :math:`S_{bc} = C_{bc}/2`, and :math:`C_{0c}/(2N)` for the farthest robot's row
-    (:func:`pair_lower_bounds`); zero on and below the diagonal. Cut :math:`a` counts the pairs
-    with :math:`b \le a < c`, so a combination of cuts with weights :math:`\lambda_a` is
-
-    .. math::
-
-       \sum_a \lambda_a M_a = S \circ (\Lambda_c - \Lambda_b) + \text{transpose},
-       \qquad \Lambda_k = \sum_{a < k} \lambda_a,
-
-    which :func:`combined_form` evaluates without forming the :math:`K` matrices.
-    """
-    C = pair_lower_bounds(force, r_hi, width, line=line)
-    n = math.ceil(2 * r_hi / width) + 1
-    half = _Q(1, 2)
-    rows = [[_Q(0)] * n for _ in range(n)]
-    for (b, c), val in C.items():
-        rows[b][c] = val * (half / robots if b == 0 else half)
-    return tuple(tuple(r) for r in rows)
-
-
-def combined_form(weights: Matrix, lam: Sequence[Fraction]) -> list[list[Fraction]]:
-    r""":math:`\sum_a \lambda_a M_a`, exactly, from :func:`cut_weights` (see there)."""
-    n = len(weights)
-    prefix = [_Q(0)]
-    for x in lam:
-        prefix.append(prefix[-1] + x)
-    out = [[_Q(0)] * n for _ in range(n)]
-    for b in range(n):
-        row = weights[b]
-        for c in range(b + 1, n):
-            if row[c]:
-                out[b][c] = out[c][b] = row[c] * (prefix[c] - prefix[b])
-    return out
-
-
-def cut_matrices(
-    force: ExactForce,
-    robots: int,
-    r_lo: Fraction,
-    r_hi: Fraction,
-    width: Fraction,
-    *,
-    line: bool = False,
-) -> tuple[list[Matrix], tuple[Fraction, ...], tuple[Fraction, ...]]:
-    """The cut forms :math:`M_a`, the centroid row :math:`l` and the count row :math:`h`.
-
-    Variables :math:`v = (1, \\nu_1, \\dots, \\nu_K)`: :math:`v^\\top M_a v` is the lower
-    bound of cut :math:`a`'s balance divided by :math:`N^2` (the farthest robot's pairs carry
-    the weight :math:`1/N`).
-    """
-    S = cut_weights(force, robots, r_hi, width, line=line)
-    n = len(S)
-    mats: list[Matrix] = []
-    for a in range(n - 1):
-        rows = [[_Q(0)] * n for _ in range(n)]
-        for b in range(a + 1):
-            for c in range(a + 1, n):
-                rows[b][c] = rows[c][b] = S[b][c]
-        mats.append(tuple(tuple(r) for r in rows))
-    l_row, h_row = model_rows(robots, r_lo, r_hi, width)
-    return mats, l_row, h_row
-
-
-def model_rows(
-    robots: int, r_lo: Fraction, r_hi: Fraction, width: Fraction
-) -> tuple[tuple[Fraction, ...], tuple[Fraction, ...]]:
-    """The centroid row :math:`l` and the count row :math:`h` of a cell's model."""
-    n = math.ceil(2 * r_hi / width) + 1
-    top = 2 * r_hi
-    l_row = (-r_lo, *(min(c * width, top) for c in range(1, n)))
-    h_row = (_Q(-(robots - 1), robots), *([_Q(1)] * (n - 1)))
-    return l_row, h_row
-
-
 @dataclass(frozen=True)
 class Enumeration:
     """What :func:`enumerate_cell` found.
@@ -526,9 +351,9 @@ def cell_failures(cell: Cell, force: ExactForce, robots: int, *, line: bool = Fa
     its farthest radius in the cell).
 
     For a :class:`CellCertificate`: re-derives the cut forms from ``force``'s pieces
-    (:func:`cut_weights`), builds :math:`W` from the cell's rationals and checks
-    ``cell-shape``, ``cell-size``, ``lambda-sign``, ``tau-sign``, ``margin-sign`` and
-    ``dominance`` exactly. For an :class:`EnumeratedCell`: ``cell-shape``, and
+    (:func:`~fuzzynsb.bounds.cutmodel.cut_weights`), builds :math:`W` from the cell's
+    rationals and checks ``cell-shape``, ``cell-size``, ``lambda-sign``, ``tau-sign``,
+    ``margin-sign`` and ``dominance`` exactly. For an :class:`EnumeratedCell`: ``cell-shape``, and
     ``enumeration`` unless :func:`enumerate_cell`, repeated with the cell's node budget, finds
     the model empty.
     """

@@ -41,10 +41,9 @@ from fuzzynsb.bounds.cutbalance import (
     CutBalanceCertificate,
     EnumeratedCell,
     cell_failures,
-    cut_weights,
     enumerate_cell,
-    model_rows,
 )
+from fuzzynsb.bounds.cutmodel import cut_weights, model_rows
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.polynomial import short_rational
 
@@ -100,7 +99,7 @@ def _solve(weights: FloatArray, lf: FloatArray, hf: FloatArray, kind: Kind) -> F
 
     The combined form :math:`Y = \sum_a\lambda_a M_a - \operatorname{sym}(\tau l^\top) -
     \operatorname{sym}(\kappa h^\top)` is built from the pair weights and the prefix sums of
-    :math:`\lambda` (:func:`~fuzzynsb.bounds.cutbalance.cut_weights`). ``P`` is the part of
+    :math:`\lambda` (:func:`~fuzzynsb.bounds.cutmodel.cut_weights`). ``P`` is the part of
     :math:`Y` the certificate's Gram matrix must cover:
 
     * ``"sdp-fast"`` (SCS, first order) and ``"sdp"`` (Clarabel, interior point): maximise

@@ -20,14 +20,11 @@ from fuzzynsb.bounds.cutbalance import (
     CutBalanceCertificate,
     EnumeratedCell,
     cell_failures,
-    combined_form,
-    cut_matrices,
-    cut_weights,
     enumerate_cell,
     explain_cut_balance,
-    pair_lower_bounds,
 )
 from fuzzynsb.bounds.cutbalance_search import certify_cut_balance, prove_cell
+from fuzzynsb.bounds.cutmodel import combined_form, cut_matrices, cut_weights, pair_lower_bounds
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.theory.equilibria import find_equilibria
