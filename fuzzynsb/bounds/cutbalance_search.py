@@ -94,8 +94,11 @@ def _run(prob: Any, **opts: Any) -> bool:
     return not failed
 
 
-def _solve(weights: FloatArray, lf: FloatArray, hf: FloatArray, kind: Kind) -> Found | None:
-    r"""Float ``(lambda, tau, kappa, P, t)`` with ``t > 0``, or ``None``.
+def _solve(
+    weights: FloatArray, lf: FloatArray, hf: FloatArray, kind: Kind
+) -> Found | Literal["failed"] | None:
+    r"""Float ``(lambda, tau, kappa, P, t)`` with ``t > 0``; ``None`` if the best margin is
+    not positive; ``"failed"`` if the solver gave no answer (an error, an iteration limit).
 
     The combined form :math:`Y = \sum_a\lambda_a M_a - \operatorname{sym}(\tau l^\top) -
     \operatorname{sym}(\kappa h^\top)` is built from the pair weights and the prefix sums of
@@ -147,9 +150,11 @@ def _solve(weights: FloatArray, lf: FloatArray, hf: FloatArray, kind: Kind) -> F
     opts: dict[str, Any] = {"solver": "CLARABEL"}
     if kind == "sdp-fast":
         opts = {"solver": "SCS", "eps_abs": 1e-8, "eps_rel": 1e-8, "max_iters": 200_000}
-    if not _run(prob, **opts):
-        return None
-    if prob.status not in ("optimal", "optimal_inaccurate") or t.value is None or t.value <= 0:
+    if not _run(prob, **opts) or prob.status not in ("optimal", "optimal_inaccurate"):
+        return "failed"
+    if t.value is None:
+        return "failed"
+    if t.value <= 0:
         return None
     yv = np.asarray(y.value, float)
     part_v = np.zeros((n, n)) if z is None else yv - np.maximum(np.asarray(z.value, float), 0.0)
@@ -213,7 +218,7 @@ def prove_cell(
     (:func:`~fuzzynsb.bounds.cutbalance.cell_failures`), or ``None``. The linear programme is
     fast and weak, so its failure leads to the next kind; a semidefinite programme that finds
     no positive margin ends the search (the other one solves the same programme), and one whose
-    rounded numbers fail the check leads to the next kind.
+    solver gives no answer, or whose rounded numbers fail the check, leads to the next kind.
     """
     weights = np.array(cut_weights(force, robots, r_hi, width, line=line), dtype=float)
     l_row, h_row = model_rows(robots, r_lo, r_hi, width)
@@ -223,9 +228,9 @@ def prove_cell(
         kinds = _kinds(len(lf) - 1, lp=True)
     for kind in kinds:
         found = _solve(weights, lf, hf, kind)
+        if isinstance(found, str) or (found is None and kind == "lp"):
+            continue
         if found is None:
-            if kind == "lp":
-                continue
             return None
         cell = _round(found, kind, r_lo, r_hi, width)
         if not cell_failures(cell, force, robots, line=line):

@@ -326,3 +326,18 @@ def test_enumeration_extends_the_bound_for_small_swarms(weak: Design) -> None:
     assert all(isinstance(c, EnumeratedCell) for c in got.cells)
     assert all(not cell_failures(c, weak, 3) for c in got.cells)
     assert got.cells[-1].r_hi == Q(14)
+
+
+def test_a_solver_that_gives_no_answer_leads_to_the_next(
+    weak: Design, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """SCS failing (an error, an iteration limit) must not end the cell: Clarabel follows."""
+    import fuzzynsb.bounds.cutbalance_search as search
+
+    real = search._run
+    monkeypatch.setattr(
+        search, "_run", lambda prob, **opts: opts["solver"] != "SCS" and real(prob, **opts)
+    )
+    cell = prove_cell(weak, 5, Q(40), Q(50), Q(4), kinds=("sdp-fast", "sdp"))
+    assert cell is not None and len(cell.gram[0]) > 0
+    assert prove_cell(weak, 5, Q(40), Q(50), Q(4), kinds=("sdp-fast",)) is None
