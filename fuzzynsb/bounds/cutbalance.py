@@ -61,6 +61,7 @@ from fuzzynsb.bounds.cutmodel import (
 from fuzzynsb.bounds.eventual import EventualCertificate, Start, check_eventual
 
 __all__ = [
+    "MAX_ENUMERATED_WINDOWS",
     "THEOREM",
     "CellCertificate",
     "CutBalanceCertificate",
@@ -231,6 +232,10 @@ class CutBalanceCertificate:
         }
 
 
+#: Most windows :func:`enumerate_cell` takes (its depth-first search recurses once per window).
+MAX_ENUMERATED_WINDOWS = 400
+
+
 @dataclass(frozen=True)
 class Enumeration:
     """What :func:`enumerate_cell` found.
@@ -283,8 +288,13 @@ def enumerate_cell(
     Returns an :class:`Enumeration`: ``"empty"`` when no vector exists (the cell is proved),
     ``"point"`` with the vector found, ``"budget"`` when ``max_nodes`` ran out first.
     """
-    C = pair_lower_bounds(force, r_hi, width, line=line)
     k_max = math.ceil(2 * r_hi / width)
+    if k_max > MAX_ENUMERATED_WINDOWS:
+        raise ValueError(
+            f"enumerate_cell: {k_max} windows; at most {MAX_ENUMERATED_WINDOWS} (the search"
+            " goes one level deeper per window)"
+        )
+    C = pair_lower_bounds(force, r_hi, width, line=line)
     keys = sorted(C)
     ints, _ = _integer_rows([C[k] for k in keys])
     coef = [[0] * (k_max + 1) for _ in range(k_max + 1)]

@@ -341,3 +341,8 @@ def test_a_solver_that_gives_no_answer_leads_to_the_next(
     cell = prove_cell(weak, 5, Q(40), Q(50), Q(4), kinds=("sdp-fast", "sdp"))
     assert cell is not None and len(cell.gram[0]) > 0
     assert prove_cell(weak, 5, Q(40), Q(50), Q(4), kinds=("sdp-fast",)) is None
+
+
+def test_enumeration_refuses_too_many_windows(weak: Design) -> None:
+    with pytest.raises(ValueError, match="at most 400"):
+        enumerate_cell(weak, 5, Q(40), Q(50), Q(1, 5), max_nodes=10)
