@@ -255,12 +255,12 @@ class Enumeration:
     point: tuple[int, ...] | None = None
 
 
-def _integer_rows(values: Sequence[Fraction]) -> tuple[list[int], int]:
-    """``values`` times their common denominator, as integers, and that denominator."""
+def _integer_rows(values: Sequence[Fraction]) -> list[int]:
+    """``values`` times their common denominator, as integers (the same positive scale)."""
     den = 1
     for x in values:
         den = den * x.denominator // math.gcd(den, x.denominator)
-    return [int(x * den) for x in values], den
+    return [int(x * den) for x in values]
 
 
 def enumerate_cell(
@@ -296,14 +296,12 @@ def enumerate_cell(
         )
     C = pair_lower_bounds(force, r_hi, width, line=line)
     keys = sorted(C)
-    ints, _ = _integer_rows([C[k] for k in keys])
+    ints = _integer_rows([C[k] for k in keys])
     coef = [[0] * (k_max + 1) for _ in range(k_max + 1)]
     for (b, c), x in zip(keys, ints, strict=True):
         coef[b][c] = x
     top = 2 * r_hi
-    depth_rows, _ = _integer_rows(
-        [robots * r_lo, *(min(c * width, top) for c in range(1, k_max + 1))]
-    )
+    depth_rows = _integer_rows([robots * r_lo, *(min(c * width, top) for c in range(1, k_max + 1))])
     need, depth = depth_rows[0], [0, *depth_rows[1:]]
     nodes = 0
     big = max((abs(x) for x in ints), default=0) * robots + 1

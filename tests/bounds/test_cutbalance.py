@@ -58,18 +58,22 @@ def test_combined_form_is_the_sum_of_the_cut_forms(weak: Design) -> None:
     assert combined_form(cut_weights(weak, 7, r_hi, width), lam) == summed
 
 
+def _span(r_hi: Q, width: Q, b: int, c: int) -> tuple[float, float]:
+    """The projected distances a pair in windows b < c can have (window 0: depth 0)."""
+    lo_b, hi_b = (0.0, 0.0) if b == 0 else (float((b - 1) * width), float(b * width))
+    lo_c, hi_c = float((c - 1) * width), float(min(c * width, 2 * r_hi))
+    return max(lo_c - hi_b, 0.0), min(hi_c - lo_b, float(2 * r_hi))
+
+
 @pytest.mark.parametrize("name", ["weak", "wiggly", "paper", "trapezoids"])
 def test_pair_bounds_are_below_every_pair_term(name: str) -> None:
     design = load_design(f"examples/{name}.yaml")
     r_hi, width = Q(30), Q(3)
     C = pair_lower_bounds(design, r_hi, width)
-    k_max = math.ceil(2 * r_hi / width)
-    lo = [0.0] + [float((c - 1) * width) for c in range(1, k_max + 1)]
-    hi = [0.0] + [float(min(c * width, 2 * r_hi)) for c in range(1, k_max + 1)]
     d = float(design.distance)
     rng = np.random.default_rng(0)
     for (b, c), bound in C.items():
-        p, q = max(lo[c] - hi[b], 0.0), min(hi[c] - lo[b], float(2 * r_hi))
+        p, q = _span(r_hi, width, b, c)
         delta = rng.uniform(max(p, 1e-9), q, 40)
         s = delta + rng.uniform(0, 1, 40) * (float(2 * r_hi) - delta)
         terms = np.asarray(design.force(s - d), float) / s * delta
@@ -194,13 +198,10 @@ def test_line_pair_bounds_are_below_every_line_term(name: str) -> None:
     r_hi, width = Q(30), Q(3)
     C = pair_lower_bounds(design, r_hi, width, line=True)
     planar = pair_lower_bounds(design, r_hi, width)
-    k_max = math.ceil(2 * r_hi / width)
-    lo = [0.0] + [float((c - 1) * width) for c in range(1, k_max + 1)]
-    hi = [0.0] + [float(min(c * width, 2 * r_hi)) for c in range(1, k_max + 1)]
     d = float(design.distance)
     rng = np.random.default_rng(2)
     for (b, c), bound in C.items():
-        p, q = max(lo[c] - hi[b], 0.0), min(hi[c] - lo[b], float(2 * r_hi))
+        p, q = _span(r_hi, width, b, c)
         delta = np.concatenate([rng.uniform(max(p, 1e-9), q, 40), [max(p, 1e-9), q]])
         terms = np.asarray(design.force(delta - d), float)
         assert terms.min() >= float(bound) - 1e-12, (b, c)
