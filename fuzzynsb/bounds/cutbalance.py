@@ -52,6 +52,7 @@ from typing import Literal
 
 from fuzzynsb.bounds.certificate import ExactForce
 from fuzzynsb.bounds.cutmodel import (
+    CellShape,
     Matrix,
     combined_form,
     cut_weights,
@@ -100,15 +101,13 @@ _Q = Fraction
 
 
 @dataclass(frozen=True)
-class CellCertificate:
+class CellCertificate(CellShape):
     """Proof that no equilibrium has its farthest radius in ``[r_lo, r_hi]``.
 
     Attributes
     ----------
-    r_lo, r_hi:
-        The cell :math:`[R_a, R_b]`, :math:`0 < R_a \\le R_b`.
-    width:
-        The window width :math:`w > 0`.
+    r_lo, r_hi, width:
+        The cell and its window width (:class:`~fuzzynsb.bounds.cutmodel.CellShape`).
     lam:
         :math:`\\lambda_a \\ge 0`, one per cut (:math:`K` of them).
     tau:
@@ -121,23 +120,15 @@ class CellCertificate:
         :math:`G`, :math:`K + 1` rows of equal length (zero for a linear-programme cell).
     """
 
-    r_lo: Fraction
-    r_hi: Fraction
-    width: Fraction
     lam: tuple[Fraction, ...]
     tau: tuple[Fraction, ...]
     kappa: tuple[Fraction, ...]
     margin: Fraction
     gram: Matrix
 
-    @property
-    def windows(self) -> int:
-        """:math:`K = \\lceil 2R_b/w \\rceil`."""
-        return math.ceil(2 * self.r_hi / self.width)
-
 
 @dataclass(frozen=True)
-class EnumeratedCell:
+class EnumeratedCell(CellShape):
     """Proof by exhaustion that no equilibrium has its farthest radius in ``[r_lo, r_hi]``.
 
     No vector of whole robot counts per window satisfies the cell's model
@@ -148,20 +139,12 @@ class EnumeratedCell:
     Attributes
     ----------
     r_lo, r_hi, width:
-        The cell and its window width, as for :class:`CellCertificate`.
+        The cell and its window width (:class:`~fuzzynsb.bounds.cutmodel.CellShape`).
     nodes:
         The size of the search tree; the checker repeats the search with this budget.
     """
 
-    r_lo: Fraction
-    r_hi: Fraction
-    width: Fraction
     nodes: int
-
-    @property
-    def windows(self) -> int:
-        """:math:`K = \\lceil 2R_b/w \\rceil`."""
-        return math.ceil(2 * self.r_hi / self.width)
 
 
 Cell = CellCertificate | EnumeratedCell
@@ -264,14 +247,7 @@ def _integer_rows(values: Sequence[Fraction]) -> list[int]:
 
 
 def enumerate_cell(
-    force: ExactForce,
-    robots: int,
-    r_lo: Fraction,
-    r_hi: Fraction,
-    width: Fraction,
-    *,
-    line: bool = False,
-    max_nodes: int,
+    force: ExactForce, robots: int, cell: CellShape, *, line: bool = False, max_nodes: int
 ) -> Enumeration:
     r"""Search every vector of whole counts :math:`n_c` for one that satisfies a cell's model.
 
@@ -288,7 +264,8 @@ def enumerate_cell(
     Returns an :class:`Enumeration`: ``"empty"`` when no vector exists (the cell is proved),
     ``"point"`` with the vector found, ``"budget"`` when ``max_nodes`` ran out first.
     """
-    k_max = math.ceil(2 * r_hi / width)
+    r_lo, r_hi, width = cell.r_lo, cell.r_hi, cell.width
+    k_max = cell.windows
     if k_max > MAX_ENUMERATED_WINDOWS:
         raise ValueError(
             f"enumerate_cell: {k_max} windows; at most {MAX_ENUMERATED_WINDOWS} (the search"
@@ -369,9 +346,7 @@ def cell_failures(cell: Cell, force: ExactForce, robots: int, *, line: bool = Fa
     if not (0 < cell.r_lo <= cell.r_hi and cell.width > 0):
         return {"cell-shape"}
     if isinstance(cell, EnumeratedCell):
-        got = enumerate_cell(
-            force, robots, cell.r_lo, cell.r_hi, cell.width, line=line, max_nodes=cell.nodes
-        )
+        got = enumerate_cell(force, robots, cell, line=line, max_nodes=cell.nodes)
         return set() if got.status == "empty" else {"enumeration"}
     k_max = cell.windows
     n = k_max + 1
@@ -386,7 +361,7 @@ def cell_failures(cell: Cell, force: ExactForce, robots: int, *, line: bool = Fa
     if not cell.margin > 0:
         bad.add("margin-sign")
     W = combined_form(cut_weights(force, robots, cell.r_hi, cell.width, line=line), cell.lam)
-    l_row, h_row = model_rows(robots, cell.r_lo, cell.r_hi, cell.width)
+    l_row, h_row = model_rows(robots, cell)
     gram = cell.gram
     for i in range(n):
         for j in range(i, n):  # W is symmetric: each entry once, then mirrored

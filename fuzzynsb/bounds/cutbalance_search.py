@@ -17,7 +17,7 @@ the centroid (the widest found is 17.66):
 >>> from fuzzynsb.fuzzy.design import load_design
 >>> from fuzzynsb.bounds.cutbalance import cell_failures
 >>> design = load_design("examples/weak.yaml")
->>> cell = prove_cell(design, 5, Fraction(40), Fraction(50), Fraction(4))
+>>> cell = prove_cell(design, 5, CellShape(Fraction(40), Fraction(50), Fraction(4)))
 >>> cell is not None and cell.windows, cell_failures(cell, design, 5)
 (25, set())
 """
@@ -43,7 +43,7 @@ from fuzzynsb.bounds.cutbalance import (
     cell_failures,
     enumerate_cell,
 )
-from fuzzynsb.bounds.cutmodel import cut_weights, model_rows
+from fuzzynsb.bounds.cutmodel import CellShape, cut_weights, model_rows
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.polynomial import short_rational
 
@@ -167,9 +167,7 @@ def _solve(
     )
 
 
-def _round(
-    found: Found, kind: Kind, r_lo: Fraction, r_hi: Fraction, width: Fraction
-) -> CellCertificate:
+def _round(found: Found, kind: Kind, cell: CellShape) -> CellCertificate:
     """The float solution as a cell certificate with exact binary rationals."""
     lam, tau, kap, part, t = found
     margin = t / 2
@@ -182,9 +180,9 @@ def _round(
         keep = vals > _EPS / 2
         gram = vecs[:, keep] * np.sqrt(vals[keep] - _EPS / 2)
     return CellCertificate(
-        r_lo=r_lo,
-        r_hi=r_hi,
-        width=width,
+        r_lo=cell.r_lo,
+        r_hi=cell.r_hi,
+        width=cell.width,
         lam=tuple(_exact(x) for x in lam),
         tau=tuple(_exact(x) for x in tau),
         kappa=tuple(_exact(x) for x in kap),
@@ -202,9 +200,7 @@ def _kinds(windows: int, *, lp: bool) -> tuple[Kind, ...]:
 def prove_cell(
     force: ExactForce,
     robots: int,
-    r_lo: Fraction,
-    r_hi: Fraction,
-    width: Fraction,
+    cell: CellShape,
     *,
     line: bool = False,
     kinds: Sequence[Kind] | None = None,
@@ -220,8 +216,8 @@ def prove_cell(
     no positive margin ends the search (the other one solves the same programme), and one whose
     solver gives no answer, or whose rounded numbers fail the check, leads to the next kind.
     """
-    weights = np.array(cut_weights(force, robots, r_hi, width, line=line), dtype=float)
-    l_row, h_row = model_rows(robots, r_lo, r_hi, width)
+    weights = np.array(cut_weights(force, robots, cell.r_hi, cell.width, line=line), dtype=float)
+    l_row, h_row = model_rows(robots, cell)
     lf = np.array(l_row, dtype=float)
     hf = np.array(h_row, dtype=float)
     if kinds is None:
@@ -232,9 +228,9 @@ def prove_cell(
             continue
         if found is None:
             return None
-        cell = _round(found, kind, r_lo, r_hi, width)
-        if not cell_failures(cell, force, robots, line=line):
-            return cell
+        got = _round(found, kind, cell)
+        if not cell_failures(got, force, robots, line=line):
+            return got
     return None
 
 
@@ -306,16 +302,14 @@ def certify_cut_balance(
             for count in windows[:1] if enumerating else windows:
                 tries += 1
                 w = max(float(r_hi) / (count / 2), min_width * d)
-                width = short_rational(w, up=True, digits=4)
+                shape = CellShape(r_lo, r_hi, short_rational(w, up=True, digits=4))
                 if enumerating:
-                    got = enumerate_cell(
-                        force, robots, r_lo, r_hi, width, line=line, max_nodes=enumerate_nodes
-                    )
+                    got = enumerate_cell(force, robots, shape, line=line, max_nodes=enumerate_nodes)
                     if got.status == "empty":
-                        proved = EnumeratedCell(r_lo, r_hi, width, got.nodes)
+                        proved = EnumeratedCell(r_lo, r_hi, shape.width, got.nodes)
                 else:
-                    kinds = _kinds(math.ceil(2 * r_hi / width), lp=lp)
-                    proved = prove_cell(force, robots, r_lo, r_hi, width, line=line, kinds=kinds)
+                    kinds = _kinds(shape.windows, lp=lp)
+                    proved = prove_cell(force, robots, shape, line=line, kinds=kinds)
                 if proved is not None or w == min_width * d or tries >= max_cells:
                     break
             if proved is None:

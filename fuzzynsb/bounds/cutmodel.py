@@ -14,11 +14,13 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from fractions import Fraction
 
 from fuzzynsb.bounds.certificate import ExactForce, PieceLike, piece_value, usable_pieces
 
 __all__ = [
+    "CellShape",
     "Matrix",
     "combined_form",
     "cut_matrices",
@@ -30,6 +32,28 @@ __all__ = [
 _Q = Fraction
 #: A rational matrix, row by row.
 Matrix = tuple[tuple[Fraction, ...], ...]
+
+
+@dataclass(frozen=True)
+class CellShape:
+    """A cell of farthest radii and the window width of its model.
+
+    Attributes
+    ----------
+    r_lo, r_hi:
+        The cell :math:`[R_a, R_b]`, :math:`0 < R_a \\le R_b`.
+    width:
+        The window width :math:`w > 0`.
+    """
+
+    r_lo: Fraction
+    r_hi: Fraction
+    width: Fraction
+
+    @property
+    def windows(self) -> int:
+        """:math:`K = \\lceil 2R_b/w \\rceil`."""
+        return math.ceil(2 * self.r_hi / self.width)
 
 
 def _force_at(pieces: Sequence[PieceLike], u: Fraction) -> Fraction:
@@ -168,13 +192,7 @@ def combined_form(weights: Matrix, lam: Sequence[Fraction]) -> list[list[Fractio
 
 
 def cut_matrices(
-    force: ExactForce,
-    robots: int,
-    r_lo: Fraction,
-    r_hi: Fraction,
-    width: Fraction,
-    *,
-    line: bool = False,
+    force: ExactForce, robots: int, cell: CellShape, *, line: bool = False
 ) -> tuple[list[Matrix], tuple[Fraction, ...], tuple[Fraction, ...]]:
     """The cut forms :math:`M_a`, the centroid row :math:`l` and the count row :math:`h`.
 
@@ -182,7 +200,7 @@ def cut_matrices(
     bound of cut :math:`a`'s balance divided by :math:`N^2` (the farthest robot's pairs carry
     the weight :math:`1/N`).
     """
-    S = cut_weights(force, robots, r_hi, width, line=line)
+    S = cut_weights(force, robots, cell.r_hi, cell.width, line=line)
     n = len(S)
     mats: list[Matrix] = []
     for a in range(n - 1):
@@ -191,16 +209,14 @@ def cut_matrices(
             for c in range(a + 1, n):
                 rows[b][c] = rows[c][b] = S[b][c]
         mats.append(tuple(tuple(r) for r in rows))
-    l_row, h_row = model_rows(robots, r_lo, r_hi, width)
+    l_row, h_row = model_rows(robots, cell)
     return mats, l_row, h_row
 
 
-def model_rows(
-    robots: int, r_lo: Fraction, r_hi: Fraction, width: Fraction
-) -> tuple[tuple[Fraction, ...], tuple[Fraction, ...]]:
+def model_rows(robots: int, cell: CellShape) -> tuple[tuple[Fraction, ...], tuple[Fraction, ...]]:
     """The centroid row :math:`l` and the count row :math:`h` of a cell's model."""
-    n = math.ceil(2 * r_hi / width) + 1
-    top = 2 * r_hi
-    l_row = (-r_lo, *(min(c * width, top) for c in range(1, n)))
+    n = cell.windows + 1
+    top = 2 * cell.r_hi
+    l_row = (-cell.r_lo, *(min(c * cell.width, top) for c in range(1, n)))
     h_row = (_Q(-(robots - 1), robots), *([_Q(1)] * (n - 1)))
     return l_row, h_row

@@ -24,7 +24,13 @@ from fuzzynsb.bounds.cutbalance import (
     explain_cut_balance,
 )
 from fuzzynsb.bounds.cutbalance_search import certify_cut_balance, prove_cell
-from fuzzynsb.bounds.cutmodel import combined_form, cut_matrices, cut_weights, pair_lower_bounds
+from fuzzynsb.bounds.cutmodel import (
+    CellShape,
+    combined_form,
+    cut_matrices,
+    cut_weights,
+    pair_lower_bounds,
+)
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.theory.equilibria import find_equilibria
@@ -38,7 +44,7 @@ def weak() -> Design:
 @pytest.fixture(scope="module", params=["lp", "sdp-fast", "sdp"])
 def cell(weak: Design, request: pytest.FixtureRequest) -> CellCertificate:
     """A proved cell from each programme (the linear one has no Gram part)."""
-    got = prove_cell(weak, 5, Q(40), Q(50), Q(4), kinds=(request.param,))
+    got = prove_cell(weak, 5, CellShape(Q(40), Q(50), Q(4)), kinds=(request.param,))
     assert got is not None
     assert (len(got.gram[0]) == 0) == (request.param == "lp")
     return got
@@ -47,7 +53,7 @@ def cell(weak: Design, request: pytest.FixtureRequest) -> CellCertificate:
 def test_combined_form_is_the_sum_of_the_cut_forms(weak: Design) -> None:
     """The prefix-sum form the checker uses equals the sum of the cut matrices, exactly."""
     r_lo, r_hi, width = Q(20), Q(25), Q(5, 2)
-    mats, _, _ = cut_matrices(weak, 7, r_lo, r_hi, width)
+    mats, _, _ = cut_matrices(weak, 7, CellShape(r_lo, r_hi, width))
     rng = np.random.default_rng(1)
     lam = [Q(int(x), 97) for x in rng.integers(0, 50, len(mats))]
     n = len(mats[0])
@@ -109,7 +115,7 @@ def test_equilibria_satisfy_the_model(weak: Design, dim: int) -> None:
             Q(R * 1.1).limit_denominator(1000),
             Q(3, 2),
         )
-        mats, l_row, h_row = cut_matrices(weak, len(e), r_lo, r_hi, width)
+        mats, l_row, h_row = cut_matrices(weak, len(e), CellShape(r_lo, r_hi, width))
         v, _ = _window_vector(e, r_lo, r_hi, width)
         assert abs(np.dot(np.array(h_row, float), v)) < 1e-12
         assert np.dot(np.array(l_row, float), v) >= 0
@@ -221,7 +227,7 @@ def test_line_equilibria_satisfy_the_line_model(weak: Design) -> None:
             Q(R * 1.1).limit_denominator(1000),
             Q(3, 2),
         )
-        mats, _, _ = cut_matrices(weak, len(e), r_lo, r_hi, width, line=True)
+        mats, _, _ = cut_matrices(weak, len(e), CellShape(r_lo, r_hi, width), line=True)
         v, _ = _window_vector(e, r_lo, r_hi, width)
         for M in mats:
             assert v @ np.array(M, float) @ v <= 1e-9
@@ -230,16 +236,16 @@ def test_line_equilibria_satisfy_the_line_model(weak: Design) -> None:
 def test_a_line_cell_holds_for_the_line_only() -> None:
     """The checker uses the model the certificate names: a line cell fails the planar check."""
     wiggly = load_design("examples/wiggly.yaml")
-    cell = prove_cell(wiggly, 5, Q(15), Q(16), Q(1), line=True)
+    cell = prove_cell(wiggly, 5, CellShape(Q(15), Q(16), Q(1)), line=True)
     assert cell is not None
     assert cell_failures(cell, wiggly, 5, line=True) == set()
     assert "dominance" in cell_failures(cell, wiggly, 5)
-    assert prove_cell(wiggly, 5, Q(15), Q(16), Q(1)) is None
+    assert prove_cell(wiggly, 5, CellShape(Q(15), Q(16), Q(1))) is None
 
 
 def _brute_force(design: Design, robots: int, r_lo: Q, r_hi: Q, width: Q) -> list[tuple[int, ...]]:
     """Every count vector that satisfies the cell's model, from the cut matrices, exactly."""
-    mats, l_row, h_row = cut_matrices(design, robots, r_lo, r_hi, width)
+    mats, l_row, h_row = cut_matrices(design, robots, CellShape(r_lo, r_hi, width))
     k_max = len(l_row) - 1
     found = []
     for combo in itertools.combinations_with_replacement(range(1, k_max + 1), robots - 1):
@@ -277,7 +283,7 @@ def test_enumeration_agrees_with_brute_force(
     design = load_design(f"examples/{name}.yaml")
     every = _brute_force(design, robots, r_lo, r_hi, width)
     assert bool(every) == (verdict == "point")
-    got = enumerate_cell(design, robots, r_lo, r_hi, width, max_nodes=10**6)
+    got = enumerate_cell(design, robots, CellShape(r_lo, r_hi, width), max_nodes=10**6)
     assert got.status == verdict
     assert got.point is None or got.point in every
 
@@ -296,12 +302,14 @@ def test_no_cell_around_an_equilibrium_is_empty(name: str, robots: int, dim: int
             Q(eq.radius * 1.01).limit_denominator(100),
         )
         for line in (False, True) if dim == 1 else (False,):
-            got = enumerate_cell(design, robots, r_lo, r_hi, Q(1), line=line, max_nodes=10**6)
+            got = enumerate_cell(
+                design, robots, CellShape(r_lo, r_hi, Q(1)), line=line, max_nodes=10**6
+            )
             assert got.status == "point", (eq.radius, line)
 
 
 def test_enumerated_cells_are_checked(weak: Design) -> None:
-    got = enumerate_cell(weak, 5, Q(39, 2), Q(41, 2), Q(1), max_nodes=10**6)
+    got = enumerate_cell(weak, 5, CellShape(Q(39, 2), Q(41, 2), Q(1)), max_nodes=10**6)
     assert got.status == "empty"
     cell = EnumeratedCell(Q(39, 2), Q(41, 2), Q(1), got.nodes)
     assert cell_failures(cell, weak, 5) == set()
@@ -309,7 +317,7 @@ def test_enumerated_cells_are_checked(weak: Design) -> None:
     assert cell_failures(dataclasses.replace(cell, nodes=got.nodes // 2), weak, 5) == {
         "enumeration"
     }
-    around = enumerate_cell(weak, 5, Q(17), Q(18), Q(1), max_nodes=10**6)
+    around = enumerate_cell(weak, 5, CellShape(Q(17), Q(18), Q(1)), max_nodes=10**6)
     assert around.status == "point"
     wide = EnumeratedCell(Q(17), Q(18), Q(1), 10**6)
     assert cell_failures(wide, weak, 5) == {"enumeration"}
@@ -339,11 +347,11 @@ def test_a_solver_that_gives_no_answer_leads_to_the_next(
     monkeypatch.setattr(
         search, "_run", lambda prob, **opts: opts["solver"] != "SCS" and real(prob, **opts)
     )
-    cell = prove_cell(weak, 5, Q(40), Q(50), Q(4), kinds=("sdp-fast", "sdp"))
+    cell = prove_cell(weak, 5, CellShape(Q(40), Q(50), Q(4)), kinds=("sdp-fast", "sdp"))
     assert cell is not None and len(cell.gram[0]) > 0
-    assert prove_cell(weak, 5, Q(40), Q(50), Q(4), kinds=("sdp-fast",)) is None
+    assert prove_cell(weak, 5, CellShape(Q(40), Q(50), Q(4)), kinds=("sdp-fast",)) is None
 
 
 def test_enumeration_refuses_too_many_windows(weak: Design) -> None:
     with pytest.raises(ValueError, match="at most 400"):
-        enumerate_cell(weak, 5, Q(40), Q(50), Q(1, 5), max_nodes=10)
+        enumerate_cell(weak, 5, CellShape(Q(40), Q(50), Q(1, 5)), max_nodes=10)
