@@ -6,11 +6,12 @@ pair of robots in two windows from below, exactly, from the design's pieces (Lem
 ``docs/eventual.rst``, or the exact term for robots on a line), and :func:`cut_weights`,
 :func:`combined_form`, :func:`cut_matrices` and :func:`model_rows` assemble the model that
 :mod:`fuzzynsb.bounds.cutbalance` certifies empty. Pure exact arithmetic; imports
-:mod:`fuzzynsb.bounds.certificate` only.
+:mod:`fuzzynsb.bounds.certificate` and :func:`fuzzynsb.bounds.eventual.sqrt_up`.
 """
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import math
 from collections.abc import Sequence
@@ -18,6 +19,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from fuzzynsb.bounds.certificate import ExactForce, PieceLike, piece_value, usable_pieces
+from fuzzynsb.bounds.eventual import sqrt_up
 
 __all__ = [
     "CellShape",
@@ -85,13 +87,18 @@ def pair_lower_bounds(
     r"""Exact lower bounds :math:`C_{bc}` of the cut term of a pair in windows :math:`b < c`.
 
     A pair whose projected distance is :math:`\Delta` and whose distance is
-    :math:`s \in [\Delta, 2R_b]` contributes :math:`g(s)\Delta` (:math:`g(s) = F(s-d)/s`) to a
-    cut balance. For :math:`\Delta \in [p, q]` two lower bounds hold:
+    :math:`s \in [\Delta, \bar s_{bc}]` contributes :math:`g(s)\Delta` (:math:`g(s) =
+    F(s-d)/s`) to a cut balance. For :math:`\Delta \in [p, q]` two lower bounds hold:
 
     * :math:`g(s)\Delta \ge \min(0, F(s - d))` (if :math:`g(s) < 0`, :math:`\Delta \le s`);
     * for :math:`p > 0`, :math:`g(s)\Delta \ge \min(p m, q m)`, :math:`m` a lower bound of
-      :math:`g` on :math:`[p, 2R_b]`, found exactly on sub-intervals of width :math:`w/2`
+      :math:`g` on :math:`[p, \bar s_{bc}]`, found exactly on sub-intervals of width :math:`w/2`
       (:math:`F(s-d)/s \ge \min F / s_2` where :math:`\min F \ge 0`, else :math:`\min F/s_1`).
+
+    Here :math:`\bar s_{bc}^2 = q^2 + (\rho_b + \rho_c)^2`, capped at :math:`2R_b`: a robot at
+    depth :math:`\delta` lies within :math:`\rho = \sqrt{\delta(2R_b - \delta)}` of the
+    farthest robot's axis (it is within :math:`R` of the centroid), and :math:`\rho_c` is the
+    largest such value over window :math:`c` (:math:`\rho_0 = 0`), rounded up.
 
     :math:`C_{bc}` is the larger. With ``line`` (robots on a line, dimension 1) the distance
     *is* the projected distance, :math:`s = \Delta`, and the term is :math:`F(\Delta - d)`:
@@ -123,32 +130,51 @@ def pair_lower_bounds(
         return {key: _force_min(pieces, d, p, q) for key, (p, q) in spans.items()}
     # sub-intervals [s_k, s_{k+1}] of width w/2 (the last one clipped at 2 R_b)
     step = width / 2
-    grid = [min(step * k, top) for k in range(2 * k_max + 1)]
-    grid = sorted(set(grid))
-    f_low = [_force_min(pieces, d, a, b) for a, b in itertools.pairwise(grid)]
-    g_low: list[Fraction | None] = [
-        None if a == 0 else (f / b if f >= 0 else f / a)
-        for (a, b), f in zip(itertools.pairwise(grid), f_low, strict=True)
+    grid = sorted({min(step * k, top) for k in range(2 * k_max + 1)})
+    squares = [x * x for x in grid]
+    subs = list(itertools.pairwise(grid))
+    f_low = [_force_min(pieces, d, a, b) for a, b in subs]
+    # g = F(s - d)/s >= min F / s_2 where min F >= 0, else min F / s_1; the first sub-interval
+    # starts at s = 0, where g has no lower bound: its entry is a placeholder, never read (m is
+    # needed only for p > 0, whose sub-intervals start at index 1 or later)
+    g_low = [
+        f / b if f >= 0 else f / a if a > 0 else f for (a, b), f in zip(subs, f_low, strict=True)
     ]
-    n_sub = len(f_low)
-    # suffix minima: over the sub-intervals from k to the end (g only from s > 0 on)
-    suffix_f: list[Fraction] = list(f_low)
-    suffix_g: list[Fraction | None] = list(g_low)
-    for k in range(n_sub - 2, -1, -1):
-        suffix_f[k] = min(suffix_f[k], suffix_f[k + 1])
-        gk, gn = suffix_g[k], suffix_g[k + 1]
-        suffix_g[k] = None if gk is None or gn is None else min(gk, gn)
-    index = {s: k for k, s in enumerate(grid)}
+    index = {x: k for k, x in enumerate(grid)}
+    room = [_lateral_room(r_hi, lo[c], hi[c]) for c in range(k_max + 1)]
+    runs: dict[int, tuple[list[Fraction], list[Fraction]]] = {}
 
-    def lower(p: Fraction, q: Fraction) -> Fraction:
+    def running(k: int) -> tuple[list[Fraction], list[Fraction]]:
+        """Minima of f_low and g_low over the sub-intervals k .. j, for every j >= k."""
+        if k not in runs:
+            fs, gs = [f_low[k]], [g_low[k]]
+            for j in range(k + 1, len(subs)):
+                fs.append(min(fs[-1], f_low[j]))
+                gs.append(min(gs[-1], g_low[j]))
+            runs[k] = fs, gs
+        return runs[k]
+
+    def lower(b: int, c: int) -> Fraction:
+        p, q = spans[(b, c)]
         k = index[p]
-        bound_a = min(_Q(0), suffix_f[k])
-        m = suffix_g[k]
-        if p > 0 and m is not None:
-            return max(bound_a, min(p * m, q * m))
+        # the sub-intervals k .. end - 1 cover [p, s_max], s_max^2 = q^2 + (rho_b + rho_c)^2
+        end = bisect.bisect_left(squares, q * q + (room[b] + room[c]) ** 2)
+        fs, gs = running(k)
+        last = min(max(end, k + 1), len(subs)) - 1 - k
+        bound_a = min(_Q(0), fs[last])
+        if p > 0:
+            return max(bound_a, min(p * gs[last], q * gs[last]))
         return bound_a
 
-    return {key: lower(p, q) for key, (p, q) in spans.items()}
+    return {key: lower(*key) for key in spans}
+
+
+def _lateral_room(r_hi: Fraction, lo: Fraction, hi: Fraction) -> Fraction:
+    r"""A rational :math:`\ge \max_{\delta\in[lo, hi]} \sqrt{\delta(2R_b - \delta)}`: how
+    far from the farthest robot's axis a robot at such a depth can be (0 at depth 0)."""
+    x = min(max(r_hi, lo), hi)
+    room = x * (2 * r_hi - x)
+    return sqrt_up(room) if room > 0 else _Q(0)
 
 
 def cut_weights(

@@ -71,19 +71,45 @@ def _span(r_hi: Q, width: Q, b: int, c: int) -> tuple[float, float]:
     return max(lo_c - hi_b, 0.0), min(hi_c - lo_b, float(2 * r_hi))
 
 
+def _ball(rng: np.random.Generator, count: int, dim: int, radius: float) -> np.ndarray:
+    """``count`` points in the ball of ``radius`` (half inside, half on its sphere)."""
+    x = rng.normal(size=(count, dim))
+    x /= np.linalg.norm(x, axis=1)[:, None]
+    inside = rng.uniform(0, 1, count) ** (1 / dim)
+    inside[: count // 2] = 1.0
+    return x * (radius * inside)[:, None]
+
+
 @pytest.mark.parametrize("name", ["weak", "wiggly", "paper", "trapezoids"])
-def test_pair_bounds_are_below_every_pair_term(name: str) -> None:
+@pytest.mark.parametrize("dim", [2, 3])
+def test_pair_bounds_are_below_every_pair_term(name: str, dim: int) -> None:
+    """Robots placed at random within R of the centroid, the farthest at R along the first
+    axis: every pair's cut term is at least the bound of its two windows."""
     design = load_design(f"examples/{name}.yaml")
     r_hi, width = Q(30), Q(3)
     C = pair_lower_bounds(design, r_hi, width)
+    k_max = math.ceil(2 * r_hi / width)
     d = float(design.distance)
     rng = np.random.default_rng(0)
-    for (b, c), bound in C.items():
-        p, q = _span(r_hi, width, b, c)
-        delta = rng.uniform(max(p, 1e-9), q, 40)
-        s = delta + rng.uniform(0, 1, 40) * (float(2 * r_hi) - delta)
-        terms = np.asarray(design.force(s - d), float) / s * delta
-        assert terms.min() >= float(bound) - 1e-12, (b, c)
+    seen = 0
+    for radius in (30.0, 27.0, 20.0, 12.0):
+        e = _ball(rng, 600, dim, radius)
+        e[0] = 0.0
+        e[0, 0] = radius  # the farthest robot
+        depth = radius - e[:, 0]
+        window = np.minimum(depth // float(width) + 1, k_max).astype(int)
+        window[0] = 0
+        i, j = np.triu_indices(len(e), k=1)
+        swap = window[i] > window[j]
+        i, j = np.where(swap, j, i), np.where(swap, i, j)
+        keep = window[i] < window[j]
+        i, j = i[keep], j[keep]
+        s = np.linalg.norm(e[i] - e[j], axis=1)
+        terms = np.asarray(design.force(s - d), float) / s * (depth[j] - depth[i])
+        bounds = np.array([float(C[(b, c)]) for b, c in zip(window[i], window[j], strict=True)])
+        assert np.all(terms >= bounds - 1e-12)
+        seen += len(terms)
+    assert seen > 500_000
 
 
 def _window_vector(e: np.ndarray, r_lo: Q, r_hi: Q, width: Q) -> tuple[np.ndarray, float]:
