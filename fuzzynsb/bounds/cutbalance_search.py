@@ -47,7 +47,12 @@ from fuzzynsb.bounds.cutmodel import CellShape, cut_weights, model_rows
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.polynomial import short_rational
 
-__all__ = ["certify_cut_balance", "prove_cell"]
+__all__ = ["CELL_RATIO", "MIN_RATIO", "certify_cut_balance", "prove_cell"]
+
+#: Default ratio :math:`R_b/R_a` of the first cell :func:`certify_cut_balance` tries.
+CELL_RATIO = 1.25
+#: Default smallest cell ratio of :func:`certify_cut_balance` (narrower cells: tighter, slower).
+MIN_RATIO = 1.02
 
 FloatArray = NDArray[np.float64]
 _Q = Fraction
@@ -240,8 +245,8 @@ def certify_cut_balance(
     *,
     windows: tuple[int, ...] = (60, 90),
     min_width: float = 0.1,
-    ratio: float = 1.25,
-    min_ratio: float = 1.02,
+    ratio: float = CELL_RATIO,
+    min_ratio: float = MIN_RATIO,
     max_cells: int = 120,
     line: bool = False,
     enumerate_nodes: int = 200_000,

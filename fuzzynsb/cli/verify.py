@@ -33,7 +33,7 @@ from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design, scen
 from fuzzynsb.io.atomic import check_output, outputs
 from fuzzynsb.io.jsontext import json_text
 from fuzzynsb.io.limits import MAX_SEED, MAX_VERIFY_ROBOTS, check_count
-from fuzzynsb.io.validate import dimension, integer, positive_number, robot_count
+from fuzzynsb.io.validate import dimension, integer, number, positive_number, robot_count
 
 if TYPE_CHECKING:  # the engine loads sympy and scipy: only when ``verify`` runs
     from fuzzynsb.fuzzy.design import Design
@@ -68,6 +68,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "--equilibrium-bound",
         action="store_true",
         help="also certify the cut-balance bound over equilibria (seconds to minutes per N)",
+    )
+    p.add_argument(
+        "--min-cell-ratio",
+        type=float,
+        default=None,
+        metavar="R",
+        help="with --equilibrium-bound: the narrowest radius cell tried, R_b/R_a in (1, 1.25)"
+        " (default 1.02; smaller is tighter and slower, e.g. 1.004)",
     )
     p.add_argument(
         "--out", metavar="DIR", help="write reports, certificates and counterexample scenarios"
@@ -271,6 +279,7 @@ def _write_folder(
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``fuzzynsb verify``."""
+    from fuzzynsb.bounds.cutbalance_search import CELL_RATIO, MIN_RATIO
     from fuzzynsb.theory.verify import DEFAULT_ROBOTS, verify_sizes
 
     rules = Path(args.rules)
@@ -278,6 +287,9 @@ def run(args: argparse.Namespace) -> int:
         check_output(args.out, key="--out", kind="folder")
     dim = dimension(args.dim, key="--dim")
     budget = positive_number(args.budget, key="--budget")
+    cell_ratio = MIN_RATIO
+    if args.min_cell_ratio is not None:
+        cell_ratio = number(args.min_cell_ratio, key="--min-cell-ratio", above=1, below=CELL_RATIO)
     seed = integer(args.seed, key="--seed", minimum=0, maximum=MAX_SEED)
     sizes = tuple(args.robots) if args.robots else DEFAULT_ROBOTS
     for n in sizes:
@@ -301,6 +313,7 @@ def run(args: argparse.Namespace) -> int:
         shared=table,
         seed=seed,
         equilibrium_bound=args.equilibrium_bound,
+        min_cell_ratio=cell_ratio,
     ):
         reports.append(rep)
         if args.json:

@@ -51,6 +51,7 @@ __all__ = [
     "Reader",
     "dimension",
     "integer",
+    "number",
     "positive_number",
     "robot_count",
     "type_name",
@@ -82,16 +83,29 @@ def dimension(value: object, *, key: str = "dim") -> int:
     return integer(value, key=key, minimum=1, maximum=3)
 
 
-def positive_number(value: object, *, key: str) -> float:
-    """A finite number ``> 0`` (``bool`` refused)."""
+def number(
+    value: object, *, key: str, above: float | None = None, below: float | None = None
+) -> float:
+    """A finite number (``bool`` refused), ``> above`` and ``< below`` where given.
+
+    >>> number(1.1, key="--cell-ratio", above=1, below=1.25)
+    1.1
+    """
     if (
         isinstance(value, bool)
         or not isinstance(value, (int, float))
         or not math.isfinite(value)
-        or value <= 0
+        or (above is not None and value <= above)
+        or (below is not None and value >= below)
     ):
-        raise InputError(f"{key.lstrip('-')} must be a finite number > 0, got {value!r}", key=key)
+        want = "a finite number" + _bounds_text(above, None, below)
+        raise InputError(f"{key.lstrip('-')} must be {want}, got {value!r}", key=key)
     return float(value)
+
+
+def positive_number(value: object, *, key: str) -> float:
+    """A finite number ``> 0`` (``bool`` refused)."""
+    return number(value, key=key, above=0)
 
 
 def type_name(value: object) -> str:

@@ -36,14 +36,14 @@ from typing import Literal
 from fuzzynsb.bounds.certificate import RadiusCertificate
 from fuzzynsb.bounds.check import check_certificate
 from fuzzynsb.bounds.cutbalance import CutBalanceCertificate
-from fuzzynsb.bounds.cutbalance_search import certify_cut_balance
+from fuzzynsb.bounds.cutbalance_search import CELL_RATIO, MIN_RATIO, certify_cut_balance
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.eventual_search import certify_eventual
 from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.bounds.recheck import CertificateRecheck, recheck_certificate
 from fuzzynsb.bounds.vbound import VdotBound, vdot_sum_sq_bound
 from fuzzynsb.fuzzy.design import Design
-from fuzzynsb.io.validate import dimension, positive_number, robot_count
+from fuzzynsb.io.validate import dimension, number, positive_number, robot_count
 from fuzzynsb.theory.equilibria import EquilibriumSearch, find_equilibria
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.lemmas import LemmaContext, LemmaResult, run_lemmas
@@ -297,6 +297,7 @@ def verify_design(
     counts: Counts | None = None,
     equilibrium_starts: int = 8,
     equilibrium_bound: bool = False,
+    min_cell_ratio: float = MIN_RATIO,
 ) -> VerifyReport:
     """Verify the paper's theorem and certify the corrected bound for one ``N``.
 
@@ -323,6 +324,9 @@ def verify_design(
         (:func:`fuzzynsb.bounds.cutbalance_search.certify_cut_balance`; seconds to minutes).
         With ``dim == 1`` it uses the exact pair terms of robots on a line (lower, for the line
         only).
+    min_cell_ratio:
+        The narrowest cell that search tries, as a ratio :math:`R_b/R_a > 1` (its
+        ``min_ratio``): smaller is tighter and slower.
 
     Returns
     -------
@@ -331,6 +335,7 @@ def verify_design(
     robot_count(robots)
     dimension(dim)
     positive_number(budget, key="budget")
+    number(min_cell_ratio, key="min_cell_ratio", above=1, below=CELL_RATIO)
     t0 = time.perf_counter()
     cert = certify_radius(design, robots=robots, dim=dim)
     checked = bool(check_certificate(cert, design)) if cert.status == "proved" else False
@@ -341,7 +346,9 @@ def verify_design(
     eventual = _eventual(design, cert if checked else None, vb)
     equilibria = _equilibria(design, robots, dim, starts=equilibrium_starts, seed=seed)
     cut_balance = (
-        certify_cut_balance(design, eventual, line=dim == 1) if equilibrium_bound else None
+        certify_cut_balance(design, eventual, line=dim == 1, min_ratio=min_cell_ratio)
+        if equilibrium_bound
+        else None
     )
     ctx = LemmaContext(
         design=design,
@@ -448,12 +455,13 @@ def verify_sizes(
     seed: int = 0,
     counts: Counts | None = None,
     equilibrium_bound: bool = False,
+    min_cell_ratio: float = MIN_RATIO,
 ) -> Iterator[VerifyReport]:
     """:func:`verify_design` for each swarm size in turn, as each finishes.
 
     Parameters
     ----------
-    design, dim, seed, counts, equilibrium_bound:
+    design, dim, seed, counts, equilibrium_bound, min_cell_ratio:
         As for :func:`verify_design`.
     robots:
         The swarm sizes.
@@ -482,6 +490,7 @@ def verify_sizes(
             seed=seed,
             counts=counts,
             equilibrium_bound=equilibrium_bound,
+            min_cell_ratio=min_cell_ratio,
         )
         remaining = max(remaining - report.elapsed, 0.0)
         yield report

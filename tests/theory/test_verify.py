@@ -100,6 +100,9 @@ def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
         ["verify", str(EXAMPLES / "paper.yaml"), "--robots", "1"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--dim", "4"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--budget", "0"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--min-cell-ratio", "1"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--min-cell-ratio", "1.25"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--min-cell-ratio", "nan"],
     ],
 )
 def test_cli_bad_input(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
@@ -204,6 +207,20 @@ def test_equilibrium_bound_in_the_report(dim: int) -> None:
     start = rep.certificate if rep.certificate_checked else rep.vbound
     assert rep.cut_balance is not None
     assert check_cut_balance(rep.cut_balance, design, start, rep.eventual)
+
+
+def test_narrower_cells_give_a_lower_bound(capsys: pytest.CaptureFixture[str]) -> None:
+    """``--min-cell-ratio``: cells narrower than the default 1.02 reach lower (measured: wiggly,
+    N = 4, on the line, 10.63 with the default and 10.56 with 1.004)."""
+    argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "4", "--dim", "1"]
+    argv += ["--json", "--budget", "1", "--equilibrium-bound"]
+    bounds = []
+    for extra in ([], ["--min-cell-ratio", "1.004"]):
+        assert main([*argv, *extra]) == 0
+        cb = json.loads(capsys.readouterr().out)["equilibrium_bound"]
+        assert cb["status"] == "proved"
+        bounds.append(cb["bound"])
+    assert bounds[1] < bounds[0]
 
 
 def test_equilibrium_bound_is_off_by_default(capsys: pytest.CaptureFixture[str]) -> None:
