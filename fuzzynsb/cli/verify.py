@@ -122,6 +122,12 @@ def format_report(report: VerifyReport) -> str:
     )
     if cert.status != "proved":
         lines.append(f"    reason: {cert.reason}")
+    env = report.envelope
+    if env is not None:
+        lines.append(
+            f"    on a certified lower envelope F_l <= F ({len(env.pieces)} pieces, checked on"
+            f" {len(env.floors)} intervals): every bound below holds for F (Lemma M)"
+        )
     at = report.entry
     if at is not None and at.bound_exact is not None and at.inward_speed is not None:
         r1, mu = _f(float(at.bound_exact), 6), _f(float(at.inward_speed), 4)

@@ -46,6 +46,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fuzzynsb.errors import RuleFileError
+from fuzzynsb.fuzzy.centroid import CentroidSystem, compile_centroid
 from fuzzynsb.fuzzy.membership import membership, membership_exact
 from fuzzynsb.fuzzy.rules import load_rules
 from fuzzynsb.fuzzy.spec import RuleSpec, input_knots
@@ -54,6 +55,7 @@ __all__ = [
     "Design",
     "Piece",
     "build_design",
+    "centroid_system",
     "control_system",
     "load_design",
     "membership",
@@ -190,19 +192,26 @@ def _compile_center_average(spec: RuleSpec) -> Callable[[FloatArray], FloatArray
     return center_average
 
 
-def _compile_centroid(spec: RuleSpec) -> Callable[[FloatArray], FloatArray]:
-    from fuzzynsb.fuzzy.centroid import CentroidSystem, compile_centroid
+def centroid_system(spec: RuleSpec) -> CentroidSystem:
+    """The sampled system scikit-fuzzy sees for a design (both universes and all sets sampled).
 
+    The one place the samples are made: the evaluator (:func:`build_design`) and the certified
+    lower envelope (:mod:`fuzzynsb.fuzzy.envelope`) read the same arrays.
+    """
     uin = sampled_universe(*spec.input.universe, spec.input.points)
     uout = sampled_universe(*spec.output.universe, spec.output.points)
     out_names = spec.output.names
-    system = CentroidSystem(
+    return CentroidSystem(
         input_universe=uin,
         input_mfs=np.array([membership(t, uin) for t in spec.input.terms]),
         rule_output=tuple(out_names.index(spec.consequent(t.name).name) for t in spec.input.terms),
         output_universe=uout,
         output_mfs=np.array([membership(t, uout) for t in spec.output.terms]),
     )
+
+
+def _compile_centroid(spec: RuleSpec) -> Callable[[FloatArray], FloatArray]:
+    system = centroid_system(spec)
     try:
         fn = compile_centroid(system)
     except RuleFileError as exc:  # name the design file, not the internal arrays

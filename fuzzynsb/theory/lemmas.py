@@ -22,7 +22,7 @@ from dataclasses import asdict, dataclass, field
 from fractions import Fraction
 from typing import Any, Literal
 
-from fuzzynsb.bounds.certificate import RadiusCertificate
+from fuzzynsb.bounds.certificate import ExactForce, RadiusCertificate
 from fuzzynsb.bounds.check import check_certificate
 from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.bounds.recheck import CertificateRecheck, recheck_certificate
@@ -77,6 +77,9 @@ class LemmaContext:
         The verdicts of :func:`fuzzynsb.bounds.check.check_certificate` and
         :func:`fuzzynsb.bounds.recheck.recheck_certificate` on ``certificate``, when the caller
         already has them (else computed on demand).
+    force:
+        What the certificates are built on when it is not ``design`` itself: a certified
+        lower envelope of a centroid design (:func:`fuzzynsb.theory.verify.certified_force`).
     """
 
     design: Design
@@ -89,6 +92,12 @@ class LemmaContext:
     checked: bool | None = None
     recheck: CertificateRecheck | None = None
     counts: Counts | None = None
+    force: ExactForce | None = None
+
+    @property
+    def exact(self) -> ExactForce:
+        """The force the certificates use: ``force``, else ``design``."""
+        return self.design if self.force is None else self.force
 
 
 @dataclass(frozen=True)
@@ -278,7 +287,7 @@ def _ratio(cx: Counterexample) -> float:
 def _certificate(ctx: LemmaContext) -> RadiusCertificate:
     if ctx.certificate is not None:
         return ctx.certificate
-    return certify_radius(ctx.design, robots=ctx.robots, dim=ctx.dim)
+    return certify_radius(ctx.exact, robots=ctx.robots, dim=ctx.dim)
 
 
 def _check_farthest(ctx: LemmaContext) -> CheckResult:
@@ -289,10 +298,10 @@ def _check_farthest(ctx: LemmaContext) -> CheckResult:
     mine = ctx.certificate is not None
     second = ctx.checked if mine and ctx.checked is not None else None
     if second is None:
-        second = check_certificate(cert, ctx.design)
+        second = check_certificate(cert, ctx.exact)
     third = ctx.recheck if mine and ctx.recheck is not None else None
     if third is None:
-        third = recheck_certificate(cert, ctx.design)
+        third = recheck_certificate(cert, ctx.exact)
     if second and third.status == "holds":
         return (
             "holds",
@@ -313,7 +322,7 @@ def _cells(k: int) -> str:
 
 
 def _check_vbound(ctx: LemmaContext) -> CheckResult:
-    b = vdot_sum_sq_bound(ctx.design, ctx.robots)
+    b = vdot_sum_sq_bound(ctx.exact, ctx.robots)
     if b.status != "proved" or b.bound_sum_sq is None:
         return "not-proved", f"N = {ctx.robots}: {b.reason}", None
     return (

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Literal
 
-from fuzzynsb.bounds.certificate import RadiusCertificate
+from fuzzynsb.bounds.certificate import ExactForce, RadiusCertificate
 from fuzzynsb.bounds.check import check_certificate
 from fuzzynsb.bounds.cutbalance import CutBalanceCertificate
 from fuzzynsb.bounds.cutbalance_search import CELL_RATIO, MIN_RATIO, certify_cut_balance
@@ -43,6 +43,7 @@ from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.bounds.recheck import CertificateRecheck, recheck_certificate
 from fuzzynsb.bounds.vbound import VdotBound, vdot_sum_sq_bound
 from fuzzynsb.fuzzy.design import Design
+from fuzzynsb.fuzzy.envelope import LowerEnvelope, envelope_failures, lower_envelope
 from fuzzynsb.io.validate import dimension, number, positive_number, robot_count
 from fuzzynsb.theory.equilibria import EquilibriumSearch, find_equilibria
 from fuzzynsb.theory.falsify import falsify_paper
@@ -57,6 +58,7 @@ __all__ = [
     "EQUILIBRIA_FULL_MAX",
     "VerifyReport",
     "budget_share",
+    "certified_force",
     "split_budget",
     "verify_design",
     "verify_sizes",
@@ -124,6 +126,11 @@ class VerifyReport:
     cut_balance:
         The certified bound over equilibria (:class:`fuzzynsb.bounds.cutbalance.
         CutBalanceCertificate`, ``docs/eventual.rst``), or ``None`` when not asked for.
+    envelope:
+        For a centroid design, the certified lower envelope :math:`F_\\ell \\le F`
+        (:class:`fuzzynsb.fuzzy.envelope.LowerEnvelope`) that every certificate above was
+        built and checked on (they hold for :math:`F` by Lemma M of ``docs/eventual.rst``);
+        ``None`` when the certificates use :math:`F`'s exact pieces.
     """
 
     robots: int
@@ -144,6 +151,7 @@ class VerifyReport:
     consistent: bool
     elapsed: float
     cut_balance: CutBalanceCertificate | None = None
+    envelope: LowerEnvelope | None = None
 
     @property
     def sigma(self) -> float:
@@ -222,6 +230,7 @@ class VerifyReport:
                 ),
             },
             "eventual": self.eventual.to_dict(),
+            "force": _force_dict(self.envelope),
             "equilibria": (
                 self.equilibria.as_dict()
                 if self.equilibria is not None
@@ -241,6 +250,40 @@ class VerifyReport:
             "consistent": self.consistent,
             "elapsed": self.elapsed,
         }
+
+
+def _force_dict(env: LowerEnvelope | None) -> dict[str, object]:
+    if env is None:
+        return {"kind": "exact", "pieces": None}
+    return {
+        "kind": "lower-envelope",
+        "pieces": len(env.pieces),
+        "intervals": len(env.floors),
+        "statement": "every certificate is built and checked on a continuous piecewise-linear"
+        " F_l <= F (Lemma E, checked exactly); each holds for F since it uses F only through"
+        " lower bounds (Lemma M, docs/eventual.rst)",
+    }
+
+
+def certified_force(design: Design) -> tuple[ExactForce, LowerEnvelope | None]:
+    """What the certificates of ``design`` are built on: its exact pieces, or, for a
+    ``defuzzify: centroid`` design, its certified lower envelope
+    (:func:`fuzzynsb.fuzzy.envelope.lower_envelope`, checked here).
+
+    A design with neither (a center-average design with Gaussian sets, or a centroid design
+    whose envelope cannot be certified: an output set narrower than its grid) is returned as
+    it is, and its certificates say why they are not proved.
+    """
+    if design.pieces is not None or design.spec.defuzzify != "centroid":
+        return design, None
+    try:
+        env = lower_envelope(design)
+    except ValueError:  # an interval without a certified floor: certify nothing
+        return design, None
+    failed = envelope_failures(env, design)
+    if failed:  # pragma: no cover - the construction checks every interval it keeps
+        raise RuntimeError(f"lower envelope failed its check: {sorted(failed)}")
+    return env, env
 
 
 def _sqrt_up(x: Fraction) -> float:
@@ -298,6 +341,7 @@ def verify_design(
     equilibrium_starts: int = 8,
     equilibrium_bound: bool = False,
     min_cell_ratio: float = MIN_RATIO,
+    force: tuple[ExactForce, LowerEnvelope | None] | None = None,
 ) -> VerifyReport:
     """Verify the paper's theorem and certify the corrected bound for one ``N``.
 
@@ -327,6 +371,9 @@ def verify_design(
     min_cell_ratio:
         The narrowest cell that search tries, as a ratio :math:`R_b/R_a > 1` (its
         ``min_ratio``): smaller is tighter and slower.
+    force:
+        :func:`certified_force` of ``design``, when the caller has it (it is computed
+        otherwise; for a centroid design that takes seconds).
 
     Returns
     -------
@@ -337,16 +384,17 @@ def verify_design(
     positive_number(budget, key="budget")
     number(min_cell_ratio, key="min_cell_ratio", above=1, below=CELL_RATIO)
     t0 = time.perf_counter()
-    cert = certify_radius(design, robots=robots, dim=dim)
-    checked = bool(check_certificate(cert, design)) if cert.status == "proved" else False
-    entry = _entry(design, cert, robots, dim) if checked else None
-    recheck = recheck_certificate(cert, design)
+    exact, envelope = certified_force(design) if force is None else force
+    cert = certify_radius(exact, robots=robots, dim=dim)
+    checked = bool(check_certificate(cert, exact)) if cert.status == "proved" else False
+    entry = _entry(exact, cert, robots, dim) if checked else None
+    recheck = recheck_certificate(cert, exact)
     fal = falsify_paper(design, robots, dim, budget=SearchBudget(budget, seed, counts))
-    vb = vdot_sum_sq_bound(design, robots)
-    eventual = _eventual(design, cert if checked else None, vb)
+    vb = vdot_sum_sq_bound(exact, robots)
+    eventual = _eventual(exact, cert if checked else None, vb)
     equilibria = _equilibria(design, robots, dim, starts=equilibrium_starts, seed=seed)
     cut_balance = (
-        certify_cut_balance(design, eventual, line=dim == 1, min_ratio=min_cell_ratio)
+        certify_cut_balance(exact, eventual, line=dim == 1, min_ratio=min_cell_ratio)
         if equilibrium_bound
         else None
     )
@@ -361,6 +409,7 @@ def verify_design(
         checked=checked,
         recheck=recheck,
         counts=counts,
+        force=envelope,
     )
     lemmas = run_lemmas(ctx)
     candidates: list[tuple[float, str]] = []
@@ -403,11 +452,12 @@ def verify_design(
         consistent=consistent,
         elapsed=time.perf_counter() - t0,
         cut_balance=cut_balance,
+        envelope=envelope,
     )
 
 
 def _entry(
-    design: Design, cert: RadiusCertificate, robots: int, dim: int
+    design: ExactForce, cert: RadiusCertificate, robots: int, dim: int
 ) -> RadiusCertificate | None:
     """The certificate at ``ENTRY_FACTOR * R*`` (``None`` unless proved and checked)."""
     if cert.bound_exact is None:
@@ -439,7 +489,9 @@ def _equilibria(
     return None
 
 
-def _eventual(design: Design, cert: RadiusCertificate | None, vb: VdotBound) -> EventualCertificate:
+def _eventual(
+    design: ExactForce, cert: RadiusCertificate | None, vb: VdotBound
+) -> EventualCertificate:
     """The eventual radius, started from the checked :math:`R^*` (``cert``), or from the
     V-based statement where :math:`R^*` is not available."""
     return certify_eventual(design, cert if cert is not None else vb)
@@ -477,6 +529,7 @@ def verify_sizes(
         One per size, in order.
     """
     sizes = tuple(robot_count(n) for n in robots)
+    force = certified_force(design)
     remaining = budget
     for k, n in enumerate(sizes):
         share = budget
@@ -491,6 +544,7 @@ def verify_sizes(
             counts=counts,
             equilibrium_bound=equilibrium_bound,
             min_cell_ratio=min_cell_ratio,
+            force=force,
         )
         remaining = max(remaining - report.elapsed, 0.0)
         yield report

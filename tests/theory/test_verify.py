@@ -111,14 +111,47 @@ def test_cli_bad_input(argv: list[str], capsys: pytest.CaptureFixture[str]) -> N
 
 
 def test_not_proved_exit_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    # a centroid-defuzzified gaussian design has no exact pieces: certification must refuse
-    path = EXAMPLES / "gaussian.yaml"
+    # center-average with gaussian sets: no exact pieces and no certified envelope, so
+    # certification must refuse
+    path = tmp_path / "gauss_ca.yaml"
+    text = (EXAMPLES / "gaussian.yaml").read_text()
+    path.write_text(text.replace("defuzzify: centroid", "defuzzify: center-average"))
     code = main(["verify", str(path), "--robots", "3", "--budget", "1", "--json"])
     obj = json.loads(capsys.readouterr().out.strip())
     assert obj["corrected"]["certificate"]["status"] == "not-proved"
     # no exact pieces: neither the farthest-robot nor the V-based statement can be proved
     assert obj["corrected"]["status"] == "not-proved" and obj["corrected"]["bound"] is None
     assert code == 1
+
+
+def test_centroid_design_is_certified_on_its_envelope() -> None:
+    """gaussian.yaml: every bound is certified on the lower envelope, and simulated swarms
+    (random, line and two-cluster starts, plain Euler written here) end inside the eventual
+    bound."""
+    import numpy as np
+
+    from fuzzynsb.bounds.check import check_certificate
+    from fuzzynsb.bounds.eventual import check_eventual
+    from fuzzynsb.fuzzy.envelope import envelope_failures
+
+    design = load_design(EXAMPLES / "gaussian.yaml")
+    rep = verify_design(design, 5, 2, counts=Counts(20, 2, 2000, 1))
+    env = rep.envelope
+    assert env is not None and envelope_failures(env, design) == set()
+    assert rep.status == "proved" and rep.certificate_checked
+    assert check_certificate(rep.certificate, env)
+    assert rep.eventual.status == "proved" and rep.eventual.bound is not None
+    assert check_eventual(rep.eventual, env, rep.certificate)
+    d = rep.to_dict()
+    assert d["force"]["kind"] == "lower-envelope" and d["force"]["pieces"] == len(env.pieces)
+    assert rep.bracket is not None and rep.bracket < 1.5  # measured 1.124
+    bound = float(rep.eventual.bound)
+    rng = np.random.default_rng(5)
+    line = np.stack([np.linspace(0.0, 40.0, 5), np.zeros(5)], axis=1)
+    clusters = np.concatenate([rng.normal(0, 0.5, (2, 2)), rng.normal(30, 0.5, (3, 2))])
+    for p0 in (rng.uniform(-20, 20, (5, 2)), line, clusters):
+        p, _ = euler(design, p0, dt=0.05, steps=60_000, tol=1e-7)
+        assert radius(p) <= bound
 
 
 def test_weak_attraction_falls_back_to_v_bound(
