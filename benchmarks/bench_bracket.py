@@ -35,6 +35,7 @@ from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
 from fuzzynsb.fuzzy.design import load_design
 from fuzzynsb.theory.equilibria import find_equilibria
+from fuzzynsb.theory.verify import certified_force
 
 __all__ = ["main"]
 
@@ -62,21 +63,22 @@ def main(argv: list[str] | None = None) -> int:
     )
     for name in args.designs:
         design = load_design(EXAMPLES / f"{name}.yaml")
+        force, _ = certified_force(design)  # a centroid design: its certified lower envelope
         for n in args.robots:
             t0 = time.perf_counter()
-            cert = certify_radius(design, robots=n)
-            checked = cert.status == "proved" and check_certificate(cert, design)
-            ev = certify_eventual(design, cert if checked else vdot_sum_sq_bound(design, n))
+            cert = certify_radius(force, robots=n)
+            checked = cert.status == "proved" and check_certificate(cert, force)
+            ev = certify_eventual(force, cert if checked else vdot_sum_sq_bound(force, n))
             t_bound = time.perf_counter() - t0
             r_star = f"{cert.bound:9.3f}" if checked and cert.bound is not None else f"{'-':>9}"
             bound = float(ev.bound) if ev.bound is not None else float("nan")
-            start = cert if checked else vdot_sum_sq_bound(design, n)
+            start = cert if checked else vdot_sum_sq_bound(force, n)
             cuts: dict[bool, tuple[float, float]] = {}
             for line in sorted({dim == 1 for dim in args.dims} if args.cut_balance else ()):
                 t0 = time.perf_counter()
-                cb = certify_cut_balance(design, ev, line=line)
+                cb = certify_cut_balance(force, ev, line=line)
                 t_cut = time.perf_counter() - t0
-                ok = cb.bound is not None and check_cut_balance(cb, design, start, ev)
+                ok = cb.bound is not None and check_cut_balance(cb, force, start, ev)
                 cuts[line] = (
                     float(cb.bound) if ok and cb.bound is not None else float("nan"),
                     t_cut,

@@ -1,5 +1,6 @@
 # Gaussian sets with scikit-fuzzy's Mamdani centroid: constants are computed numerically
-# (exact: false), so no bound is certified on this design. The sets are chosen so that
+# (exact: false); the bounds are certified on a certified lower envelope of F
+# (docs/eventual.rst, Lemmas M and E). The sets are chosen so that
 # symmetric pairs fire equally at u = 0 (NS/PS at e^-2, NB/PB at e^-8), hence F(0) = 0.
 description: Gaussian sets, centroid defuzzification, d = 10
 distance: 10

@@ -8,6 +8,7 @@ condition of its checker is shown live by a mutation that only it catches.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 from fractions import Fraction
 
 import numpy as np
@@ -94,7 +95,7 @@ def test_envelope_is_close_to_f(gaussian: Design, env: LowerEnvelope) -> None:
 def test_pieces_are_continuous_and_cover_the_universe(env: LowerEnvelope) -> None:
     pcs = env.pieces
     assert pcs[0].lo == Q(-10) and pcs[-1].hi == Q(50)
-    for a, b in zip(pcs, pcs[1:], strict=False):
+    for a, b in itertools.pairwise(pcs):
         assert a.hi == b.lo and a(a.hi) == b(b.lo)
 
 
