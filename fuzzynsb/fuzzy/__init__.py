@@ -5,7 +5,8 @@ Holds fuzzy sets and their membership functions in floats and exact rationals
 ``rules.yaml`` parser (:mod:`~fuzzynsb.fuzzy.rules`, with the ``partition:`` shorthand in
 :mod:`~fuzzynsb.fuzzy.partition`), the compiled evaluator of ``F(u)`` with its exact piecewise
 description (:mod:`~fuzzynsb.fuzzy.design`), the replica of scikit-fuzzy's centroid engine
-(:mod:`~fuzzynsb.fuzzy.centroid`), the paper's design constants, eqs. 5–7
+(:mod:`~fuzzynsb.fuzzy.centroid`) with its certified lower envelope
+(:mod:`~fuzzynsb.fuzzy.envelope`), the paper's design constants, eqs. 5–7
 (:mod:`~fuzzynsb.fuzzy.constants`) and hypothesis strategies that build valid designs
 (:mod:`~fuzzynsb.fuzzy.strategies`, not imported here: it needs hypothesis).
 
