@@ -12,7 +12,10 @@ small N does not use passes to the larger ones). With ``--robots N`` it is the t
 ``--json`` prints one JSON object per N (one per line). ``--out DIR`` writes, atomically, for
 each N: ``N<k>/report.json``, ``N<k>/certificate.json`` and one
 ``N<k>/counterexample_<reading>.yaml`` scenario per falsified reading, which
-``fuzzynsb simulate`` replays (its ``rules:`` points at the rules file). Each ``N<k>`` folder
+``fuzzynsb simulate`` replays (its ``rules:`` points at the rules file), and, for a centroid
+design, ``N<k>/envelope.json``: the certified lower envelope the certificates were built on
+(exact rationals as strings; :meth:`fuzzynsb.fuzzy.envelope.LowerEnvelope.from_dict` reads it
+and :func:`~fuzzynsb.fuzzy.envelope.envelope_failures` re-checks it). Each ``N<k>`` folder
 is published whole (:func:`fuzzynsb.io.atomic.outputs`); ``--out`` is checked before the search.
 The JSON is strict: an undefined or unbounded number is ``null``.
 
@@ -279,6 +282,8 @@ def _write_folder(
         write_text(path, header + yaml.safe_dump(scen, sort_keys=False))
         written.append(path)
     written.append(write_json(folder / "certificate.json", cert))
+    if report.envelope is not None:  # what the certificates were built on, to re-check them
+        written.append(write_json(folder / "envelope.json", report.envelope.to_dict()))
     written.append(write_json(folder / "report.json", report.to_dict()))
     return written
 

@@ -60,6 +60,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -140,6 +141,27 @@ class LowerEnvelope:
             if pc.lo <= x <= pc.hi:
                 return pc(x)
         raise ValueError(f"u = {u} outside the nodes")  # pragma: no cover
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready, exact: every rational as a string (:meth:`from_dict` reads it back)."""
+        return {
+            "nodes": [str(x) for x in self.nodes],
+            "floors": [str(x) for x in self.floors],
+            "knots": list(self.knots),
+            "values": [str(x) for x in self.values],
+            "distance_exact": str(self.distance_exact),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> LowerEnvelope:
+        """The envelope :meth:`to_dict` wrote (check it with :func:`envelope_failures`)."""
+        return cls(
+            nodes=tuple(_Q(x) for x in data["nodes"]),
+            floors=tuple(_Q(x) for x in data["floors"]),
+            knots=tuple(int(k) for k in data["knots"]),
+            values=tuple(_Q(x) for x in data["values"]),
+            distance_exact=_Q(data["distance_exact"]),
+        )
 
     def gap(self, design: Design, *, samples: int = 20_001) -> float:
         r"""The largest :math:`F - F_\ell` on an even grid of the universe (a measurement)."""

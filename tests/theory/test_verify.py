@@ -154,6 +154,47 @@ def test_centroid_design_is_certified_on_its_envelope() -> None:
         assert radius(p) <= bound
 
 
+def test_out_writes_the_envelope_of_a_centroid_design(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``--out`` writes the envelope the certificates stand on, exactly, and it re-checks."""
+    from fuzzynsb.bounds.check import check_certificate
+    from fuzzynsb.bounds.farthest import certify_radius
+    from fuzzynsb.fuzzy.envelope import LowerEnvelope, envelope_failures
+
+    design = load_design(EXAMPLES / "gaussian.yaml")
+    argv = ["verify", str(EXAMPLES / "gaussian.yaml"), "--robots", "3", "--budget", "1"]
+    assert main([*argv, "--out", str(tmp_path / "o")]) == 0
+    capsys.readouterr()
+    data = json.loads((tmp_path / "o" / "N3" / "envelope.json").read_text())
+    env = LowerEnvelope.from_dict(data)
+    assert envelope_failures(env, design) == set()
+    report = json.loads((tmp_path / "o" / "N3" / "report.json").read_text())
+    assert report["force"]["kind"] == "lower-envelope"
+    cert = certify_radius(env, robots=3)
+    assert cert.bound == report["corrected"]["farthest_robot_bound"]
+    assert check_certificate(cert, env)
+    tampered = dict(data, floors=[str(Fraction(x) + 1) for x in data["floors"]])
+    assert "band" in envelope_failures(LowerEnvelope.from_dict(tampered), design)
+    # an exact design writes none
+    assert (
+        main(
+            [
+                "verify",
+                str(EXAMPLES / "paper.yaml"),
+                "--robots",
+                "3",
+                "--budget",
+                "1",
+                "--out",
+                str(tmp_path / "p"),
+            ]
+        )
+        == 0
+    )
+    assert not (tmp_path / "p" / "N3" / "envelope.json").exists()
+
+
 def test_weak_attraction_falls_back_to_v_bound(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
