@@ -52,7 +52,7 @@ __all__ = ["CELL_RATIO", "MIN_RATIO", "certify_cut_balance", "prove_cell"]
 #: Default ratio :math:`R_b/R_a` of the first cell :func:`certify_cut_balance` tries.
 CELL_RATIO = 1.25
 #: Default smallest cell ratio of :func:`certify_cut_balance` (narrower cells: tighter, slower).
-MIN_RATIO = 1.02
+MIN_RATIO = 1.004
 
 FloatArray = NDArray[np.float64]
 _Q = Fraction

@@ -78,7 +78,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         default=None,
         metavar="R",
         help="with --equilibrium-bound: the narrowest radius cell tried, R_b/R_a in (1, 1.25)"
-        " (default 1.02; smaller is tighter and slower, e.g. 1.004)",
+        " (default 1.004; larger is faster and looser, e.g. 1.02)",
     )
     p.add_argument(
         "--out", metavar="DIR", help="write reports, certificates and counterexample scenarios"

@@ -284,12 +284,12 @@ def test_equilibrium_bound_in_the_report(dim: int) -> None:
 
 
 def test_narrower_cells_give_a_lower_bound(capsys: pytest.CaptureFixture[str]) -> None:
-    """``--min-cell-ratio``: cells narrower than the default 1.02 reach lower (measured: wiggly,
-    N = 4, on the line, 10.63 with the default and 10.56 with 1.004)."""
+    """``--min-cell-ratio``: the default 1.004 reaches lower than wider cells (measured: wiggly,
+    N = 4, on the line, 10.63 with 1.02 and 10.56 with the default)."""
     argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "4", "--dim", "1"]
     argv += ["--json", "--budget", "1", "--equilibrium-bound"]
     bounds = []
-    for extra in ([], ["--min-cell-ratio", "1.004"]):
+    for extra in (["--min-cell-ratio", "1.02"], []):
         assert main([*argv, *extra]) == 0
         cb = json.loads(capsys.readouterr().out)["equilibrium_bound"]
         assert cb["status"] == "proved"
