@@ -32,3 +32,14 @@ def euler(
 def radius(p: np.ndarray) -> float:
     """The farthest robot's distance to the centroid."""
     return float(np.max(np.linalg.norm(p - p.mean(axis=0), axis=1)))
+
+
+def skfuzzy_outputs(sim: Any, values: Any) -> np.ndarray:
+    """scikit-fuzzy's own output ``f`` for each input ``u`` of ``values``
+    (``sim`` a ``ControlSystemSimulation`` with input ``"u"`` and output ``"f"``)."""
+    out = []
+    for v in np.asarray(values, dtype=float).ravel():
+        sim.input["u"] = float(v)
+        sim.compute()
+        out.append(sim.output["f"])
+    return np.array(out)

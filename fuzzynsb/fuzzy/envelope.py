@@ -54,6 +54,7 @@ True
 
 from __future__ import annotations
 
+import bisect
 import functools
 import itertools
 import math
@@ -205,13 +206,8 @@ def exact_system(system: CentroidSystem) -> ExactSystem:
 
 def _membership_at(x: Sequence[Fraction], row: Sequence[Fraction], u: Fraction) -> Fraction:
     """``np.interp(u, x, row)`` exactly, for ``u`` in ``[x[0], x[-1]]``."""
-    lo, hi = 0, len(x) - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if x[mid] <= u:
-            lo = mid
-        else:
-            hi = mid
+    lo = min(max(bisect.bisect_right(x, u) - 1, 0), len(x) - 2)
+    hi = lo + 1
     return row[lo] + (row[hi] - row[lo]) * (u - x[lo]) / (x[hi] - x[lo])
 
 
@@ -220,7 +216,7 @@ def _band(ex: ExactSystem, u1: Fraction, u2: Fraction) -> tuple[list[Fraction], 
     n_terms = len(ex.t_lo)
     c_lo = [_Q(0)] * n_terms
     c_hi = [_Q(0)] * n_terms
-    inner = [i for i, xi in enumerate(ex.x) if u1 < xi < u2]
+    inner = range(bisect.bisect_right(ex.x, u1), bisect.bisect_left(ex.x, u2))
     for k, row in enumerate(ex.mu):
         vals = [_membership_at(ex.x, row, u1), _membership_at(ex.x, row, u2)]
         vals += [row[i] for i in inner]
@@ -326,11 +322,13 @@ def _node_values(floors: Sequence[Fraction]) -> list[Fraction]:
     return [floors[0], *(min(a, b) for a, b in itertools.pairwise(floors)), floors[-1]]
 
 
-def _knots(nodes: Sequence[Fraction], floors: Sequence[Fraction], tol: Fraction) -> tuple[int, ...]:
-    """Greedy knots: the chords through the node values less ``tol/2`` stay below the node
-    values and within ``tol`` of them."""
-    f = [v - tol / 2 for v in _node_values(floors)]
+def _knots(
+    nodes: Sequence[Fraction], floors: Sequence[Fraction], tol: Fraction
+) -> tuple[tuple[int, ...], tuple[Fraction, ...]]:
+    """Greedy knots and the envelope's values there: the chords through the node values less
+    ``tol/2`` stay below the node values and within ``tol`` of them."""
     g = _node_values(floors)
+    f = [v - tol / 2 for v in g]
     knots = [0]
     a = 0
     last = len(nodes) - 1
@@ -347,7 +345,7 @@ def _knots(nodes: Sequence[Fraction], floors: Sequence[Fraction], tol: Fraction)
             b = nxt
         knots.append(b)
         a = b
-    return tuple(knots)
+    return tuple(knots), tuple(f[k] for k in knots)
 
 
 def lower_envelope(
@@ -378,11 +376,8 @@ def lower_envelope(
     ex = exact_system(centroid_system(design.spec))
     nodes = _intervals(ex, cells)
     floors = [interval_floor(ex, u1, u2) for u1, u2 in itertools.pairwise(nodes)]
-    knots = _knots(nodes, floors, tol)
-    f = _node_values(floors)
-    return LowerEnvelope(
-        nodes, tuple(floors), knots, tuple(f[k] - tol / 2 for k in knots), design.distance_exact
-    )
+    knots, values = _knots(nodes, floors, tol)
+    return LowerEnvelope(nodes, tuple(floors), knots, values, design.distance_exact)
 
 
 def envelope_failures(env: LowerEnvelope, design: Design) -> set[str]:

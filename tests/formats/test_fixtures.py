@@ -19,6 +19,7 @@ from fuzzynsb.formats import design_text, load_design, load_spec
 from fuzzynsb.fuzzy.constants import derive_constants
 from fuzzynsb.fuzzy.design import build_design
 from fuzzynsb.fuzzy.rules import load_rules
+from tests.reference import skfuzzy_outputs
 
 DATA = Path(__file__).resolve().parent / "data"
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -83,13 +84,7 @@ def _mamdani_reference(u: np.ndarray) -> np.ndarray:
         for name, (mean, sigma) in table.items():
             var[name] = skfuzzy.gaussmf(var.universe, mean, sigma)
     rules = [ctrl.Rule(uin[n], fout[n]) for n in ("NB", "NS", "ZE", "PS", "PB")]
-    sim = ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules))
-    out = []
-    for x in u:
-        sim.input["u"] = float(x)
-        sim.compute()
-        out.append(sim.output["f"])
-    return np.array(out)
+    return skfuzzy_outputs(ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules)), u)
 
 
 def test_imported_mamdani_against_scikit_fuzzy_control_system() -> None:

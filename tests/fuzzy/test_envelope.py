@@ -28,6 +28,7 @@ from fuzzynsb.fuzzy.envelope import (
     interval_floor,
     lower_envelope,
 )
+from tests.reference import skfuzzy_outputs
 
 Q = Fraction
 
@@ -43,13 +44,7 @@ def env(gaussian: Design) -> LowerEnvelope:
 
 
 def _skfuzzy(design: Design, values: np.ndarray) -> np.ndarray:
-    sim = ctrl.ControlSystemSimulation(design.control_system())
-    out = []
-    for v in values:
-        sim.input["u"] = float(v)
-        sim.compute()
-        out.append(sim.output["f"])
-    return np.array(out)
+    return skfuzzy_outputs(ctrl.ControlSystemSimulation(design.control_system()), values)
 
 
 def test_envelope_checks_and_is_below_scikit_fuzzy(gaussian: Design, env: LowerEnvelope) -> None:
@@ -194,7 +189,5 @@ def test_floor_holds_for_scikit_fuzzy(system: CentroidSystem, data: st.DataObjec
     m = interval_floor(ex, u1, u2)
     assert interval_bound(ex, u1, u2, m) == set()
     sim = _sim(system)
-    for t in data.draw(st.lists(st.floats(0, 1), min_size=1, max_size=4), label="t"):
-        sim.input["u"] = float(u1) + t * float(u2 - u1)
-        sim.compute()
-        assert sim.output["f"] >= float(m) - 1e-9
+    t = np.array(data.draw(st.lists(st.floats(0, 1), min_size=1, max_size=4), label="t"))
+    assert np.all(skfuzzy_outputs(sim, float(u1) + t * float(u2 - u1)) >= float(m) - 1e-9)
