@@ -8,8 +8,9 @@ validation of the force (:mod:`~fuzzynsb.bounds.certificate`), its search
 the V-based bound (:mod:`~fuzzynsb.bounds.vbound`), and the eventual radius: its certificate
 and exact checker (:mod:`~fuzzynsb.bounds.eventual`) and its search
 (:mod:`~fuzzynsb.bounds.eventual_search`), and the cut-balance bound over equilibria: its
-window model (:mod:`~fuzzynsb.bounds.cutmodel`), certificates, exhaustive enumeration and exact
-checker (:mod:`~fuzzynsb.bounds.cutbalance`) and its search
+window model (:mod:`~fuzzynsb.bounds.cutmodel`), proofs of cells by exhaustion
+(:mod:`~fuzzynsb.bounds.exhaustion`), certificates and exact checker
+(:mod:`~fuzzynsb.bounds.cutbalance`) and its search
 (:mod:`~fuzzynsb.bounds.cutbalance_search`, linear and semidefinite programmes in cvxpy).
 Nothing here is reported as proved unless an exact check has passed.
 

@@ -44,8 +44,6 @@ exact integer arithmetic, and finds none that satisfies the model.
 from __future__ import annotations
 
 import itertools
-import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Literal
@@ -57,20 +55,18 @@ from fuzzynsb.bounds.cutmodel import (
     combined_form,
     cut_weights,
     model_rows,
-    pair_lower_bounds,
 )
 from fuzzynsb.bounds.eventual import EventualCertificate, Start, check_eventual
+from fuzzynsb.bounds.exhaustion import enumerate_banded, enumerate_cell
 
 __all__ = [
-    "MAX_ENUMERATED_WINDOWS",
     "THEOREM",
+    "BandedCell",
     "CellCertificate",
     "CutBalanceCertificate",
     "EnumeratedCell",
-    "Enumeration",
     "cell_failures",
     "check_cut_balance",
-    "enumerate_cell",
     "explain_cut_balance",
 ]
 
@@ -147,7 +143,36 @@ class EnumeratedCell(CellShape):
     nodes: int
 
 
-Cell = CellCertificate | EnumeratedCell
+@dataclass(frozen=True)
+class BandedCell(CellShape):
+    """Proof by exhaustion in the banded model: no vector of whole robot counts per state
+    (a depth window and a band of distances from the farthest robot's axis) satisfies the
+    cell's model (:func:`~fuzzynsb.bounds.exhaustion.enumerate_banded`, ``nodes`` nodes).
+    Tighter than :class:`EnumeratedCell` off a line: a pair's distance range comes from both
+    robots' bands, not from the farthest room their depths allow.
+
+    Attributes
+    ----------
+    r_lo, r_hi, width:
+        The cell and its window width (:class:`~fuzzynsb.bounds.cutmodel.CellShape`).
+    band:
+        The band width :math:`h > 0`.
+    nodes:
+        The size of the search tree; the checker repeats the search with this budget.
+    """
+
+    band: Fraction
+    nodes: int
+
+
+Cell = CellCertificate | EnumeratedCell | BandedCell
+
+#: How each kind of cell is proved, as the JSON names it.
+_METHODS: dict[type, str] = {
+    CellCertificate: "multipliers",
+    EnumeratedCell: "enumeration",
+    BandedCell: "bands",
+}
 
 
 @dataclass(frozen=True)
@@ -205,130 +230,12 @@ class CutBalanceCertificate:
                         "r_hi": float(c.r_hi),
                         "width": float(c.width),
                         "windows": c.windows,
-                        "method": (
-                            "enumeration" if isinstance(c, EnumeratedCell) else "multipliers"
-                        ),
+                        "method": _METHODS[type(c)],
                     }
                     for c in self.cells
                 ],
             },
         }
-
-
-#: Most windows :func:`enumerate_cell` takes (its depth-first search recurses once per window).
-MAX_ENUMERATED_WINDOWS = 400
-
-
-@dataclass(frozen=True)
-class Enumeration:
-    """What :func:`enumerate_cell` found.
-
-    Attributes
-    ----------
-    status:
-        ``"empty"`` (no count vector satisfies the model), ``"point"`` or ``"budget"``.
-    nodes:
-        Nodes of the search tree visited.
-    point:
-        With ``"point"``: the counts :math:`(n_0 = 1, n_1, \\dots, n_K)`.
-    """
-
-    status: Literal["empty", "point", "budget"]
-    nodes: int
-    point: tuple[int, ...] | None = None
-
-
-def _integer_rows(values: Sequence[Fraction]) -> list[int]:
-    """``values`` times their common denominator, as integers (the same positive scale)."""
-    den = 1
-    for x in values:
-        den = den * x.denominator // math.gcd(den, x.denominator)
-    return [int(x * den) for x in values]
-
-
-def enumerate_cell(
-    force: ExactForce, robots: int, cell: CellShape, *, line: bool = False, max_nodes: int
-) -> Enumeration:
-    r"""Search every vector of whole counts :math:`n_c` for one that satisfies a cell's model.
-
-    The model in counts (:math:`n_0 = 1`, the farthest robot): :math:`\sum_{c\ge1} n_c = N - 1`,
-    :math:`\sum_c n_c\bar\delta_c \ge NR_a`, and for every cut :math:`a`,
-    :math:`\sum_{b\le a<c} C_{bc}n_bn_c \le 0`. Depth-first over the windows, in exact integer
-    arithmetic (every :math:`C_{bc}` and depth times a common denominator). A branch is cut
-    when no completion can meet the centroid row, or when some cut cannot: the cuts between
-    two consecutive occupied windows :math:`b < b'` all equal :math:`\sum_{b''\le b}
-    \sum_{c\ge b'} C_{b''c}n_{b''}n_c`, which, with :math:`r` robots still to place beyond the
-    current window :math:`a`, is at least its known part plus :math:`r\min_{c>a}
-    \sum_{b''\le b} n_{b''}C_{b''c}`.
-
-    Returns an :class:`Enumeration`: ``"empty"`` when no vector exists (the cell is proved),
-    ``"point"`` with the vector found, ``"budget"`` when ``max_nodes`` ran out first.
-    """
-    r_lo, r_hi, width = cell.r_lo, cell.r_hi, cell.width
-    k_max = cell.windows
-    if k_max > MAX_ENUMERATED_WINDOWS:
-        raise ValueError(
-            f"enumerate_cell: {k_max} windows; at most {MAX_ENUMERATED_WINDOWS} (the search"
-            " goes one level deeper per window)"
-        )
-    C = pair_lower_bounds(force, r_hi, width, line=line)
-    keys = sorted(C)
-    ints = _integer_rows([C[k] for k in keys])
-    coef = [[0] * (k_max + 1) for _ in range(k_max + 1)]
-    for (b, c), x in zip(keys, ints, strict=True):
-        coef[b][c] = x
-    top = 2 * r_hi
-    depth_rows = _integer_rows([robots * r_lo, *(min(c * width, top) for c in range(1, k_max + 1))])
-    need, depth = depth_rows[0], [0, *depth_rows[1:]]
-    nodes = 0
-    big = max((abs(x) for x in ints), default=0) * robots + 1
-
-    def suffix_min(phi: list[int]) -> list[int]:
-        out = [big] * (k_max + 2)
-        for c in range(k_max, -1, -1):
-            out[c] = min(phi[c], out[c + 1])
-        return out
-
-    # occupied windows: (phi = sum_{b'' <= b} n_b'' C_b''., its suffix minima, known part)
-    Occ = list[tuple[list[int], list[int], int]]
-
-    counts = [0] * (k_max + 1)
-    counts[0] = 1
-
-    def search(a: int, occ: Occ, left: int, depth_sum: int) -> bool | None:
-        nonlocal nodes
-        nodes += 1
-        if nodes > max_nodes:
-            return None
-        if depth_sum + left * depth[k_max] < need:
-            return False
-        if any(known + left * suf[a + 1] > 0 for _, suf, known in occ):
-            return False
-        if left == 0:
-            return True
-        c = a + 1
-        for k in range(left, -1, -1) if c < k_max else (left,):
-            counts[c] = k
-            if k == 0:
-                got = search(c, occ, left, depth_sum)
-            else:
-                grown = [(phi, suf, known + k * phi[c]) for phi, suf, known in occ]
-                last = occ[-1][0]
-                phi = [x + k * y for x, y in zip(last, coef[c], strict=True)]
-                grown.append((phi, suffix_min(phi), 0))
-                got = search(c, grown, left - k, depth_sum + k * depth[c])
-            if got is None or got:
-                return got
-        counts[c] = 0
-        return False
-
-    first = coef[0]
-    found = search(0, [(first, suffix_min(first), 0)], robots - 1, 0)
-    if found is None:
-        return Enumeration("budget", nodes)
-    if found:
-        return Enumeration("point", nodes, tuple(counts))
-    return Enumeration("empty", nodes)
 
 
 def cell_failures(cell: Cell, force: ExactForce, robots: int, *, line: bool = False) -> set[str]:
@@ -347,6 +254,11 @@ def cell_failures(cell: Cell, force: ExactForce, robots: int, *, line: bool = Fa
         return {"cell-shape"}
     if isinstance(cell, EnumeratedCell):
         got = enumerate_cell(force, robots, cell, line=line, max_nodes=cell.nodes)
+        return set() if got.status == "empty" else {"enumeration"}
+    if isinstance(cell, BandedCell):
+        if line or not cell.band > 0:
+            return {"band"}
+        got = enumerate_banded(force, robots, cell, cell.band, max_nodes=cell.nodes)
         return set() if got.status == "empty" else {"enumeration"}
     k_max = cell.windows
     n = k_max + 1

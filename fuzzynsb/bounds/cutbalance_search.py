@@ -36,21 +36,26 @@ from numpy.typing import NDArray
 
 from fuzzynsb.bounds.certificate import ExactForce
 from fuzzynsb.bounds.cutbalance import (
+    BandedCell,
     Cell,
     CellCertificate,
     CutBalanceCertificate,
     EnumeratedCell,
     cell_failures,
-    enumerate_cell,
 )
 from fuzzynsb.bounds.cutmodel import CellShape, cut_weights, model_rows
 from fuzzynsb.bounds.eventual import EventualCertificate
+from fuzzynsb.bounds.exhaustion import enumerate_banded, enumerate_cell
 from fuzzynsb.bounds.polynomial import short_rational
 
-__all__ = ["CELL_RATIO", "MIN_RATIO", "certify_cut_balance", "prove_cell"]
+__all__ = ["BAND", "BAND_NODES", "CELL_RATIO", "MIN_RATIO", "certify_cut_balance", "prove_cell"]
 
 #: Default ratio :math:`R_b/R_a` of the first cell :func:`certify_cut_balance` tries.
 CELL_RATIO = 1.25
+#: Default band width of the banded model, in units of ``d`` (:func:`certify_cut_balance`).
+BAND = 0.15
+#: Default node budget of one banded cell (a count, not a time).
+BAND_NODES = 5_000_000
 #: Default smallest cell ratio of :func:`certify_cut_balance` (narrower cells: tighter, slower).
 MIN_RATIO = 1.004
 
@@ -250,6 +255,8 @@ def certify_cut_balance(
     max_cells: int = 120,
     line: bool = False,
     enumerate_nodes: int = 200_000,
+    band: float = BAND,
+    band_nodes: int = BAND_NODES,
 ) -> CutBalanceCertificate:
     r"""Prove that every equilibrium's farthest radius is below some :math:`\hat R`.
 
@@ -279,6 +286,12 @@ def certify_cut_balance(
         (:func:`~fuzzynsb.bounds.cutbalance.enumerate_cell`, the first window count) with this
         many nodes each (a count, not a time): exact, and much tighter for small swarms, whose
         count vectors are few. ``0`` turns it off.
+    band, band_nodes:
+        Off a line, a cell that :func:`~fuzzynsb.bounds.exhaustion.enumerate_cell` does not
+        prove is tried in the banded model (:func:`~fuzzynsb.bounds.exhaustion.
+        enumerate_banded`: states are a depth window and a band of distances from the
+        farthest robot's axis), with bands ``band`` times :math:`d` wide and ``band_nodes``
+        nodes (a count). ``band_nodes = 0`` turns it off.
 
     Returns
     -------
@@ -299,6 +312,7 @@ def certify_cut_balance(
     first = ratio  # the widest cell worth trying: the last one proved (lower cells are harder)
     lp = True
     enumerating = False
+    banded = not line and band > 0 and band_nodes > 0
     while tries < max_cells:
         step = first
         proved: Cell | None = None
@@ -312,6 +326,11 @@ def certify_cut_balance(
                     got = enumerate_cell(force, robots, shape, line=line, max_nodes=enumerate_nodes)
                     if got.status == "empty":
                         proved = EnumeratedCell(r_lo, r_hi, shape.width, got.nodes)
+                    elif banded:
+                        h = short_rational(band * d, up=False, digits=4)
+                        got = enumerate_banded(force, robots, shape, h, max_nodes=band_nodes)
+                        if got.status == "empty":
+                            proved = BandedCell(r_lo, r_hi, shape.width, h, got.nodes)
                 else:
                     kinds = _kinds(shape.windows, lp=lp)
                     proved = prove_cell(force, robots, shape, line=line, kinds=kinds)

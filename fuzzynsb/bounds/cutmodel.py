@@ -22,8 +22,11 @@ from fuzzynsb.bounds.certificate import ExactForce, PieceLike, piece_value, usab
 from fuzzynsb.bounds.eventual import sqrt_up
 
 __all__ = [
+    "BandState",
     "CellShape",
     "Matrix",
+    "band_states",
+    "banded_pair_bounds",
     "combined_form",
     "cut_matrices",
     "cut_weights",
@@ -113,60 +116,168 @@ def pair_lower_bounds(
     >>> C[(0, 1)], C[(0, 8)] > 0
     (Fraction(-1, 1), True)
     """
-    got = usable_pieces(force)
-    if isinstance(got, str):
-        raise ValueError(got)
-    pieces, d = got
-    top = 2 * r_hi
-    k_max = math.ceil(top / width)
-    lo = [_Q(0)] + [(c - 1) * width for c in range(1, k_max + 1)]
-    hi = [_Q(0)] + [min(c * width, top) for c in range(1, k_max + 1)]
+    grid = _SubIntervals(force, r_hi, width)
+    lo, hi, room = grid.lo, grid.hi, grid.room
     spans = {
-        (b, c): (max(lo[c] - hi[b], _Q(0)), min(hi[c] - lo[b], top))
-        for b in range(k_max + 1)
-        for c in range(b + 1, k_max + 1)
+        (b, c): (max(lo[c] - hi[b], _Q(0)), min(hi[c] - lo[b], grid.top))
+        for b in range(grid.windows + 1)
+        for c in range(b + 1, grid.windows + 1)
     }
     if line:
-        return {key: _force_min(pieces, d, p, q) for key, (p, q) in spans.items()}
-    # sub-intervals [s_k, s_{k+1}] of width w/2 (the last one clipped at 2 R_b)
-    step = width / 2
-    grid = sorted({min(step * k, top) for k in range(2 * k_max + 1)})
-    squares = [x * x for x in grid]
-    subs = list(itertools.pairwise(grid))
-    f_low = [_force_min(pieces, d, a, b) for a, b in subs]
-    # g = F(s - d)/s >= min F / s_2 where min F >= 0, else min F / s_1; the first sub-interval
-    # starts at s = 0, where g has no lower bound: its entry is a placeholder, never read (m is
-    # needed only for p > 0, whose sub-intervals start at index 1 or later)
-    g_low = [
-        f / b if f >= 0 else f / a if a > 0 else f for (a, b), f in zip(subs, f_low, strict=True)
-    ]
-    index = {x: k for k, x in enumerate(grid)}
-    room = [_lateral_room(r_hi, lo[c], hi[c]) for c in range(k_max + 1)]
-    runs: dict[int, tuple[list[Fraction], list[Fraction]]] = {}
+        return {key: grid.force_min(p, q) for key, (p, q) in spans.items()}
+    return {
+        (b, c): grid.lower(p, q, p * p, q * q + (room[b] + room[c]) ** 2)
+        for (b, c), (p, q) in spans.items()
+    }
 
-    def running(k: int) -> tuple[list[Fraction], list[Fraction]]:
+
+@dataclass(frozen=True)
+class BandState:
+    r"""A state of the banded model: a depth window and a band of lateral distances.
+
+    Attributes
+    ----------
+    window:
+        The depth window :math:`c` (0: the farthest robot itself).
+    y_lo, y_hi:
+        The band :math:`\lVert y\rVert \in [y_{lo}, y_{hi}]` of the distance from the
+        farthest robot's axis (:math:`y_{hi} \le \rho_c`).
+    """
+
+    window: int
+    y_lo: Fraction
+    y_hi: Fraction
+
+
+def band_states(r_hi: Fraction, width: Fraction, band: Fraction) -> tuple[BandState, ...]:
+    r"""The states of the banded model of a cell, in depth order.
+
+        State 0 is the farthest robot (window 0, on the axis); window :math:`c \ge 1` has the bands
+        :math:`[kh, \min((k+1)h,
+    ho_c)]`, :math:`k = 0, 1, \dots` while :math:`kh <
+    ho_c`
+        (:math:`
+    ho_c` as in :func:`pair_lower_bounds`), so its bands cover every lateral
+        distance a robot at its depths can have.
+    """
+    if not band > 0:
+        raise ValueError(f"band_states: band width {band} must be positive")
+    top = 2 * r_hi
+    k_max = math.ceil(top / width)
+    out = [BandState(0, _Q(0), _Q(0))]
+    for c in range(1, k_max + 1):
+        room = _lateral_room(r_hi, (c - 1) * width, min(c * width, top))
+        k = 0
+        while k == 0 or k * band < room:
+            out.append(BandState(c, k * band, min((k + 1) * band, room)))
+            k += 1
+    return tuple(out)
+
+
+def banded_pair_bounds(
+    force: ExactForce, r_hi: Fraction, width: Fraction, band: Fraction
+) -> tuple[tuple[BandState, ...], dict[tuple[int, int], Fraction]]:
+    r"""The states of the banded model and exact lower bounds of the cut term of a pair of
+        robots in two states :math:`i, j` of windows :math:`b < c`.
+
+        As :func:`pair_lower_bounds`, with the distance range narrowed by the bands: with
+        :math:`y_i, y_j` the parts of :math:`e_i, e_j` across the farthest robot's axis,
+        :math:`s^2 = \Delta^2 + \lVert y_i - y_j
+    Vert^2` and
+        :math:`igl|\lVert y_i
+    Vert - \lVert y_j
+    Vertigr| \le \lVert y_i - y_j
+    Vert \le
+        \lVert y_i
+    Vert + \lVert y_j
+    Vert`, so :math:`s^2 \ge p^2 + \gamma^2` (:math:`\gamma`
+        the gap between the two bands, 0 if they overlap) and :math:`s^2 \le q^2 + (y_{hi,i} +
+        y_{hi,j})^2`. Each bound is at least the window bound :math:`C_{bc}` (the same
+        sub-intervals, fewer of them). Keys are ``(i, j)`` for states with ``window(i) <
+        window(j)``.
+
+        Examples
+        --------
+        >>> from fuzzynsb.fuzzy.design import load_design
+        >>> wiggly = load_design("examples/wiggly.yaml")
+        >>> states, B = banded_pair_bounds(wiggly, Fraction(15), Fraction(1), Fraction(3, 2))
+        >>> C = pair_lower_bounds(wiggly, Fraction(15), Fraction(1))
+        >>> len(states), all(B[i, j] >= C[states[i].window, states[j].window] for i, j in B)
+        (259, True)
+    """
+    grid = _SubIntervals(force, r_hi, width)
+    states = band_states(r_hi, width, band)
+    lo, hi = grid.lo, grid.hi
+    out: dict[tuple[int, int], Fraction] = {}
+    for i, si in enumerate(states):
+        for j in range(i + 1, len(states)):
+            sj = states[j]
+            b, c = si.window, sj.window
+            if b == c:
+                continue
+            p, q = max(lo[c] - hi[b], _Q(0)), min(hi[c] - lo[b], grid.top)
+            gap = max(_Q(0), sj.y_lo - si.y_hi, si.y_lo - sj.y_hi)
+            out[i, j] = grid.lower(p, q, p * p + gap * gap, q * q + (si.y_hi + sj.y_hi) ** 2)
+    return states, out
+
+
+class _SubIntervals:
+    """The windows of a cell and the distance grid of sub-intervals of width :math:`w/2` on
+    which :func:`pair_lower_bounds` and :func:`banded_pair_bounds` bound :math:`F` and
+    :math:`g = F(s - d)/s` exactly."""
+
+    def __init__(self, force: ExactForce, r_hi: Fraction, width: Fraction) -> None:
+        got = usable_pieces(force)
+        if isinstance(got, str):
+            raise ValueError(got)
+        self.pieces, self.d = got
+        self.top = top = 2 * r_hi
+        self.windows = k_max = math.ceil(top / width)
+        self.lo = [_Q(0)] + [(c - 1) * width for c in range(1, k_max + 1)]
+        self.hi = [_Q(0)] + [min(c * width, top) for c in range(1, k_max + 1)]
+        self.room = [_lateral_room(r_hi, self.lo[c], self.hi[c]) for c in range(k_max + 1)]
+        # sub-intervals [s_k, s_{k+1}] of width w/2 (the last one clipped at 2 R_b)
+        step = width / 2
+        grid = sorted({min(step * k, top) for k in range(2 * k_max + 1)})
+        self.squares = [x * x for x in grid]
+        subs = list(itertools.pairwise(grid))
+        self.f_low = [_force_min(self.pieces, self.d, a, b) for a, b in subs]
+        # g = F(s - d)/s >= min F / s_2 where min F >= 0, else min F / s_1; the first
+        # sub-interval starts at s = 0, where g has no lower bound: its entry is a placeholder,
+        # never read (m is needed only for p > 0, whose sub-intervals start at index 2 or later)
+        self.g_low = [
+            f / b if f >= 0 else f / a if a > 0 else f
+            for (a, b), f in zip(subs, self.f_low, strict=True)
+        ]
+        self._runs: dict[int, tuple[list[Fraction], list[Fraction]]] = {}
+
+    def force_min(self, p: Fraction, q: Fraction) -> Fraction:
+        r"""Exact :math:`\min F(\Delta - d)` over :math:`\Delta \in [p, q]`."""
+        return _force_min(self.pieces, self.d, p, q)
+
+    def _running(self, k: int) -> tuple[list[Fraction], list[Fraction]]:
         """Minima of f_low and g_low over the sub-intervals k .. j, for every j >= k."""
-        if k not in runs:
-            fs, gs = [f_low[k]], [g_low[k]]
-            for j in range(k + 1, len(subs)):
-                fs.append(min(fs[-1], f_low[j]))
-                gs.append(min(gs[-1], g_low[j]))
-            runs[k] = fs, gs
-        return runs[k]
+        if k not in self._runs:
+            fs, gs = [self.f_low[k]], [self.g_low[k]]
+            for j in range(k + 1, len(self.f_low)):
+                fs.append(min(fs[-1], self.f_low[j]))
+                gs.append(min(gs[-1], self.g_low[j]))
+            self._runs[k] = fs, gs
+        return self._runs[k]
 
-    def lower(b: int, c: int) -> Fraction:
-        p, q = spans[(b, c)]
-        k = index[p]
-        # the sub-intervals k .. end - 1 cover [p, s_max], s_max^2 = q^2 + (rho_b + rho_c)^2
-        end = bisect.bisect_left(squares, q * q + (room[b] + room[c]) ** 2)
-        fs, gs = running(k)
-        last = min(max(end, k + 1), len(subs)) - 1 - k
+    def lower(self, p: Fraction, q: Fraction, s_lo_sq: Fraction, s_hi_sq: Fraction) -> Fraction:
+        r"""Lemma T's larger bound of :math:`g(s)\Delta` for :math:`\Delta \in [p, q]` and
+        :math:`s^2 \in [s_{lo}^2, s_{hi}^2]` (:math:`s_{lo} \ge p`), on the sub-intervals
+        that cover :math:`[s_{lo}, \min(s_{hi}, 2R_b)]`."""
+        count = len(self.f_low)
+        k = min(bisect.bisect_right(self.squares, s_lo_sq) - 1, count - 1)
+        end = bisect.bisect_left(self.squares, s_hi_sq)
+        fs, gs = self._running(k)
+        last = min(max(end, k + 1), count) - 1 - k
         bound_a = min(_Q(0), fs[last])
         if p > 0:
             return max(bound_a, min(p * gs[last], q * gs[last]))
         return bound_a
-
-    return {key: lower(*key) for key in spans}
 
 
 def _lateral_room(r_hi: Fraction, lo: Fraction, hi: Fraction) -> Fraction:

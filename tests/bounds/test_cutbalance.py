@@ -20,7 +20,6 @@ from fuzzynsb.bounds.cutbalance import (
     CutBalanceCertificate,
     EnumeratedCell,
     cell_failures,
-    enumerate_cell,
     explain_cut_balance,
 )
 from fuzzynsb.bounds.cutbalance_search import certify_cut_balance, prove_cell
@@ -32,6 +31,7 @@ from fuzzynsb.bounds.cutmodel import (
     pair_lower_bounds,
 )
 from fuzzynsb.bounds.eventual import EventualCertificate
+from fuzzynsb.bounds.exhaustion import enumerate_cell
 from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.theory.equilibria import find_equilibria
 
