@@ -48,7 +48,14 @@ from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.exhaustion import enumerate_banded, enumerate_cell
 from fuzzynsb.bounds.polynomial import short_rational
 
-__all__ = ["BAND", "BAND_NODES", "CELL_RATIO", "MIN_RATIO", "certify_cut_balance", "prove_cell"]
+__all__ = [
+    "BAND",
+    "BAND_NODES",
+    "CELL_RATIO",
+    "MIN_RATIO",
+    "certify_cut_balance",
+    "prove_cell",
+]
 
 #: Default ratio :math:`R_b/R_a` of the first cell :func:`certify_cut_balance` tries.
 CELL_RATIO = 1.25
@@ -291,7 +298,8 @@ def certify_cut_balance(
         prove is tried in the banded model (:func:`~fuzzynsb.bounds.exhaustion.
         enumerate_banded`: states are a depth window and a band of distances from the
         farthest robot's axis), with bands ``band`` times :math:`d` wide and ``band_nodes``
-        nodes (a count). ``band_nodes = 0`` turns it off.
+        nodes (a count); once a banded cell runs out of nodes, no further one is tried (lower
+        cells have no fewer points). ``band_nodes = 0`` turns it off.
 
     Returns
     -------
@@ -331,6 +339,8 @@ def certify_cut_balance(
                         got = enumerate_banded(force, robots, shape, h, max_nodes=band_nodes)
                         if got.status == "empty":
                             proved = BandedCell(r_lo, r_hi, shape.width, h, got.nodes)
+                        elif got.status == "budget":
+                            banded = False  # too many points: lower cells have no fewer
                 else:
                     kinds = _kinds(shape.windows, lp=lp)
                     proved = prove_cell(force, robots, shape, line=line, kinds=kinds)

@@ -35,7 +35,7 @@ from fuzzynsb.cli.commands import add_command
 from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design, scenario_distance
 from fuzzynsb.io.atomic import check_output, outputs
 from fuzzynsb.io.jsontext import json_text
-from fuzzynsb.io.limits import MAX_SEED, MAX_VERIFY_ROBOTS, check_count
+from fuzzynsb.io.limits import MAX_BAND_NODES, MAX_SEED, MAX_VERIFY_ROBOTS, check_count
 from fuzzynsb.io.validate import dimension, integer, number, positive_number, robot_count
 
 if TYPE_CHECKING:  # the engine loads sympy and scipy: only when ``verify`` runs
@@ -79,6 +79,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         metavar="R",
         help="with --equilibrium-bound: the narrowest radius cell tried, R_b/R_a in (1, 1.25)"
         " (default 1.004; larger is faster and looser, e.g. 1.02)",
+    )
+    p.add_argument(
+        "--band-nodes",
+        type=int,
+        default=None,
+        metavar="K",
+        help="with --equilibrium-bound: nodes of each exhaustive search in the banded model"
+        f" (default 5,000,000; 0 turns it off; at most {MAX_BAND_NODES:,})",
     )
     p.add_argument(
         "--out", metavar="DIR", help="write reports, certificates and counterexample scenarios"
@@ -290,7 +298,7 @@ def _write_folder(
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``fuzzynsb verify``."""
-    from fuzzynsb.bounds.cutbalance_search import CELL_RATIO, MIN_RATIO
+    from fuzzynsb.bounds.cutbalance_search import BAND_NODES, CELL_RATIO, MIN_RATIO
     from fuzzynsb.theory.verify import DEFAULT_ROBOTS, verify_sizes
 
     rules = Path(args.rules)
@@ -301,6 +309,9 @@ def run(args: argparse.Namespace) -> int:
     cell_ratio = MIN_RATIO
     if args.min_cell_ratio is not None:
         cell_ratio = number(args.min_cell_ratio, key="--min-cell-ratio", above=1, below=CELL_RATIO)
+    band_nodes = BAND_NODES
+    if args.band_nodes is not None:
+        band_nodes = integer(args.band_nodes, key="--band-nodes", minimum=0, maximum=MAX_BAND_NODES)
     seed = integer(args.seed, key="--seed", minimum=0, maximum=MAX_SEED)
     sizes = tuple(args.robots) if args.robots else DEFAULT_ROBOTS
     for n in sizes:
@@ -325,6 +336,7 @@ def run(args: argparse.Namespace) -> int:
         seed=seed,
         equilibrium_bound=args.equilibrium_bound,
         min_cell_ratio=cell_ratio,
+        band_nodes=band_nodes,
     ):
         reports.append(rep)
         if args.json:

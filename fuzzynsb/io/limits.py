@@ -31,6 +31,7 @@ from typing import Final
 from fuzzynsb.errors import LimitError
 
 __all__ = [
+    "MAX_BAND_NODES",
     "MAX_DOCUMENT_BYTES",
     "MAX_DOCUMENT_DEPTH",
     "MAX_DOCUMENT_NODES",
@@ -69,6 +70,8 @@ MAX_SAMPLES: Final = 10_000
 MAX_VERIFY_ROBOTS: Final = 100_000
 #: Largest magnitude of a number of a rules file (its powers in the certificates stay finite).
 MAX_MAGNITUDE: Final = 10**15
+#: Most nodes ``verify --band-nodes`` may give one exhaustive search in the banded model.
+MAX_BAND_NODES: Final = 10**9
 #: Largest random seed (numpy's seeds are 0 .. 2**32 - 1 for the legacy generator).
 MAX_SEED: Final = 2**32 - 1
 

@@ -36,7 +36,12 @@ from typing import Literal
 from fuzzynsb.bounds.certificate import ExactForce, RadiusCertificate
 from fuzzynsb.bounds.check import check_certificate
 from fuzzynsb.bounds.cutbalance import CutBalanceCertificate
-from fuzzynsb.bounds.cutbalance_search import CELL_RATIO, MIN_RATIO, certify_cut_balance
+from fuzzynsb.bounds.cutbalance_search import (
+    BAND_NODES,
+    CELL_RATIO,
+    MIN_RATIO,
+    certify_cut_balance,
+)
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.eventual_search import certify_eventual
 from fuzzynsb.bounds.farthest import certify_radius
@@ -44,7 +49,8 @@ from fuzzynsb.bounds.recheck import CertificateRecheck, recheck_certificate
 from fuzzynsb.bounds.vbound import VdotBound, vdot_sum_sq_bound
 from fuzzynsb.fuzzy.design import Design
 from fuzzynsb.fuzzy.envelope import LowerEnvelope, envelope_failures, lower_envelope
-from fuzzynsb.io.validate import dimension, number, positive_number, robot_count
+from fuzzynsb.io.limits import MAX_BAND_NODES
+from fuzzynsb.io.validate import dimension, integer, number, positive_number, robot_count
 from fuzzynsb.theory.equilibria import EquilibriumSearch, find_equilibria
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.lemmas import LemmaContext, LemmaResult, run_lemmas
@@ -341,6 +347,7 @@ def verify_design(
     equilibrium_starts: int = 8,
     equilibrium_bound: bool = False,
     min_cell_ratio: float = MIN_RATIO,
+    band_nodes: int = BAND_NODES,
     force: tuple[ExactForce, LowerEnvelope | None] | None = None,
 ) -> VerifyReport:
     """Verify the paper's theorem and certify the corrected bound for one ``N``.
@@ -371,6 +378,9 @@ def verify_design(
     min_cell_ratio:
         The narrowest cell that search tries, as a ratio :math:`R_b/R_a > 1` (its
         ``min_ratio``): smaller is tighter and slower.
+    band_nodes:
+        Node budget of each cell that search tries in the banded model (its ``band_nodes``;
+        a count; 0 turns the banded model off).
     force:
         :func:`certified_force` of ``design``, when the caller has it (it is computed
         otherwise; for a centroid design that takes seconds).
@@ -383,6 +393,7 @@ def verify_design(
     dimension(dim)
     positive_number(budget, key="budget")
     number(min_cell_ratio, key="min_cell_ratio", above=1, below=CELL_RATIO)
+    integer(band_nodes, key="band_nodes", minimum=0, maximum=MAX_BAND_NODES)
     t0 = time.perf_counter()
     exact, envelope = certified_force(design) if force is None else force
     cert = certify_radius(exact, robots=robots, dim=dim)
@@ -394,7 +405,9 @@ def verify_design(
     eventual = _eventual(exact, cert if checked else None, vb)
     equilibria = _equilibria(design, robots, dim, starts=equilibrium_starts, seed=seed)
     cut_balance = (
-        certify_cut_balance(exact, eventual, line=dim == 1, min_ratio=min_cell_ratio)
+        certify_cut_balance(
+            exact, eventual, line=dim == 1, min_ratio=min_cell_ratio, band_nodes=band_nodes
+        )
         if equilibrium_bound
         else None
     )
@@ -508,12 +521,13 @@ def verify_sizes(
     counts: Counts | None = None,
     equilibrium_bound: bool = False,
     min_cell_ratio: float = MIN_RATIO,
+    band_nodes: int = BAND_NODES,
 ) -> Iterator[VerifyReport]:
     """:func:`verify_design` for each swarm size in turn, as each finishes.
 
     Parameters
     ----------
-    design, dim, seed, counts, equilibrium_bound, min_cell_ratio:
+    design, dim, seed, counts, equilibrium_bound, min_cell_ratio, band_nodes:
         As for :func:`verify_design`.
     robots:
         The swarm sizes.
@@ -544,6 +558,7 @@ def verify_sizes(
             counts=counts,
             equilibrium_bound=equilibrium_bound,
             min_cell_ratio=min_cell_ratio,
+            band_nodes=band_nodes,
             force=force,
         )
         remaining = max(remaining - report.elapsed, 0.0)

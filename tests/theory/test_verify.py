@@ -103,6 +103,8 @@ def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
         ["verify", str(EXAMPLES / "paper.yaml"), "--min-cell-ratio", "1"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--min-cell-ratio", "1.25"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--min-cell-ratio", "nan"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--band-nodes", "-1"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--band-nodes", str(10**10)],
     ],
 )
 def test_cli_bad_input(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
@@ -295,6 +297,13 @@ def test_narrower_cells_give_a_lower_bound(capsys: pytest.CaptureFixture[str]) -
         assert cb["status"] == "proved"
         bounds.append(cb["bound"])
     assert bounds[1] < bounds[0]
+
+
+def test_band_nodes_help_states_the_default(capsys: pytest.CaptureFixture[str]) -> None:
+    from fuzzynsb.bounds.cutbalance_search import BAND_NODES
+
+    assert main(["verify", "--help"]) == 0
+    assert f"default {BAND_NODES:,};" in " ".join(capsys.readouterr().out.split())
 
 
 def test_equilibrium_bound_is_off_by_default(capsys: pytest.CaptureFixture[str]) -> None:
