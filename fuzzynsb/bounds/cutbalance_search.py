@@ -47,6 +47,7 @@ from fuzzynsb.bounds.cutmodel import CellShape, cut_weights, model_rows
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.exhaustion import enumerate_banded, enumerate_cell
 from fuzzynsb.bounds.polynomial import short_rational
+from fuzzynsb.io.validate import integer, number
 
 __all__ = [
     "BAND",
@@ -61,6 +62,9 @@ __all__ = [
 CELL_RATIO = 1.25
 #: Default band width of the banded model, in units of ``d`` (:func:`certify_cut_balance`).
 BAND = 0.15
+#: The band widths :func:`certify_cut_balance` takes lie in ``(MIN_BAND, MAX_BAND)``, in units of
+#: ``d`` (narrower bands multiply the states: about ``2 R / (band d)`` per window).
+MIN_BAND, MAX_BAND = 0.01, 100.0
 #: Default node budget of one banded cell (a count, not a time).
 BAND_NODES = 5_000_000
 #: Default smallest cell ratio of :func:`certify_cut_balance` (narrower cells: tighter, slower).
@@ -297,7 +301,8 @@ def certify_cut_balance(
         Off a line, a cell that :func:`~fuzzynsb.bounds.exhaustion.enumerate_cell` does not
         prove is tried in the banded model (:func:`~fuzzynsb.bounds.exhaustion.
         enumerate_banded`: states are a depth window and a band of distances from the
-        farthest robot's axis), with bands ``band`` times :math:`d` wide and ``band_nodes``
+        farthest robot's axis), with bands ``band`` times :math:`d` wide (0, or a number in
+        ``(MIN_BAND, MAX_BAND)``) and ``band_nodes``
         nodes (a count); once a banded cell runs out of nodes, no further one is tried (lower
         cells have no fewer points). ``band_nodes = 0`` turns it off.
 
@@ -320,6 +325,9 @@ def certify_cut_balance(
     first = ratio  # the widest cell worth trying: the last one proved (lower cells are harder)
     lp = True
     enumerating = False
+    if band != 0:
+        number(band, key="band", above=MIN_BAND, below=MAX_BAND)
+    integer(band_nodes, key="band_nodes", minimum=0)
     banded = not line and band > 0 and band_nodes > 0
     while tries < max_cells:
         step = first

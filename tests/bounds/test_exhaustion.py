@@ -212,3 +212,12 @@ def test_bands_extend_the_bound_off_a_line(wiggly: Design) -> None:
         certify_cut_balance(wiggly, ev, line=True).cells
         == certify_cut_balance(wiggly, ev, line=True, band_nodes=0).cells
     )
+
+
+@pytest.mark.parametrize(
+    "kwargs", [{"band": 1e-9}, {"band": -1.0}, {"band": math.inf}, {"band_nodes": -1}]
+)
+def test_band_options_are_validated(wiggly: Design, kwargs: dict[str, float]) -> None:
+    ev = EventualCertificate("proved", 5, Q(16), Q(16))
+    with pytest.raises(ValueError, match="band"):
+        certify_cut_balance(wiggly, ev, **kwargs)  # type: ignore[arg-type]
