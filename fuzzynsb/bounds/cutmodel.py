@@ -152,13 +152,10 @@ class BandState:
 def band_states(r_hi: Fraction, width: Fraction, band: Fraction) -> tuple[BandState, ...]:
     r"""The states of the banded model of a cell, in depth order.
 
-        State 0 is the farthest robot (window 0, on the axis); window :math:`c \ge 1` has the bands
-        :math:`[kh, \min((k+1)h,
-    ho_c)]`, :math:`k = 0, 1, \dots` while :math:`kh <
-    ho_c`
-        (:math:`
-    ho_c` as in :func:`pair_lower_bounds`), so its bands cover every lateral
-        distance a robot at its depths can have.
+    State 0 is the farthest robot (window 0, on the axis); window :math:`c \ge 1` has the bands
+    :math:`[kh, \min((k+1)h, \rho_c)]`, :math:`k = 0, 1, \dots` while :math:`kh < \rho_c`
+    (:math:`\rho_c` as in :func:`pair_lower_bounds`), so its bands cover every lateral distance
+    a robot at its depths can have.
     """
     if not band > 0:
         raise ValueError(f"band_states: band width {band} must be positive")
@@ -178,32 +175,26 @@ def banded_pair_bounds(
     force: ExactForce, r_hi: Fraction, width: Fraction, band: Fraction
 ) -> tuple[tuple[BandState, ...], dict[tuple[int, int], Fraction]]:
     r"""The states of the banded model and exact lower bounds of the cut term of a pair of
-        robots in two states :math:`i, j` of windows :math:`b < c`.
+    robots in two states :math:`i, j` of windows :math:`b < c`.
 
-        As :func:`pair_lower_bounds`, with the distance range narrowed by the bands: with
-        :math:`y_i, y_j` the parts of :math:`e_i, e_j` across the farthest robot's axis,
-        :math:`s^2 = \Delta^2 + \lVert y_i - y_j
-    Vert^2` and
-        :math:`igl|\lVert y_i
-    Vert - \lVert y_j
-    Vertigr| \le \lVert y_i - y_j
-    Vert \le
-        \lVert y_i
-    Vert + \lVert y_j
-    Vert`, so :math:`s^2 \ge p^2 + \gamma^2` (:math:`\gamma`
-        the gap between the two bands, 0 if they overlap) and :math:`s^2 \le q^2 + (y_{hi,i} +
-        y_{hi,j})^2`. Each bound is at least the window bound :math:`C_{bc}` (the same
-        sub-intervals, fewer of them). Keys are ``(i, j)`` for states with ``window(i) <
-        window(j)``.
+    As :func:`pair_lower_bounds`, with the distance range narrowed by the bands: with
+    :math:`y_i, y_j` the parts of :math:`e_i, e_j` across the farthest robot's axis,
+    :math:`s^2 = \Delta^2 + \lVert y_i - y_j\rVert^2` and
+    :math:`\bigl|\lVert y_i\rVert - \lVert y_j\rVert\bigr| \le \lVert y_i - y_j\rVert \le
+    \lVert y_i\rVert + \lVert y_j\rVert`, so :math:`s^2 \ge p^2 + \gamma^2` (:math:`\gamma`
+    the gap between the two bands, 0 if they overlap) and :math:`s^2 \le q^2 + (y_{hi,i} +
+    y_{hi,j})^2`. Each bound is at least the window bound :math:`C_{bc}` (the same
+    sub-intervals, fewer of them). Keys are ``(i, j)`` for states with ``window(i) <
+    window(j)``.
 
-        Examples
-        --------
-        >>> from fuzzynsb.fuzzy.design import load_design
-        >>> wiggly = load_design("examples/wiggly.yaml")
-        >>> states, B = banded_pair_bounds(wiggly, Fraction(15), Fraction(1), Fraction(3, 2))
-        >>> C = pair_lower_bounds(wiggly, Fraction(15), Fraction(1))
-        >>> len(states), all(B[i, j] >= C[states[i].window, states[j].window] for i, j in B)
-        (259, True)
+    Examples
+    --------
+    >>> from fuzzynsb.fuzzy.design import load_design
+    >>> wiggly = load_design("examples/wiggly.yaml")
+    >>> states, B = banded_pair_bounds(wiggly, Fraction(15), Fraction(1), Fraction(3, 2))
+    >>> C = pair_lower_bounds(wiggly, Fraction(15), Fraction(1))
+    >>> len(states), all(B[i, j] >= C[states[i].window, states[j].window] for i, j in B)
+    (259, True)
     """
     grid = _SubIntervals(force, r_hi, width)
     states = band_states(r_hi, width, band)
