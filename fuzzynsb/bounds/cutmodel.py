@@ -199,16 +199,40 @@ def banded_pair_bounds(
     grid = _SubIntervals(force, r_hi, width)
     states = band_states(r_hi, width, band)
     lo, hi = grid.lo, grid.hi
+    # many state pairs share their sub-intervals: each distinct start, end and bound once,
+    # keyed by small integers (the bands, as ids of their distinct (y_lo, y_hi))
+    band_id: dict[tuple[Fraction, Fraction], int] = {}
+    ids = [band_id.setdefault((st.y_lo, st.y_hi), len(band_id)) for st in states]
+    bands = list(band_id)
+    of_window: list[list[int]] = [[] for _ in range(grid.windows + 1)]
+    for i, st in enumerate(states):
+        of_window[st.window].append(i)
+    starts: dict[tuple[int, int, int], int] = {}
+    ends: dict[tuple[int, int, int], int] = {}
+    values: dict[tuple[int, int, int, int], Fraction] = {}
+    span_id: dict[Fraction, int] = {}
     out: dict[tuple[int, int], Fraction] = {}
-    for i, si in enumerate(states):
-        for j in range(i + 1, len(states)):
-            sj = states[j]
-            b, c = si.window, sj.window
-            if b == c:
-                continue
-            p, q = max(lo[c] - hi[b], _Q(0)), min(hi[c] - lo[b], grid.top)
-            gap = max(_Q(0), sj.y_lo - si.y_hi, si.y_lo - sj.y_hi)
-            out[i, j] = grid.lower(p, q, p * p + gap * gap, q * q + (si.y_hi + sj.y_hi) ** 2)
+    for b, c in itertools.combinations(range(grid.windows + 1), 2):
+        p, q = max(lo[c] - hi[b], _Q(0)), min(hi[c] - lo[b], grid.top)
+        pid, qid = span_id.setdefault(p, len(span_id)), span_id.setdefault(q, len(span_id))
+        for i in of_window[b]:
+            yi = ids[i]
+            for j in of_window[c]:
+                yj = ids[j]
+                k = starts.get((pid, yi, yj))
+                if k is None:
+                    (lo_i, hi_i), (lo_j, hi_j) = bands[yi], bands[yj]
+                    gap = max(_Q(0), lo_j - hi_i, lo_i - hi_j)
+                    k = starts[pid, yi, yj] = grid.start(p * p + gap * gap)
+                e = ends.get((qid, yi, yj))
+                if e is None:
+                    wide = bands[yi][1] + bands[yj][1]
+                    e = ends[qid, yi, yj] = grid.end(q * q + wide * wide)
+                key = (pid, qid, k, e)
+                val = values.get(key)
+                if val is None:
+                    val = values[key] = grid.bound(p, q, k, e)
+                out[i, j] = val
     return states, out
 
 
@@ -256,19 +280,28 @@ class _SubIntervals:
             self._runs[k] = fs, gs
         return self._runs[k]
 
-    def lower(self, p: Fraction, q: Fraction, s_lo_sq: Fraction, s_hi_sq: Fraction) -> Fraction:
-        r"""Lemma T's larger bound of :math:`g(s)\Delta` for :math:`\Delta \in [p, q]` and
-        :math:`s^2 \in [s_{lo}^2, s_{hi}^2]` (:math:`s_{lo} \ge p`), on the sub-intervals
-        that cover :math:`[s_{lo}, \min(s_{hi}, 2R_b)]`."""
-        count = len(self.f_low)
-        k = min(bisect.bisect_right(self.squares, s_lo_sq) - 1, count - 1)
-        end = bisect.bisect_left(self.squares, s_hi_sq)
+    def start(self, s_lo_sq: Fraction) -> int:
+        """The sub-interval that holds :math:`s_{lo}` (the last one, beyond :math:`2R_b`)."""
+        return min(bisect.bisect_right(self.squares, s_lo_sq) - 1, len(self.f_low) - 1)
+
+    def end(self, s_hi_sq: Fraction) -> int:
+        """The first grid point at or beyond :math:`s_{hi}`."""
+        return bisect.bisect_left(self.squares, s_hi_sq)
+
+    def bound(self, p: Fraction, q: Fraction, k: int, end: int) -> Fraction:
+        """Lemma T's larger bound on the sub-intervals ``k .. end - 1`` (at least one)."""
         fs, gs = self._running(k)
-        last = min(max(end, k + 1), count) - 1 - k
+        last = min(max(end, k + 1), len(self.f_low)) - 1 - k
         bound_a = min(_Q(0), fs[last])
         if p > 0:
             return max(bound_a, min(p * gs[last], q * gs[last]))
         return bound_a
+
+    def lower(self, p: Fraction, q: Fraction, s_lo_sq: Fraction, s_hi_sq: Fraction) -> Fraction:
+        r"""Lemma T's larger bound of :math:`g(s)\Delta` for :math:`\Delta \in [p, q]` and
+        :math:`s^2 \in [s_{lo}^2, s_{hi}^2]` (:math:`s_{lo} \ge p`), on the sub-intervals
+        that cover :math:`[s_{lo}, \min(s_{hi}, 2R_b)]`."""
+        return self.bound(p, q, self.start(s_lo_sq), self.end(s_hi_sq))
 
 
 def _lateral_room(r_hi: Fraction, lo: Fraction, hi: Fraction) -> Fraction:
