@@ -43,3 +43,12 @@ def skfuzzy_outputs(sim: Any, values: Any) -> np.ndarray:
         sim.compute()
         out.append(sim.output["f"])
     return np.array(out)
+
+
+def ball(rng: np.random.Generator, count: int, dim: int, radius: float) -> np.ndarray:
+    """``count`` points in the ball of ``radius`` (half inside, half on its sphere)."""
+    x = rng.normal(size=(count, dim))
+    x /= np.linalg.norm(x, axis=1)[:, None]
+    inside = rng.uniform(0, 1, count) ** (1 / dim)
+    inside[: count // 2] = 1.0
+    return x * (radius * inside)[:, None]

@@ -34,6 +34,7 @@ from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.exhaustion import enumerate_cell
 from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.theory.equilibria import find_equilibria
+from tests.reference import ball
 
 
 @pytest.fixture(scope="module")
@@ -71,15 +72,6 @@ def _span(r_hi: Q, width: Q, b: int, c: int) -> tuple[float, float]:
     return max(lo_c - hi_b, 0.0), min(hi_c - lo_b, float(2 * r_hi))
 
 
-def _ball(rng: np.random.Generator, count: int, dim: int, radius: float) -> np.ndarray:
-    """``count`` points in the ball of ``radius`` (half inside, half on its sphere)."""
-    x = rng.normal(size=(count, dim))
-    x /= np.linalg.norm(x, axis=1)[:, None]
-    inside = rng.uniform(0, 1, count) ** (1 / dim)
-    inside[: count // 2] = 1.0
-    return x * (radius * inside)[:, None]
-
-
 @pytest.mark.parametrize("name", ["weak", "wiggly", "paper", "trapezoids"])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_pair_bounds_are_below_every_pair_term(name: str, dim: int) -> None:
@@ -93,7 +85,7 @@ def test_pair_bounds_are_below_every_pair_term(name: str, dim: int) -> None:
     rng = np.random.default_rng(0)
     seen = 0
     for radius in (30.0, 27.0, 20.0, 12.0):
-        e = _ball(rng, 600, dim, radius)
+        e = ball(rng, 600, dim, radius)
         e[0] = 0.0
         e[0, 0] = radius  # the farthest robot
         depth = radius - e[:, 0]

@@ -29,20 +29,12 @@ from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.exhaustion import enumerate_banded, enumerate_cell
 from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.theory.equilibria import find_equilibria
+from tests.reference import ball
 
 
 @pytest.fixture(scope="module")
 def wiggly() -> Design:
     return load_design("examples/wiggly.yaml")
-
-
-def _ball(rng: np.random.Generator, count: int, dim: int, radius: float) -> np.ndarray:
-    """``count`` points in the ball of ``radius`` (half inside, half on its sphere)."""
-    x = rng.normal(size=(count, dim))
-    x /= np.linalg.norm(x, axis=1)[:, None]
-    inside = rng.uniform(0, 1, count) ** (1 / dim)
-    inside[: count // 2] = 1.0
-    return x * (radius * inside)[:, None]
 
 
 def _state_of(
@@ -74,7 +66,7 @@ def test_banded_bounds_are_below_every_pair_term(name: str, dim: int) -> None:
     rng = np.random.default_rng(3)
     seen = 0
     for radius in (20.0, 17.0, 11.0):
-        e = _ball(rng, 250, dim, radius)
+        e = ball(rng, 250, dim, radius)
         e[0] = 0.0
         e[0, 0] = radius
         depth = radius - e[:, 0]
