@@ -294,7 +294,7 @@ def certify_cut_balance(
         so the bound is lower but holds for the line only.
     enumerate_nodes:
         Below the last cell the programmes prove, cells are tried by exhaustion
-        (:func:`~fuzzynsb.bounds.cutbalance.enumerate_cell`, the first window count) with this
+        (:func:`~fuzzynsb.bounds.exhaustion.enumerate_cell`, the first window count) with this
         many nodes each (a count, not a time): exact, and much tighter for small swarms, whose
         count vectors are few. ``0`` turns it off.
     band, band_nodes:
@@ -302,9 +302,9 @@ def certify_cut_balance(
         prove is tried in the banded model (:func:`~fuzzynsb.bounds.exhaustion.
         enumerate_banded`: states are a depth window and a band of distances from the
         farthest robot's axis), with bands ``band`` times :math:`d` wide (0, or a number in
-        ``(MIN_BAND, MAX_BAND)``) and ``band_nodes``
-        nodes (a count); once a banded cell runs out of nodes, no further one is tried (lower
-        cells have no fewer points). ``band_nodes = 0`` turns it off.
+        ``(MIN_BAND, MAX_BAND)``) and ``band_nodes`` nodes (a count); once a banded cell runs
+        out of nodes, no further one is tried (lower cells have no fewer points).
+        ``band_nodes = 0`` (or ``band = 0``) turns it off.
 
     Returns
     -------
@@ -312,6 +312,9 @@ def certify_cut_balance(
         ``"proved"`` with ``bound`` :math:`\hat R` the lowest cell's :math:`R_a` (when at least
         one cell was proved); otherwise ``"not-proved"`` with the reason.
     """
+    if band != 0:
+        number(band, key="band", above=MIN_BAND, below=MAX_BAND)
+    integer(band_nodes, key="band_nodes", minimum=0)
     robots = eventual.robots
     if eventual.status != "proved" or eventual.bound is None:
         return CutBalanceCertificate(
@@ -325,9 +328,6 @@ def certify_cut_balance(
     first = ratio  # the widest cell worth trying: the last one proved (lower cells are harder)
     lp = True
     enumerating = False
-    if band != 0:
-        number(band, key="band", above=MIN_BAND, below=MAX_BAND)
-    integer(band_nodes, key="band_nodes", minimum=0)
     banded = not line and band > 0 and band_nodes > 0
     while tries < max_cells:
         step = first

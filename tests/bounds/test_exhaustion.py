@@ -210,6 +210,9 @@ def test_bands_extend_the_bound_off_a_line(wiggly: Design) -> None:
     "kwargs", [{"band": 1e-9}, {"band": -1.0}, {"band": math.inf}, {"band_nodes": -1}]
 )
 def test_band_options_are_validated(wiggly: Design, kwargs: dict[str, float]) -> None:
-    ev = EventualCertificate("proved", 5, Q(16), Q(16))
-    with pytest.raises(ValueError, match="band"):
-        certify_cut_balance(wiggly, ev, **kwargs)  # type: ignore[arg-type]
+    for ev in (
+        EventualCertificate("proved", 5, Q(16), Q(16)),
+        EventualCertificate("not-proved", 5, None, Q(16)),  # refused before anything else
+    ):
+        with pytest.raises(ValueError, match="band"):
+            certify_cut_balance(wiggly, ev, **kwargs)  # type: ignore[arg-type]
