@@ -329,6 +329,7 @@ def certify_cut_balance(
     lp = True
     enumerating = False
     banded = not line and band > 0 and band_nodes > 0
+    h = short_rational(band * d, up=False, digits=4) if banded else _Q(0)
     while tries < max_cells:
         step = first
         proved: Cell | None = None
@@ -343,7 +344,6 @@ def certify_cut_balance(
                     if got.status == "empty":
                         proved = EnumeratedCell(r_lo, r_hi, shape.width, got.nodes)
                     elif banded:
-                        h = short_rational(band * d, up=False, digits=4)
                         got = enumerate_banded(force, robots, shape, h, max_nodes=band_nodes)
                         if got.status == "empty":
                             proved = BandedCell(r_lo, r_hi, shape.width, h, got.nodes)

@@ -19,6 +19,7 @@ import pytest
 from fuzzynsb.bounds.cutbalance import BandedCell, cell_failures
 from fuzzynsb.bounds.cutbalance_search import certify_cut_balance
 from fuzzynsb.bounds.cutmodel import (
+    BandState,
     CellShape,
     band_states,
     banded_pair_bounds,
@@ -38,13 +39,12 @@ def wiggly() -> Design:
 
 
 def _state_of(
-    states: tuple[object, ...], depth: float, lateral: float, width: float, windows: int
+    states: tuple[BandState, ...], depth: float, lateral: float, width: float, windows: int
 ) -> int:
     """The state holding a robot at ``depth`` and distance ``lateral`` from the axis."""
     window = min(int(depth // width) + 1, windows)
     for i, st in enumerate(states):
-        s = st  # BandState
-        if s.window == window and float(s.y_lo) <= lateral <= float(s.y_hi):  # type: ignore[attr-defined]
+        if st.window == window and float(st.y_lo) <= lateral <= float(st.y_hi):
             return i
     raise AssertionError(f"no state for depth {depth}, lateral {lateral}")
 
