@@ -54,6 +54,7 @@ __all__ = [
     "BAND_NODES",
     "CELL_RATIO",
     "MIN_RATIO",
+    "WINDOW_WIDTH",
     "certify_cut_balance",
     "prove_cell",
 ]
@@ -69,6 +70,12 @@ MIN_BAND, MAX_BAND = 0.01, 100.0
 BAND_NODES = 5_000_000
 #: Default smallest cell ratio of :func:`certify_cut_balance` (narrower cells: tighter, slower).
 MIN_RATIO = 1.004
+#: Default smallest window width of :func:`certify_cut_balance`, in units of ``d``.
+WINDOW_WIDTH = 0.1
+#: The smallest window widths :func:`certify_cut_balance` takes lie in
+#: ``(MIN_WINDOW_WIDTH, MAX_WINDOW_WIDTH)``, in units of ``d`` (the windows of a cell number
+#: about ``2 R_b / (width d)``; narrower windows give tighter pair bounds and larger programmes).
+MIN_WINDOW_WIDTH, MAX_WINDOW_WIDTH = 0.01, 100.0
 
 FloatArray = NDArray[np.float64]
 _Q = Fraction
@@ -260,7 +267,7 @@ def certify_cut_balance(
     eventual: EventualCertificate,
     *,
     windows: tuple[int, ...] = (60, 90),
-    min_width: float = 0.1,
+    min_width: float = WINDOW_WIDTH,
     ratio: float = CELL_RATIO,
     min_ratio: float = MIN_RATIO,
     max_cells: int = 120,
@@ -283,7 +290,10 @@ def certify_cut_balance(
         \text{min\_width}\cdot d)`, rounded up to a short rational; the next count is tried
         only when a coarser one fails.
     min_width:
-        Smallest window width, in units of :math:`d`.
+        Smallest window width, in units of :math:`d`: a number in ``(MIN_WINDOW_WIDTH,
+        MAX_WINDOW_WIDTH)``. It binds when :math:`2R_b/\text{count}` is below it, i.e. for
+        swarms a few :math:`d` across, where narrower windows can prove lower cells (measured
+        in ``docs/eventual.rst``), at the cost of larger programmes and more points to exhaust.
     ratio, min_ratio:
         A cell first tries :math:`R_a = R_b/\text{ratio}`; on failure the cell is narrowed
         (square root of its ratio) down to ``min_ratio``, where the search stops.
@@ -312,6 +322,7 @@ def certify_cut_balance(
         ``"proved"`` with ``bound`` :math:`\hat R` the lowest cell's :math:`R_a` (when at least
         one cell was proved); otherwise ``"not-proved"`` with the reason.
     """
+    number(min_width, key="min_width", above=MIN_WINDOW_WIDTH, below=MAX_WINDOW_WIDTH)
     if band != 0:
         number(band, key="band", above=MIN_BAND, below=MAX_BAND)
     integer(band_nodes, key="band_nodes", minimum=0)

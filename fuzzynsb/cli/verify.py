@@ -89,6 +89,15 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         f" (default 5,000,000; 0 turns it off; at most {MAX_BAND_NODES:,})",
     )
     p.add_argument(
+        "--window-width",
+        type=float,
+        default=None,
+        metavar="W",
+        help="with --equilibrium-bound: the narrowest depth window, in units of d, in"
+        " (0.01, 100) (default 0.1; smaller is tighter and slower for swarms a few d across,"
+        " e.g. 0.05)",
+    )
+    p.add_argument(
         "--out", metavar="DIR", help="write reports, certificates and counterexample scenarios"
     )
 
@@ -298,7 +307,14 @@ def _write_folder(
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``fuzzynsb verify``."""
-    from fuzzynsb.bounds.cutbalance_search import BAND_NODES, CELL_RATIO, MIN_RATIO
+    from fuzzynsb.bounds.cutbalance_search import (
+        BAND_NODES,
+        CELL_RATIO,
+        MAX_WINDOW_WIDTH,
+        MIN_RATIO,
+        MIN_WINDOW_WIDTH,
+        WINDOW_WIDTH,
+    )
     from fuzzynsb.theory.verify import DEFAULT_ROBOTS, verify_sizes
 
     rules = Path(args.rules)
@@ -312,6 +328,11 @@ def run(args: argparse.Namespace) -> int:
     band_nodes = BAND_NODES
     if args.band_nodes is not None:
         band_nodes = integer(args.band_nodes, key="--band-nodes", minimum=0, maximum=MAX_BAND_NODES)
+    window_width = WINDOW_WIDTH
+    if args.window_width is not None:
+        window_width = number(
+            args.window_width, key="--window-width", above=MIN_WINDOW_WIDTH, below=MAX_WINDOW_WIDTH
+        )
     seed = integer(args.seed, key="--seed", minimum=0, maximum=MAX_SEED)
     sizes = tuple(args.robots) if args.robots else DEFAULT_ROBOTS
     for n in sizes:
@@ -337,6 +358,7 @@ def run(args: argparse.Namespace) -> int:
         equilibrium_bound=args.equilibrium_bound,
         min_cell_ratio=cell_ratio,
         band_nodes=band_nodes,
+        window_width=window_width,
     ):
         reports.append(rep)
         if args.json:

@@ -39,7 +39,10 @@ from fuzzynsb.bounds.cutbalance import CutBalanceCertificate
 from fuzzynsb.bounds.cutbalance_search import (
     BAND_NODES,
     CELL_RATIO,
+    MAX_WINDOW_WIDTH,
     MIN_RATIO,
+    MIN_WINDOW_WIDTH,
+    WINDOW_WIDTH,
     certify_cut_balance,
 )
 from fuzzynsb.bounds.eventual import EventualCertificate
@@ -348,6 +351,7 @@ def verify_design(
     equilibrium_bound: bool = False,
     min_cell_ratio: float = MIN_RATIO,
     band_nodes: int = BAND_NODES,
+    window_width: float = WINDOW_WIDTH,
     force: tuple[ExactForce, LowerEnvelope | None] | None = None,
 ) -> VerifyReport:
     """Verify the paper's theorem and certify the corrected bound for one ``N``.
@@ -381,6 +385,9 @@ def verify_design(
     band_nodes:
         Node budget of each cell that search tries in the banded model (its ``band_nodes``;
         a count; 0 turns the banded model off).
+    window_width:
+        Smallest window width of that search, in units of ``d`` (its ``min_width``): smaller
+        is tighter and slower for swarms a few ``d`` across.
     force:
         :func:`certified_force` of ``design``, when the caller has it (it is computed
         otherwise; for a centroid design that takes seconds).
@@ -394,6 +401,7 @@ def verify_design(
     positive_number(budget, key="budget")
     number(min_cell_ratio, key="min_cell_ratio", above=1, below=CELL_RATIO)
     integer(band_nodes, key="band_nodes", minimum=0, maximum=MAX_BAND_NODES)
+    number(window_width, key="window_width", above=MIN_WINDOW_WIDTH, below=MAX_WINDOW_WIDTH)
     t0 = time.perf_counter()
     exact, envelope = certified_force(design) if force is None else force
     cert = certify_radius(exact, robots=robots, dim=dim)
@@ -406,7 +414,12 @@ def verify_design(
     equilibria = _equilibria(design, robots, dim, starts=equilibrium_starts, seed=seed)
     cut_balance = (
         certify_cut_balance(
-            exact, eventual, line=dim == 1, min_ratio=min_cell_ratio, band_nodes=band_nodes
+            exact,
+            eventual,
+            line=dim == 1,
+            min_ratio=min_cell_ratio,
+            band_nodes=band_nodes,
+            min_width=window_width,
         )
         if equilibrium_bound
         else None
@@ -522,12 +535,13 @@ def verify_sizes(
     equilibrium_bound: bool = False,
     min_cell_ratio: float = MIN_RATIO,
     band_nodes: int = BAND_NODES,
+    window_width: float = WINDOW_WIDTH,
 ) -> Iterator[VerifyReport]:
     """:func:`verify_design` for each swarm size in turn, as each finishes.
 
     Parameters
     ----------
-    design, dim, seed, counts, equilibrium_bound, min_cell_ratio, band_nodes:
+    design, dim, seed, counts, equilibrium_bound, min_cell_ratio, band_nodes, window_width:
         As for :func:`verify_design`.
     robots:
         The swarm sizes.
@@ -559,6 +573,7 @@ def verify_sizes(
             equilibrium_bound=equilibrium_bound,
             min_cell_ratio=min_cell_ratio,
             band_nodes=band_nodes,
+            window_width=window_width,
             force=force,
         )
         remaining = max(remaining - report.elapsed, 0.0)

@@ -373,3 +373,26 @@ def test_a_solver_that_gives_no_answer_leads_to_the_next(
 def test_enumeration_refuses_too_many_windows(weak: Design) -> None:
     with pytest.raises(ValueError, match="at most 400"):
         enumerate_cell(weak, 5, CellShape(Q(40), Q(50), Q(1, 5)), max_nodes=10)
+
+
+def test_narrower_windows_prove_lower_cells() -> None:
+    """For a swarm a few ``d`` across the smallest window width binds (wiggly, N = 3: the
+    programmes alone prove nothing below a stand-in bound of 8.2 with windows of ``d/10``, and
+    go below 8 with ``d/20``), and every cell of the finer search passes the checker; the
+    widest equilibrium found (7.27) stays below."""
+    wiggly = load_design("examples/wiggly.yaml")
+    ev = _eventual(Q(41, 5), robots=3)
+    coarse = certify_cut_balance(wiggly, ev, enumerate_nodes=0, band_nodes=0)
+    assert coarse.status == "not-proved"
+    got = certify_cut_balance(wiggly, ev, min_width=0.05, enumerate_nodes=0, band_nodes=0)
+    assert got.status == "proved" and got.bound is not None and got.bound < 8
+    assert all(c.width == Q(1, 2) for c in got.cells)
+    assert all(not cell_failures(c, wiggly, 3) for c in got.cells)
+    widest = find_equilibria(wiggly, robots=3, dim=2, starts=4).worst_radius
+    assert widest < got.bound
+
+
+@pytest.mark.parametrize("width", [0.01, 0.0, -1.0, 100.0, math.nan])
+def test_window_width_is_validated(weak: Design, width: float) -> None:
+    with pytest.raises(ValueError, match="min_width"):
+        certify_cut_balance(weak, _eventual(Q(14), robots=3), min_width=width)

@@ -6,6 +6,7 @@ import json
 import math
 from fractions import Fraction
 from pathlib import Path
+from typing import Any
 
 import pytest
 import yaml
@@ -105,6 +106,9 @@ def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
         ["verify", str(EXAMPLES / "paper.yaml"), "--min-cell-ratio", "nan"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--band-nodes", "-1"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--band-nodes", str(10**10)],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--window-width", "0"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--window-width", "100"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--window-width", "inf"],
     ],
 )
 def test_cli_bad_input(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
@@ -304,6 +308,35 @@ def test_band_nodes_help_states_the_default(capsys: pytest.CaptureFixture[str]) 
 
     assert main(["verify", "--help"]) == 0
     assert f"default {BAND_NODES:,};" in " ".join(capsys.readouterr().out.split())
+
+
+def test_window_width_reaches_the_search(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``--window-width`` is the search's ``min_width`` (default: :data:`WINDOW_WIDTH`)."""
+    import fuzzynsb.theory.verify as module
+    from fuzzynsb.bounds.cutbalance_search import WINDOW_WIDTH
+
+    seen: list[float] = []
+    real = module.certify_cut_balance
+
+    def spy(*args: Any, **kwargs: Any) -> Any:
+        seen.append(kwargs["min_width"])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(module, "certify_cut_balance", spy)
+    argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "2", "--json", "--budget", "1"]
+    for extra in ([], ["--window-width", "0.05"]):
+        assert main([*argv, "--equilibrium-bound", *extra]) == 0
+        assert json.loads(capsys.readouterr().out)["equilibrium_bound"] is not None
+    assert seen == [WINDOW_WIDTH, 0.05]
+
+
+def test_window_width_help_states_the_default(capsys: pytest.CaptureFixture[str]) -> None:
+    from fuzzynsb.bounds.cutbalance_search import WINDOW_WIDTH
+
+    assert main(["verify", "--help"]) == 0
+    assert f"(default {WINDOW_WIDTH};" in " ".join(capsys.readouterr().out.split())
 
 
 def test_equilibrium_bound_is_off_by_default(capsys: pytest.CaptureFixture[str]) -> None:
