@@ -262,6 +262,11 @@ def prove_cell(
     return None
 
 
+def _widths(r_hi: float, windows: Sequence[int], floor: float) -> list[float]:
+    """``2 R_b / count`` for each count, at least ``floor``; repeats dropped."""
+    return list(dict.fromkeys(max(2 * r_hi / count, floor) for count in windows))
+
+
 def certify_cut_balance(
     force: ExactForce,
     eventual: EventualCertificate,
@@ -287,13 +292,17 @@ def certify_cut_balance(
         certify_eventual`): every equilibrium keeps to its bound, where the cells start.
     windows:
         How many windows a cell tries, coarsest first: :math:`w = \max(2R_b/\text{count},
-        \text{min\_width}\cdot d)`, rounded up to a short rational; the next count is tried
-        only when a coarser one fails.
+        0.1\,d)` (:data:`WINDOW_WIDTH`), rounded up to a short rational; the next count is
+        tried only when a coarser one fails.
     min_width:
         Smallest window width, in units of :math:`d`: a number in ``(MIN_WINDOW_WIDTH,
-        MAX_WINDOW_WIDTH)``. It binds when :math:`2R_b/\text{count}` is below it, i.e. for
-        swarms a few :math:`d` across, where narrower windows can prove lower cells (measured
-        in ``docs/eventual.rst``), at the cost of larger programmes and more points to exhaust.
+        MAX_WINDOW_WIDTH)``. The windows above are at least :data:`WINDOW_WIDTH` (or
+        ``min_width``, if larger) wide; below the last cell they prove, a smaller ``min_width``
+        lays further cells with the same counts and this floor (only the widths that are
+        narrower). The floor binds when :math:`2R_b/\text{count}` is below it, i.e. for swarms
+        a few :math:`d` across, where narrower windows prove lower cells (measured in
+        ``docs/eventual.rst``) with larger programmes. Exhaustion, after that, keeps the
+        default first width.
     ratio, min_ratio:
         A cell first tries :math:`R_a = R_b/\text{ratio}`; on failure the cell is narrowed
         (square root of its ratio) down to ``min_ratio``, where the search stops.
@@ -338,7 +347,12 @@ def certify_cut_balance(
     tries = 0
     first = ratio  # the widest cell worth trying: the last one proved (lower cells are harder)
     lp = True
-    enumerating = False
+    # phases: the default windows, narrower ones (min_width below the default), exhaustion
+    coarse = max(WINDOW_WIDTH, min_width) * d
+    phases = ["coarse", "fine"] if min_width < WINDOW_WIDTH else ["coarse"]
+    if enumerate_nodes > 0:
+        phases.append("enumerate")
+    phase = 0
     banded = not line and band > 0 and band_nodes > 0
     h = short_rational(band * d, up=False, digits=4) if banded else _Q(0)
     while tries < max_cells:
@@ -346,9 +360,12 @@ def certify_cut_balance(
         proved: Cell | None = None
         while step >= min_ratio and proved is None and tries < max_cells:
             r_lo = short_rational(float(r_hi) / step, up=False, digits=6)
-            for count in windows[:1] if enumerating else windows:
+            widths = _widths(float(r_hi), windows, coarse)
+            if phases[phase] == "fine":  # only the widths the default windows did not try
+                widths = [w for w in _widths(float(r_hi), windows, min_width * d) if w < widths[-1]]
+            enumerating = phases[phase] == "enumerate"
+            for w in widths[:1] if enumerating else widths:
                 tries += 1
-                w = max(float(r_hi) / (count / 2), min_width * d)
                 shape = CellShape(r_lo, r_hi, short_rational(w, up=True, digits=4))
                 if enumerating:
                     got = enumerate_cell(force, robots, shape, line=line, max_nodes=enumerate_nodes)
@@ -363,14 +380,16 @@ def certify_cut_balance(
                 else:
                     kinds = _kinds(shape.windows, lp=lp)
                     proved = prove_cell(force, robots, shape, line=line, kinds=kinds)
-                if proved is not None or w == min_width * d or tries >= max_cells:
+                if proved is not None or tries >= max_cells:
                     break
             if proved is None:
                 step = math.sqrt(step)
         if proved is None:
-            if enumerating or enumerate_nodes <= 0:
+            phase += 1
+            if phase == len(phases):
                 break
-            enumerating, first = True, min(first, math.sqrt(ratio))
+            if phases[phase] == "enumerate":
+                first = min(first, math.sqrt(ratio))
             continue
         if isinstance(proved, CellCertificate) and proved.gram and proved.gram[0]:
             lp = False  # the linear programme no longer suffices
