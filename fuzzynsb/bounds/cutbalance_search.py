@@ -360,9 +360,10 @@ def certify_cut_balance(
         proved: Cell | None = None
         while step >= min_ratio and proved is None and tries < max_cells:
             r_lo = short_rational(float(r_hi) / step, up=False, digits=6)
-            widths = _widths(float(r_hi), windows, coarse)
+            widths = default = _widths(float(r_hi), windows, coarse)
             if phases[phase] == "fine":  # only the widths the default windows did not try
-                widths = [w for w in _widths(float(r_hi), windows, min_width * d) if w < widths[-1]]
+                finer = _widths(float(r_hi), windows, min_width * d)
+                widths = [w for w in finer if w < default[-1]]
             enumerating = phases[phase] == "enumerate"
             for w in widths[:1] if enumerating else widths:
                 tries += 1
