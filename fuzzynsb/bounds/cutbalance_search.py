@@ -57,6 +57,7 @@ __all__ = [
     "WINDOW_WIDTH",
     "certify_cut_balance",
     "prove_cell",
+    "valid_window_width",
 ]
 
 #: Default ratio :math:`R_b/R_a` of the first cell :func:`certify_cut_balance` tries.
@@ -262,6 +263,15 @@ def prove_cell(
     return None
 
 
+def valid_window_width(value: object, *, key: str = "min_width") -> float:
+    """A smallest window width (units of ``d``) in ``(MIN_WINDOW_WIDTH, MAX_WINDOW_WIDTH)``.
+
+    >>> valid_window_width(0.05)
+    0.05
+    """
+    return number(value, key=key, above=MIN_WINDOW_WIDTH, below=MAX_WINDOW_WIDTH)
+
+
 def _widths(r_hi: float, windows: Sequence[int], floor: float) -> list[float]:
     """``2 R_b / count`` for each count, at least ``floor``; repeats dropped."""
     return list(dict.fromkeys(max(2 * r_hi / count, floor) for count in windows))
@@ -331,7 +341,7 @@ def certify_cut_balance(
         ``"proved"`` with ``bound`` :math:`\hat R` the lowest cell's :math:`R_a` (when at least
         one cell was proved); otherwise ``"not-proved"`` with the reason.
     """
-    number(min_width, key="min_width", above=MIN_WINDOW_WIDTH, below=MAX_WINDOW_WIDTH)
+    valid_window_width(min_width)
     if band != 0:
         number(band, key="band", above=MIN_BAND, below=MAX_BAND)
     integer(band_nodes, key="band_nodes", minimum=0)

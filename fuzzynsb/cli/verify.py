@@ -310,10 +310,9 @@ def run(args: argparse.Namespace) -> int:
     from fuzzynsb.bounds.cutbalance_search import (
         BAND_NODES,
         CELL_RATIO,
-        MAX_WINDOW_WIDTH,
         MIN_RATIO,
-        MIN_WINDOW_WIDTH,
         WINDOW_WIDTH,
+        valid_window_width,
     )
     from fuzzynsb.theory.verify import DEFAULT_ROBOTS, verify_sizes
 
@@ -330,9 +329,7 @@ def run(args: argparse.Namespace) -> int:
         band_nodes = integer(args.band_nodes, key="--band-nodes", minimum=0, maximum=MAX_BAND_NODES)
     window_width = WINDOW_WIDTH
     if args.window_width is not None:
-        window_width = number(
-            args.window_width, key="--window-width", above=MIN_WINDOW_WIDTH, below=MAX_WINDOW_WIDTH
-        )
+        window_width = valid_window_width(args.window_width, key="--window-width")
     seed = integer(args.seed, key="--seed", minimum=0, maximum=MAX_SEED)
     sizes = tuple(args.robots) if args.robots else DEFAULT_ROBOTS
     for n in sizes:

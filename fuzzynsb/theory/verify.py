@@ -39,11 +39,10 @@ from fuzzynsb.bounds.cutbalance import CutBalanceCertificate
 from fuzzynsb.bounds.cutbalance_search import (
     BAND_NODES,
     CELL_RATIO,
-    MAX_WINDOW_WIDTH,
     MIN_RATIO,
-    MIN_WINDOW_WIDTH,
     WINDOW_WIDTH,
     certify_cut_balance,
+    valid_window_width,
 )
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.eventual_search import certify_eventual
@@ -401,7 +400,7 @@ def verify_design(
     positive_number(budget, key="budget")
     number(min_cell_ratio, key="min_cell_ratio", above=1, below=CELL_RATIO)
     integer(band_nodes, key="band_nodes", minimum=0, maximum=MAX_BAND_NODES)
-    number(window_width, key="window_width", above=MIN_WINDOW_WIDTH, below=MAX_WINDOW_WIDTH)
+    valid_window_width(window_width, key="window_width")
     t0 = time.perf_counter()
     exact, envelope = certified_force(design) if force is None else force
     cert = certify_radius(exact, robots=robots, dim=dim)
