@@ -11,14 +11,15 @@ README. The eventual theorem holds in every dimension, so its bound depends on `
 Run from the repository root (several minutes for the full table)::
 
     python benchmarks/bench_bracket.py [--designs paper weak] [--robots 2 5 10] [--dims 1 2 3]
-        [--cut-balance] [--window-width 0.05]
+        [--cut-balance] [--window-width 0.05] [--max-windows 125]
 
 With ``--cut-balance`` it also certifies (and re-checks exactly) the cut-balance bound over
 equilibria of ``docs/eventual.rst`` and prints it, the ratio of the smaller certified end to
 the widest equilibrium, and its seconds: in dimension 1 the bound for robots on a line (exact
 pair terms), in dimensions 2 and 3 the projected one (computed once, it holds in every
 dimension). ``--window-width W`` is the search's smallest window width, in units of ``d``
-(``verify --window-width``).
+(``verify --window-width``), ``--max-windows K`` its largest window count
+(``verify --max-windows``).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from pathlib import Path
 
 from fuzzynsb.bounds.check import check_certificate
 from fuzzynsb.bounds.cutbalance import check_cut_balance
-from fuzzynsb.bounds.cutbalance_search import WINDOW_WIDTH, certify_cut_balance
+from fuzzynsb.bounds.cutbalance_search import MAX_WINDOWS, WINDOW_WIDTH, certify_cut_balance
 from fuzzynsb.bounds.eventual_search import certify_eventual
 from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
@@ -62,6 +63,12 @@ def main(argv: list[str] | None = None) -> int:
         default=WINDOW_WIDTH,
         help=f"smallest window width of the cut-balance search, in units of d ({WINDOW_WIDTH})",
     )
+    ap.add_argument(
+        "--max-windows",
+        type=int,
+        default=MAX_WINDOWS,
+        help=f"largest window count of the cut-balance search ({MAX_WINDOWS})",
+    )
     args = ap.parse_args(argv)
     print(
         f"{'design':>10} {'N':>4} {'dim':>3} {'R*':>9} {'eventual':>9} {'start':>6} "
@@ -83,7 +90,13 @@ def main(argv: list[str] | None = None) -> int:
             cuts: dict[bool, tuple[float, float]] = {}
             for line in sorted({dim == 1 for dim in args.dims} if args.cut_balance else ()):
                 t0 = time.perf_counter()
-                cb = certify_cut_balance(force, ev, line=line, min_width=args.window_width)
+                cb = certify_cut_balance(
+                    force,
+                    ev,
+                    line=line,
+                    min_width=args.window_width,
+                    max_windows=args.max_windows,
+                )
                 t_cut = time.perf_counter() - t0
                 ok = cb.bound is not None and check_cut_balance(cb, force, start, ev)
                 cuts[line] = (

@@ -53,10 +53,12 @@ __all__ = [
     "BAND",
     "BAND_NODES",
     "CELL_RATIO",
+    "MAX_WINDOWS",
     "MIN_RATIO",
     "WINDOW_WIDTH",
     "certify_cut_balance",
     "prove_cell",
+    "valid_max_windows",
     "valid_window_width",
 ]
 
@@ -77,6 +79,13 @@ WINDOW_WIDTH = 0.1
 #: ``(MIN_WINDOW_WIDTH, MAX_WINDOW_WIDTH)``, in units of ``d`` (the windows of a cell number
 #: about ``2 R_b / (width d)``; narrower windows give tighter pair bounds and larger programmes).
 MIN_WINDOW_WIDTH, MAX_WINDOW_WIDTH = 0.01, 100.0
+#: Default largest window count of a cell (:func:`certify_cut_balance`): the default counts
+#: are 60 and 90.
+MAX_WINDOWS = 90
+#: The largest window counts :func:`certify_cut_balance` takes lie in
+#: ``[MAX_WINDOWS, WINDOW_LIMIT]`` (a programme of ``K`` windows has a ``K + 1`` square matrix and
+#: about ``K^2/2`` non-negative variables).
+WINDOW_LIMIT = 400
 
 FloatArray = NDArray[np.float64]
 _Q = Fraction
@@ -272,6 +281,18 @@ def valid_window_width(value: object, *, key: str = "min_width") -> float:
     return number(value, key=key, above=MIN_WINDOW_WIDTH, below=MAX_WINDOW_WIDTH)
 
 
+def valid_max_windows(
+    value: object, *, key: str = "max_windows", counts: Sequence[int] = (60, MAX_WINDOWS)
+) -> int:
+    """A largest window count: an integer from the largest of ``counts`` (the window counts
+    a cell tries first) to :data:`WINDOW_LIMIT`.
+
+    >>> valid_max_windows(125)
+    125
+    """
+    return integer(value, key=key, minimum=max(counts), maximum=WINDOW_LIMIT)
+
+
 def _widths(r_hi: float, windows: Sequence[int], floor: float) -> list[float]:
     """``2 R_b / count`` for each count, at least ``floor``; repeats dropped."""
     return list(dict.fromkeys(max(2 * r_hi / count, floor) for count in windows))
@@ -283,6 +304,7 @@ def certify_cut_balance(
     *,
     windows: tuple[int, ...] = (60, 90),
     min_width: float = WINDOW_WIDTH,
+    max_windows: int = MAX_WINDOWS,
     ratio: float = CELL_RATIO,
     min_ratio: float = MIN_RATIO,
     max_cells: int = 120,
@@ -313,6 +335,13 @@ def certify_cut_balance(
         a few :math:`d` across, where narrower windows prove lower cells (measured in
         ``docs/eventual.rst``) with larger programmes. Exhaustion, after that, keeps the
         default first width.
+    max_windows:
+        Largest window count, an integer from the largest of ``windows`` to
+        :data:`WINDOW_LIMIT`: above that largest count, the cells below the last one the
+        default windows prove also try :math:`w = \max(2R_b/\text{max\_windows},\
+        \text{min\_width}\cdot d)`, if that is narrower. This is what makes the windows of a
+        swarm many :math:`d` across narrower (``min_width`` binds for small ones); the
+        programme grows like the square of the count.
     ratio, min_ratio:
         A cell first tries :math:`R_a = R_b/\text{ratio}`; on failure the cell is narrowed
         (square root of its ratio) down to ``min_ratio``, where the search stops.
@@ -342,6 +371,7 @@ def certify_cut_balance(
         one cell was proved); otherwise ``"not-proved"`` with the reason.
     """
     valid_window_width(min_width)
+    valid_max_windows(max_windows, counts=windows)
     if band != 0:
         number(band, key="band", above=MIN_BAND, below=MAX_BAND)
     integer(band_nodes, key="band_nodes", minimum=0)
@@ -359,7 +389,9 @@ def certify_cut_balance(
     lp = True
     # phases: the default windows, narrower ones (min_width below the default), exhaustion
     coarse = max(WINDOW_WIDTH, min_width) * d
-    phases = ["coarse", "fine"] if min_width < WINDOW_WIDTH else ["coarse"]
+    fine_counts = tuple(dict.fromkeys((*windows, max_windows)))
+    finer_exists = min_width < WINDOW_WIDTH or max_windows > max(windows)
+    phases = ["coarse", "fine"] if finer_exists else ["coarse"]
     if enumerate_nodes > 0:
         phases.append("enumerate")
     phase = 0
@@ -372,7 +404,7 @@ def certify_cut_balance(
             r_lo = short_rational(float(r_hi) / step, up=False, digits=6)
             widths = default = _widths(float(r_hi), windows, coarse)
             if phases[phase] == "fine":  # only the widths the default windows did not try
-                finer = _widths(float(r_hi), windows, min_width * d)
+                finer = _widths(float(r_hi), fine_counts, min_width * d)
                 widths = [w for w in finer if w < default[-1]]
             enumerating = phases[phase] == "enumerate"
             for w in widths[:1] if enumerating else widths:

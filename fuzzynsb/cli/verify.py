@@ -98,6 +98,15 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         " e.g. 0.05)",
     )
     p.add_argument(
+        "--max-windows",
+        type=int,
+        default=None,
+        metavar="K",
+        help="with --equilibrium-bound: the most depth windows a cell tries, an integer in"
+        " [90, 400] (default 90; larger is tighter and slower for swarms many d across, e.g."
+        " 125 with --window-width 0.08)",
+    )
+    p.add_argument(
         "--out", metavar="DIR", help="write reports, certificates and counterexample scenarios"
     )
 
@@ -310,8 +319,10 @@ def run(args: argparse.Namespace) -> int:
     from fuzzynsb.bounds.cutbalance_search import (
         BAND_NODES,
         CELL_RATIO,
+        MAX_WINDOWS,
         MIN_RATIO,
         WINDOW_WIDTH,
+        valid_max_windows,
         valid_window_width,
     )
     from fuzzynsb.theory.verify import DEFAULT_ROBOTS, verify_sizes
@@ -330,6 +341,9 @@ def run(args: argparse.Namespace) -> int:
     window_width = WINDOW_WIDTH
     if args.window_width is not None:
         window_width = valid_window_width(args.window_width, key="--window-width")
+    max_windows = MAX_WINDOWS
+    if args.max_windows is not None:
+        max_windows = valid_max_windows(args.max_windows, key="--max-windows")
     seed = integer(args.seed, key="--seed", minimum=0, maximum=MAX_SEED)
     sizes = tuple(args.robots) if args.robots else DEFAULT_ROBOTS
     for n in sizes:
@@ -356,6 +370,7 @@ def run(args: argparse.Namespace) -> int:
         min_cell_ratio=cell_ratio,
         band_nodes=band_nodes,
         window_width=window_width,
+        max_windows=max_windows,
     ):
         reports.append(rep)
         if args.json:

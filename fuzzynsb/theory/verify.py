@@ -39,9 +39,11 @@ from fuzzynsb.bounds.cutbalance import CutBalanceCertificate
 from fuzzynsb.bounds.cutbalance_search import (
     BAND_NODES,
     CELL_RATIO,
+    MAX_WINDOWS,
     MIN_RATIO,
     WINDOW_WIDTH,
     certify_cut_balance,
+    valid_max_windows,
     valid_window_width,
 )
 from fuzzynsb.bounds.eventual import EventualCertificate
@@ -351,6 +353,7 @@ def verify_design(
     min_cell_ratio: float = MIN_RATIO,
     band_nodes: int = BAND_NODES,
     window_width: float = WINDOW_WIDTH,
+    max_windows: int = MAX_WINDOWS,
     force: tuple[ExactForce, LowerEnvelope | None] | None = None,
 ) -> VerifyReport:
     """Verify the paper's theorem and certify the corrected bound for one ``N``.
@@ -387,6 +390,10 @@ def verify_design(
     window_width:
         Smallest window width of that search, in units of ``d`` (its ``min_width``): smaller
         is tighter and slower for swarms a few ``d`` across.
+    max_windows:
+        Largest window count of that search (its ``max_windows``, from
+        :data:`~fuzzynsb.bounds.cutbalance_search.MAX_WINDOWS` to ``WINDOW_LIMIT``): larger
+        is tighter and slower for swarms many ``d`` across.
     force:
         :func:`certified_force` of ``design``, when the caller has it (it is computed
         otherwise; for a centroid design that takes seconds).
@@ -401,6 +408,7 @@ def verify_design(
     number(min_cell_ratio, key="min_cell_ratio", above=1, below=CELL_RATIO)
     integer(band_nodes, key="band_nodes", minimum=0, maximum=MAX_BAND_NODES)
     valid_window_width(window_width, key="window_width")
+    valid_max_windows(max_windows)
     t0 = time.perf_counter()
     exact, envelope = certified_force(design) if force is None else force
     cert = certify_radius(exact, robots=robots, dim=dim)
@@ -419,6 +427,7 @@ def verify_design(
             min_ratio=min_cell_ratio,
             band_nodes=band_nodes,
             min_width=window_width,
+            max_windows=max_windows,
         )
         if equilibrium_bound
         else None
@@ -535,12 +544,15 @@ def verify_sizes(
     min_cell_ratio: float = MIN_RATIO,
     band_nodes: int = BAND_NODES,
     window_width: float = WINDOW_WIDTH,
+    max_windows: int = MAX_WINDOWS,
 ) -> Iterator[VerifyReport]:
     """:func:`verify_design` for each swarm size in turn, as each finishes.
 
     Parameters
     ----------
-    design, dim, seed, counts, equilibrium_bound, min_cell_ratio, band_nodes, window_width:
+    design, dim, seed, counts, equilibrium_bound, min_cell_ratio, band_nodes:
+        As for :func:`verify_design`.
+    window_width, max_windows:
         As for :func:`verify_design`.
     robots:
         The swarm sizes.
@@ -573,6 +585,7 @@ def verify_sizes(
             min_cell_ratio=min_cell_ratio,
             band_nodes=band_nodes,
             window_width=window_width,
+            max_windows=max_windows,
             force=force,
         )
         remaining = max(remaining - report.elapsed, 0.0)

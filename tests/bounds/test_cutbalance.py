@@ -392,6 +392,37 @@ def test_narrower_windows_prove_lower_cells() -> None:
     assert widest < got.bound
 
 
+def test_more_windows_prove_lower_cells() -> None:
+    """For a swarm many window widths across the window count binds: with counts (8, 12) the
+    programmes prove nothing below a stand-in bound of 20 (weak, N = 3); with
+    ``max_windows=24`` the cells below try :math:`2R_b/24`-wide windows and prove a bound
+    below 18, every cell passes the checker, and the widest equilibrium found stays below."""
+    weak = load_design("examples/weak.yaml")
+    ev = _eventual(Q(20), robots=3)
+    opts = {"windows": (8, 12), "enumerate_nodes": 0, "band_nodes": 0}
+    coarse = certify_cut_balance(weak, ev, max_windows=12, **opts)
+    assert coarse.status == "not-proved"
+    got = certify_cut_balance(weak, ev, max_windows=24, **opts)
+    assert got.status == "proved" and got.bound is not None and got.bound < 18
+    for c in got.cells:  # the width is 2 R_b / 24, rounded up to a short rational
+        assert 2 * c.r_hi / 24 <= c.width <= 2 * c.r_hi / 24 * Q(1001, 1000)
+        assert not cell_failures(c, weak, 3)
+    widest = find_equilibria(weak, robots=3, dim=2, starts=4).worst_radius
+    assert widest < got.bound
+
+
+@pytest.mark.parametrize("count", [11, 401, 30.0, True, "90"])
+def test_max_windows_is_validated(weak: Design, count: object) -> None:
+    """An integer from the largest first count (here 12) to ``WINDOW_LIMIT``."""
+    with pytest.raises(ValueError, match="max_windows"):
+        certify_cut_balance(
+            weak,
+            _eventual(Q(14), robots=3),
+            windows=(8, 12),
+            max_windows=count,  # type: ignore[arg-type]
+        )
+
+
 @pytest.mark.parametrize("width", [0.01, 0.0, -1.0, 100.0, math.nan])
 def test_window_width_is_validated(weak: Design, width: float) -> None:
     with pytest.raises(ValueError, match="min_width"):

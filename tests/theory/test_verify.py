@@ -109,6 +109,9 @@ def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
         ["verify", str(EXAMPLES / "paper.yaml"), "--window-width", "0"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--window-width", "100"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--window-width", "inf"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--max-windows", "89"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--max-windows", "401"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--max-windows", "120.5"],
     ],
 )
 def test_cli_bad_input(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
@@ -337,6 +340,36 @@ def test_window_width_help_states_the_default(capsys: pytest.CaptureFixture[str]
 
     assert main(["verify", "--help"]) == 0
     assert f"(default {WINDOW_WIDTH};" in " ".join(capsys.readouterr().out.split())
+
+
+def test_max_windows_reaches_the_search(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``--max-windows`` is the search's ``max_windows`` (default: :data:`MAX_WINDOWS`)."""
+    import fuzzynsb.theory.verify as module
+    from fuzzynsb.bounds.cutbalance_search import MAX_WINDOWS
+
+    seen: list[int] = []
+    real = module.certify_cut_balance
+
+    def spy(*args: Any, **kwargs: Any) -> Any:
+        seen.append(kwargs["max_windows"])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(module, "certify_cut_balance", spy)
+    argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "2", "--json", "--budget", "1"]
+    for extra in ([], ["--max-windows", "120"]):
+        assert main([*argv, "--equilibrium-bound", *extra]) == 0
+        assert json.loads(capsys.readouterr().out)["equilibrium_bound"] is not None
+    assert seen == [MAX_WINDOWS, 120]
+
+
+def test_max_windows_help_states_the_range(capsys: pytest.CaptureFixture[str]) -> None:
+    from fuzzynsb.bounds.cutbalance_search import MAX_WINDOWS, WINDOW_LIMIT
+
+    assert main(["verify", "--help"]) == 0
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert f"[{MAX_WINDOWS}, {WINDOW_LIMIT}] (default {MAX_WINDOWS};" in help_text
 
 
 def test_equilibrium_bound_is_off_by_default(capsys: pytest.CaptureFixture[str]) -> None:
