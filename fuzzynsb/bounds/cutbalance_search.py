@@ -298,6 +298,11 @@ def _widths(r_hi: float, windows: Sequence[int], floor: float) -> list[float]:
     return list(dict.fromkeys(max(2 * r_hi / count, floor) for count in windows))
 
 
+def _width(w: float) -> Fraction:
+    """A cell's window width: ``w`` rounded up to a short rational."""
+    return short_rational(w, up=True, digits=4)
+
+
 def certify_cut_balance(
     force: ExactForce,
     eventual: EventualCertificate,
@@ -405,11 +410,13 @@ def certify_cut_balance(
             widths = default = _widths(float(r_hi), windows, coarse)
             if phases[phase] == "fine":  # only the widths the default windows did not try
                 finer = _widths(float(r_hi), fine_counts, min_width * d)
-                widths = [w for w in finer if w < default[-1]]
+                # compared as the cells get them (a width a hair narrower is the same cell)
+                widest = _width(default[-1])
+                widths = [w for w in finer if _width(w) < widest]
             enumerating = phases[phase] == "enumerate"
             for w in widths[:1] if enumerating else widths:
                 tries += 1
-                shape = CellShape(r_lo, r_hi, short_rational(w, up=True, digits=4))
+                shape = CellShape(r_lo, r_hi, _width(w))
                 if enumerating:
                     got = enumerate_cell(force, robots, shape, line=line, max_nodes=enumerate_nodes)
                     if got.status == "empty":
