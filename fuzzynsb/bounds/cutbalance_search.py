@@ -335,18 +335,18 @@ def certify_cut_balance(
         Smallest window width, in units of :math:`d`: a number in ``(MIN_WINDOW_WIDTH,
         MAX_WINDOW_WIDTH)``. The windows above are at least :data:`WINDOW_WIDTH` (or
         ``min_width``, if larger) wide; below the last cell they prove, a smaller ``min_width``
-        lays further cells with the same counts and this floor (only the widths that are
-        narrower). The floor binds when :math:`2R_b/\text{count}` is below it, i.e. for swarms
-        a few :math:`d` across, where narrower windows prove lower cells (measured in
-        ``docs/eventual.rst``) with larger programmes. Exhaustion, after that, keeps the
-        default first width.
+        lays further cells with the same counts and this floor (only the widths at least 1 %
+        narrower than the default ones). The floor binds when :math:`2R_b/\text{count}` is
+        below it, i.e. for swarms a few :math:`d` across, where narrower windows prove lower
+        cells (measured in ``docs/eventual.rst``) with larger programmes. Exhaustion, after
+        that, keeps the default first width.
     max_windows:
         Largest window count, an integer from the largest of ``windows`` to
         :data:`WINDOW_LIMIT`: above that largest count, the cells below the last one the
         default windows prove also try :math:`w = \max(2R_b/\text{max\_windows},\
-        \text{min\_width}\cdot d)`, if that is narrower. This is what makes the windows of a
-        swarm many :math:`d` across narrower (``min_width`` binds for small ones); the
-        programme grows like the square of the count.
+        \text{min\_width}\cdot d)`, if that is at least 1 % narrower than the default ones.
+        This is what makes the windows of a swarm many :math:`d` across narrower
+        (``min_width`` binds for small ones); the programme grows like the square of the count.
     ratio, min_ratio:
         A cell first tries :math:`R_a = R_b/\text{ratio}`; on failure the cell is narrowed
         (square root of its ratio) down to ``min_ratio``, where the search stops.
@@ -410,9 +410,9 @@ def certify_cut_balance(
             widths = default = _widths(float(r_hi), windows, coarse)
             if phases[phase] == "fine":  # only the widths the default windows did not try
                 finer = _widths(float(r_hi), fine_counts, min_width * d)
-                # compared as the cells get them (a width a hair narrower is the same cell)
-                widest = _width(default[-1])
-                widths = [w for w in finer if _width(w) < widest]
+                # at least 1% narrower than the default ones (a hair narrower proves no more)
+                widest = _width(default[-1]) * _Q(99, 100)
+                widths = [w for w in finer if _width(w) <= widest]
             enumerating = phases[phase] == "enumerate"
             for w in widths[:1] if enumerating else widths:
                 tries += 1
