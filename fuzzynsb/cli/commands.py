@@ -79,11 +79,12 @@ COMMAND_TEXT: dict[str, CommandText] = {
         ),
     ),
     "optimize": CommandText(
-        help="search output centres that minimise the certified radius R*(N) (cvxpy)",
+        help="search output centres that minimise a certified radius (cvxpy)",
         description=(
             "Search the output centres a_k (input sets fixed) that minimise the certified "
-            "farthest-robot radius R*(N) (--objective corrected, default) or the paper's sigma "
-            "(--objective paper, for comparison), under the sign conditions of eq. (4), a "
+            "eventual radius (--objective eventual, default), the certified farthest-robot "
+            "radius R*(N) (--objective corrected) or the paper's sigma (--objective paper, for "
+            "comparison), under the sign conditions of eq. (4), a "
             "monotone F, a force limit, a minimum repulsion and optionally a minimum slope at "
             "0. The result is re-certified by the code path of `fuzzynsb verify`; that is the "
             "number reported. Options may also be given in an `optimize:` section of the rules "
