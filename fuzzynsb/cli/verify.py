@@ -203,6 +203,12 @@ def format_report(report: VerifyReport) -> str:
                 " limsup <= it if the robots stay apart"
             )
             lines.append(f"  bracket bound/equilibrium = {_f(report.bracket_equilibria, 4)}")
+            low = cb.cells[0]  # the lowest cell: where the bound stopped
+            lines.append(
+                f"    lowest cell [{_f(float(low.r_lo), 6)}, {_f(float(low.r_hi), 6)}]: "
+                f"{low.windows} depth windows of width {_f(float(low.width), 4)} (narrower"
+                " ones may go lower: --window-width, --max-windows)"
+            )
         else:
             lines.append(f"  equilibria bound: {cb.status} ({cb.reason})")
     obs = fal.observed

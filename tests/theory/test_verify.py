@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -362,6 +363,22 @@ def test_max_windows_reaches_the_search(
         assert main([*argv, "--equilibrium-bound", *extra]) == 0
         assert json.loads(capsys.readouterr().out)["equilibrium_bound"] is not None
     assert seen == [MAX_WINDOWS, 120]
+
+
+def test_human_report_names_the_lowest_cell(capsys: pytest.CaptureFixture[str]) -> None:
+    """The human report says where the bound stopped: the lowest cell, its window count and
+    width (the count is the ceiling of 2 R_b / w, recomputed here from the printed numbers)."""
+    argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "3", "--budget", "1"]
+    assert main([*argv, "--equilibrium-bound"]) == 0
+    out = capsys.readouterr().out
+    found = re.search(
+        r"lowest cell \[([0-9.]+), ([0-9.]+)\]: (\d+) depth windows of width ([0-9.]+)", out
+    )
+    assert found is not None, out
+    r_lo, r_hi, count, width = (float(x) for x in found.groups())
+    assert 0 < r_lo < r_hi and count == math.ceil(2 * r_hi / width - 1e-9)
+    bound = re.search(r"every equilibrium has max\|e_i\| < ([0-9.]+)", out)
+    assert bound is not None and float(bound.group(1)) == r_lo
 
 
 def test_max_windows_help_states_the_range(capsys: pytest.CaptureFixture[str]) -> None:
