@@ -314,26 +314,39 @@ def test_band_nodes_help_states_the_default(capsys: pytest.CaptureFixture[str]) 
     assert f"default {BAND_NODES:,};" in " ".join(capsys.readouterr().out.split())
 
 
-def test_window_width_reaches_the_search(
-    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+@pytest.mark.parametrize(
+    ("option", "keyword", "default", "value"),
+    [
+        ("--window-width", "min_width", "WINDOW_WIDTH", 0.05),
+        ("--max-windows", "max_windows", "MAX_WINDOWS", 120),
+    ],
+)
+def test_window_options_reach_the_search(
+    option: str,
+    keyword: str,
+    default: str,
+    value: float,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    """``--window-width`` is the search's ``min_width`` (default: :data:`WINDOW_WIDTH`)."""
+    """``--window-width`` is the search's ``min_width`` (default :data:`WINDOW_WIDTH`),
+    ``--max-windows`` its ``max_windows`` (default :data:`MAX_WINDOWS`)."""
+    import fuzzynsb.bounds.cutbalance_search as search
     import fuzzynsb.theory.verify as module
-    from fuzzynsb.bounds.cutbalance_search import WINDOW_WIDTH
 
     seen: list[float] = []
     real = module.certify_cut_balance
 
     def spy(*args: Any, **kwargs: Any) -> Any:
-        seen.append(kwargs["min_width"])
+        seen.append(kwargs[keyword])
         return real(*args, **kwargs)
 
     monkeypatch.setattr(module, "certify_cut_balance", spy)
     argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "2", "--json", "--budget", "1"]
-    for extra in ([], ["--window-width", "0.05"]):
+    for extra in ([], [option, str(value)]):
         assert main([*argv, "--equilibrium-bound", *extra]) == 0
         assert json.loads(capsys.readouterr().out)["equilibrium_bound"] is not None
-    assert seen == [WINDOW_WIDTH, 0.05]
+    assert seen == [getattr(search, default), value]
 
 
 def test_window_width_help_states_the_default(capsys: pytest.CaptureFixture[str]) -> None:
@@ -341,28 +354,6 @@ def test_window_width_help_states_the_default(capsys: pytest.CaptureFixture[str]
 
     assert main(["verify", "--help"]) == 0
     assert f"(default {WINDOW_WIDTH};" in " ".join(capsys.readouterr().out.split())
-
-
-def test_max_windows_reaches_the_search(
-    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """``--max-windows`` is the search's ``max_windows`` (default: :data:`MAX_WINDOWS`)."""
-    import fuzzynsb.theory.verify as module
-    from fuzzynsb.bounds.cutbalance_search import MAX_WINDOWS
-
-    seen: list[int] = []
-    real = module.certify_cut_balance
-
-    def spy(*args: Any, **kwargs: Any) -> Any:
-        seen.append(kwargs["max_windows"])
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(module, "certify_cut_balance", spy)
-    argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "2", "--json", "--budget", "1"]
-    for extra in ([], ["--max-windows", "120"]):
-        assert main([*argv, "--equilibrium-bound", *extra]) == 0
-        assert json.loads(capsys.readouterr().out)["equilibrium_bound"] is not None
-    assert seen == [MAX_WINDOWS, 120]
 
 
 def test_human_report_names_the_lowest_cell(capsys: pytest.CaptureFixture[str]) -> None:
