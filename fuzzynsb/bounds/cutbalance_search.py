@@ -55,6 +55,7 @@ __all__ = [
     "CELL_RATIO",
     "MAX_WINDOWS",
     "MIN_RATIO",
+    "WINDOW_COUNTS",
     "WINDOW_WIDTH",
     "certify_cut_balance",
     "prove_cell",
@@ -79,9 +80,10 @@ WINDOW_WIDTH = 0.1
 #: ``(MIN_WINDOW_WIDTH, MAX_WINDOW_WIDTH)``, in units of ``d`` (the windows of a cell number
 #: about ``2 R_b / (width d)``; narrower windows give tighter pair bounds and larger programmes).
 MIN_WINDOW_WIDTH, MAX_WINDOW_WIDTH = 0.01, 100.0
-#: Default largest window count of a cell (:func:`certify_cut_balance`): the default counts
-#: are 60 and 90.
-MAX_WINDOWS = 90
+#: Default window counts a cell tries, coarsest first (:func:`certify_cut_balance`).
+WINDOW_COUNTS = (60, 90)
+#: Default largest window count of a cell: the largest default count.
+MAX_WINDOWS = WINDOW_COUNTS[-1]
 #: The largest window counts :func:`certify_cut_balance` takes lie in
 #: ``[MAX_WINDOWS, WINDOW_LIMIT]`` (a programme of ``K`` windows has a ``K + 1`` square matrix and
 #: about ``K^2/2`` non-negative variables).
@@ -282,7 +284,7 @@ def valid_window_width(value: object, *, key: str = "min_width") -> float:
 
 
 def valid_max_windows(
-    value: object, *, key: str = "max_windows", counts: Sequence[int] = (60, MAX_WINDOWS)
+    value: object, *, key: str = "max_windows", counts: Sequence[int] = WINDOW_COUNTS
 ) -> int:
     """A largest window count: an integer from the largest of ``counts`` (the window counts
     a cell tries first) to :data:`WINDOW_LIMIT`.
@@ -307,7 +309,7 @@ def certify_cut_balance(
     force: ExactForce,
     eventual: EventualCertificate,
     *,
-    windows: tuple[int, ...] = (60, 90),
+    windows: tuple[int, ...] = WINDOW_COUNTS,
     min_width: float = WINDOW_WIDTH,
     max_windows: int = MAX_WINDOWS,
     ratio: float = CELL_RATIO,
@@ -392,9 +394,10 @@ def certify_cut_balance(
     tries = 0
     first = ratio  # the widest cell worth trying: the last one proved (lower cells are harder)
     lp = True
-    # phases: the default windows, narrower ones (min_width below the default), exhaustion
+    # phases: the default windows, narrower ones (min_width below the default or max_windows
+    # above the largest count), exhaustion
     coarse = max(WINDOW_WIDTH, min_width) * d
-    fine_counts = tuple(dict.fromkeys((*windows, max_windows)))
+    fine_counts = (*windows, max_windows)  # _widths drops the repeats
     finer_exists = min_width < WINDOW_WIDTH or max_windows > max(windows)
     phases = ["coarse", "fine"] if finer_exists else ["coarse"]
     if enumerate_nodes > 0:
