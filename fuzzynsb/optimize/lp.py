@@ -117,7 +117,8 @@ def _margin_lp(
     kappa = cp.Variable(nonneg=True)
     w, ca, cs = model.cert_rows(radius)
     mu: Any = ((n - 1) * alpha + n * kappa) / model.scale
-    cons = [*model.constraints(a), w @ a - ca * alpha - cs * kappa >= 0]
+    # cvxpy's stubs type the comparison of an expression as a numpy array: the list is Any
+    cons: list[Any] = [*model.constraints(a), w @ a - ca * alpha - cs * kappa >= 0]
     if keep is None:
         prob = cp.Problem(cp.Maximize(mu), cons)
     else:

@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import os
 import signal
+import socket
 from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -19,10 +21,45 @@ from tests.sweep.conftest import aggregation, write  # noqa: E402
 from tests.sweep.test_runner import timeless  # noqa: E402
 
 
+#: The port a dask scheduler's HTTP server takes when it is not told otherwise.
+DASK_DEFAULT_HTTP_PORT = 8787
+
+
+@contextmanager
+def default_port_held() -> Iterator[None]:
+    """Hold 127.0.0.1:8787 for the block (as a user's open dashboard would), if it is free."""
+    with socket.socket() as s:
+        try:
+            s.bind(("127.0.0.1", DASK_DEFAULT_HTTP_PORT))
+            s.listen()
+        except OSError:  # already held by another process: the condition holds anyway
+            pass
+        yield
+
+
+def local_cluster(**workers: Any) -> Any:
+    """A scheduler and workers on 127.0.0.1, every port chosen by the system, no dashboard.
+
+    ``dashboard_address=None`` does not turn the scheduler's HTTP server off: it then binds
+    8787. Port 0 lets the system choose, and ``dashboard=False`` keeps the pages off it.
+    """
+    return distributed.LocalCluster(
+        host="127.0.0.1",
+        scheduler_port=0,
+        dashboard_address="127.0.0.1:0",
+        worker_dashboard_address="127.0.0.1:0",
+        scheduler_kwargs={"dashboard": False},
+        **workers,
+    )
+
+
 @pytest.fixture(scope="module")
 def cluster() -> Iterator[Any]:
-    workers = {"n_workers": 2, "threads_per_worker": 1, "processes": True}
-    with distributed.LocalCluster(host="127.0.0.1", dashboard_address=None, **workers) as c:
+    with (
+        default_port_held(),
+        local_cluster(n_workers=2, threads_per_worker=1, processes=True) as c,
+    ):
+        assert c.scheduler.http_server.port != DASK_DEFAULT_HTTP_PORT
         yield c
 
 
