@@ -4,10 +4,11 @@ For each ``N`` (default 10, 30, 100, in 2-D) it times
 :func:`fuzzynsb.theory.equilibria.find_equilibria` with its default count budgets, then the
 simulation search :func:`fuzzynsb.theory.simulation.simulate_starts` (eq. (8) integrated from
 adversarial then random starts until the largest speed is below ``1e-6 d``) with a comparable
-budget: as many runs as the equilibrium search tried seeds, and a wall-clock cap so large
-(``--cap`` s) that normally only the run count stops it. It prints both times, their ratio
-(simulation / equilibria) and the widest radius each found: the equilibrium search's widest
-equilibrium and widest *stable* one, and the simulations' widest converged final state.
+budget: as many runs as the equilibrium search tried seeds (the default steps per run), and a
+wall-clock cap so large (``--cap`` s) that normally only the run count stops it. It prints
+both times, their ratio (simulation / equilibria) and the widest radius each found: the
+equilibrium search's widest equilibrium and widest *stable* one, and the simulations' widest
+converged final state.
 
 Run from the repository root::
 
@@ -22,6 +23,7 @@ import time
 from pathlib import Path
 
 from fuzzynsb.fuzzy.design import load_design
+from fuzzynsb.theory.counts import Counts
 from fuzzynsb.theory.equilibria import find_equilibria
 from fuzzynsb.theory.results import SearchBudget
 from fuzzynsb.theory.simulation import simulate_starts
@@ -55,9 +57,8 @@ def main(argv: list[str] | None = None) -> int:
             design,
             n,
             args.dim,
-            budget=SearchBudget(args.cap, seed=args.seed),
-            max_runs=res.starts,
-        )
+            budget=SearchBudget(Counts(runs=res.starts), seed=args.seed, seconds=args.cap),
+        ).observations
         t_sim = time.perf_counter() - t0
         converged = [o for o in obs if o.converged]
         r_sim = max((o.final["max_radius"] for o in converged), default=math.nan)

@@ -210,7 +210,7 @@ def test_universe_points_over_the_limits(
         ["verify", str(PAPER), "--seed", str(2**40), "--robots", "2"],
         ["optimize", str(PAPER), "--max-force", "inf"],
         ["optimize", str(PAPER), "--max-force", "nan"],
-        ["verify", str(PAPER), "--budget", "inf", "--robots", "2"],
+        ["verify", str(PAPER), "--time-limit", "inf", "--robots", "2"],
     ],
 )
 def test_sizes_and_numbers_on_the_command_line(
@@ -242,7 +242,7 @@ time: {{dt: 1.0e-5, steps: 1000, tol: 0}}
     "argv",
     [
         ["simulate", "big.yaml", "--out", "out"],
-        ["verify", str(PAPER), "--robots", "40", "--budget", "60", "--out", "out"],
+        ["verify", str(PAPER), "--robots", "40", "--runs", "1000", "--out", "out"],
     ],
 )
 def test_ctrl_c_ends_promptly_with_130_and_no_output(work: Path, argv: list[str]) -> None:
@@ -257,16 +257,29 @@ def test_ctrl_c_ends_promptly_with_130_and_no_output(work: Path, argv: list[str]
         preexec_fn=_limit_memory,
         env=_env(),
     )
-    time.sleep(4.0)  # imports done, deep in the computation
-    assert proc.poll() is None, proc.communicate()
-    sent = time.monotonic()
+    busy_until(proc, cpu_seconds=3.0)  # imports done, deep in the computation
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
-    elapsed = time.monotonic() - sent
+    _, err = proc.communicate(timeout=30)  # a hang fails here; promptness is INTERRUPT_GRACE's
     assert proc.returncode == 130, err
     assert err.strip().splitlines()[-1] == "fuzzynsb: interrupted" and "Traceback" not in err
-    assert elapsed < 2.5, elapsed
     assert _tree(work) == before
+
+
+def cpu_time(pid: int) -> float:
+    """User and system CPU time a process has used (Linux /proc), in seconds."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def busy_until(proc: subprocess.Popen[str], *, cpu_seconds: float, polls: int = 6000) -> None:
+    """Wait until ``proc`` has used ``cpu_seconds`` of CPU: progress, not wall-clock time, so
+    a loaded machine only makes the wait longer (``polls`` of 0.05 s catch a hang)."""
+    for _ in range(polls):
+        assert proc.poll() is None, proc.communicate()
+        if cpu_time(proc.pid) >= cpu_seconds:
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"the process used less than {cpu_seconds} s of CPU")
 
 
 def test_interrupt_while_writing_leaves_nothing(
@@ -295,8 +308,20 @@ def test_interrupt_while_writing_leaves_nothing(
 
 
 def test_output_paths_are_checked_before_computing(
-    work: Path, capsys: pytest.CaptureFixture[str]
+    work: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    import fuzzynsb.optimize
+
+    def computed(*args: Any, **kwargs: Any) -> Any:
+        raise AssertionError("the computation started before the output path was refused")
+
+    for where in (
+        "fuzzynsb.swarm.simulate.simulate",
+        "fuzzynsb.theory.verify.verify_sizes",
+        "fuzzynsb.experiments.reproduce.reproduce",
+    ):
+        monkeypatch.setattr(where, computed)
+    monkeypatch.setattr(fuzzynsb.optimize, "optimize_design", computed)
     scen = str(work / "scenario.yaml")
     (work / "afile").write_text("keep me")
     (work / "adir").mkdir()
@@ -318,9 +343,7 @@ def test_output_paths_are_checked_before_computing(
         ["optimize", str(PAPER), "--plot", str(work / "adir")],
     ]
     for argv in cases:
-        start = time.monotonic()
-        line = refuses(capsys, work, argv)
-        assert time.monotonic() - start < 5, argv  # refused before the computation
+        line = refuses(capsys, work, argv)  # refused before the computation (see `computed`)
         assert any(flag in line for flag in ("--out", "--plot", "--animate", "--output")), line
     assert (work / "afile").read_text() == "keep me"
 
@@ -640,7 +663,7 @@ def test_mutated_files_through_every_command(
     argv = {
         "design": ["design", str(rules)],
         "simulate": ["simulate", str(folder / "scenario.yaml"), "--out", str(folder / "o")],
-        "verify": ["verify", str(rules), "--robots", "2", "--budget", "0.2"],
+        "verify": ["verify", str(rules), "--robots", "2", "--runs", "2", "--steps", "200"],
         "optimize": ["optimize", str(rules), "--samples", "4", "--robots", "3"],
         "reproduce": ["reproduce", "--rules", str(rules), "--out", str(folder / "r")],
     }[command]

@@ -8,8 +8,8 @@ from types import ModuleType
 
 import pytest
 
+from fuzzynsb.theory.counts import Counts
 from fuzzynsb.theory.lemmas import LEMMAS
-from fuzzynsb.theory.results import Counts
 
 ROOT = Path(__file__).resolve().parent.parent
 PROOFS = sorted((ROOT / "proofs").glob("lemma_*.py"))

@@ -29,8 +29,9 @@ from fuzzynsb.fuzzy.design import build_design, load_design
 from fuzzynsb.fuzzy.rules import partition_spec
 from fuzzynsb.fuzzy.strategies import DESIGN_KINDS, designs
 from fuzzynsb.swarm.dynamics import aggregate, aggregation_velocity
+from fuzzynsb.theory.counts import Counts
 from fuzzynsb.theory.falsify import falsify_paper
-from fuzzynsb.theory.results import Counts, SearchBudget
+from fuzzynsb.theory.results import SearchBudget
 from fuzzynsb.theory.simulation import simulation_dt
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -277,9 +278,7 @@ def test_vdot_identity_vs_finite_difference(design: Any, robots: int, dim: int, 
 def test_paper_sigma_falsified_at_30() -> None:
     """Regression test of the erratum: the engine itself finds the counterexample."""
     design = load_design(EXAMPLES / "paper.yaml")
-    res = falsify_paper(
-        design, 30, 2, budget=SearchBudget(30.0, seed=0, counts=Counts(100, 6, 1000, 1))
-    )
+    res = falsify_paper(design, 30, 2, budget=SearchBudget(Counts(100, 6, 1000, 1), seed=0))
     sigma = math.sqrt(1.0 * 10.0**2 / (2 * 30 * 0.02))
     for name in ("sum_sq", "max_radius", "diameter"):
         cx = res.readings[name].counterexample

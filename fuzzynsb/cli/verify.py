@@ -5,9 +5,11 @@ not-proved), the paper's :math:`\\sigma` with its verdict under each reading and
 counterexample found, the certified corrected bound with its status and certificate summary,
 the worst radius observed in the budget and the tightness ``R*/observed``.
 
-Without ``--robots`` a table over N = 2, 5, 10, 20, 30, 50, 100 is computed; ``--budget`` is
-then the *total* search time, shared over the sizes in proportion to :math:`\\sqrt N` (time a
-small N does not use passes to the larger ones). With ``--robots N`` it is the time for that N.
+Without ``--robots`` a table over N = 2, 5, 10, 20, 30, 50, 100 is computed. The
+falsification search stops on counts (``--evaluations``, ``--runs``, ``--steps``,
+``--continued``, the fields of :class:`~fuzzynsb.theory.results.Counts`), the same for each N,
+so a command prints the same report on any machine; ``--time-limit SECONDS`` is an optional
+wall-clock cap per N, and a search it cuts short says so in the report and the JSON.
 
 ``--json`` prints one JSON object per N (one per line). ``--out DIR`` writes, atomically, for
 each N: ``N<k>/report.json``, ``N<k>/certificate.json`` and one
@@ -35,8 +37,15 @@ from fuzzynsb.cli.commands import add_command
 from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design, scenario_distance
 from fuzzynsb.io.atomic import check_output, outputs
 from fuzzynsb.io.jsontext import json_text
-from fuzzynsb.io.limits import MAX_BAND_NODES, MAX_SEED, MAX_VERIFY_ROBOTS, check_count
+from fuzzynsb.io.limits import (
+    MAX_BAND_NODES,
+    MAX_COUNTS,
+    MAX_SEED,
+    MAX_VERIFY_ROBOTS,
+    check_count,
+)
 from fuzzynsb.io.validate import dimension, integer, number, positive_number, robot_count
+from fuzzynsb.theory.counts import DEFAULT_COUNTS, DEFAULT_COUNTS_UP_TO
 
 if TYPE_CHECKING:  # the engine loads sympy and scipy: only when ``verify`` runs
     from fuzzynsb.fuzzy.design import Design
@@ -58,14 +67,52 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="swarm size (repeatable; default: the table N = 2, 5, 10, 20, 30, 50, 100)",
     )
     p.add_argument("--dim", type=int, default=2, help="dimension n in 1..3 (default 2)")
-    p.add_argument(
-        "--budget",
-        type=float,
-        default=30.0,
-        metavar="SECONDS",
-        help="falsification search time: per N with --robots, in total for the table (default 30)",
+    search = p.add_argument_group(
+        "falsification search",
+        "The search for counterexamples to the paper's sigma stops on counts, so the same"
+        " command gives the same report on any machine; the counts hold for each N.",
     )
-    p.add_argument("--seed", type=int, default=0, help="random seed of the search (default 0)")
+    defaults = DEFAULT_COUNTS
+    fewer = f" (default {{}}; fewer above N = {DEFAULT_COUNTS_UP_TO}, docs/cli.rst)"
+    search.add_argument(
+        "--evaluations",
+        type=int,
+        default=None,
+        metavar="K",
+        help="V' evaluations of the Lyapunov search" + fewer.format(defaults.evaluations),
+    )
+    search.add_argument(
+        "--runs",
+        type=int,
+        default=None,
+        metavar="K",
+        help="simulations from adversarial then random starts" + fewer.format(defaults.runs),
+    )
+    search.add_argument(
+        "--steps",
+        type=int,
+        default=None,
+        metavar="K",
+        help="Euler steps of one simulation piece" + fewer.format(f"{defaults.steps:,}"),
+    )
+    search.add_argument(
+        "--continued",
+        type=int,
+        default=None,
+        metavar="K",
+        help="pieces an unsettled adversarial start may take in all"
+        + fewer.format(defaults.continued),
+    )
+    search.add_argument(
+        "--time-limit",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="an optional wall-clock cap on the search of each N (default none); when it"
+        " ends a search before its counts the report says so, and the verdicts then depend"
+        " on the machine",
+    )
+    search.add_argument("--seed", type=int, default=0, help="random seed of the search (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object per N")
     p.add_argument(
         "--equilibrium-bound",
@@ -219,6 +266,16 @@ def format_report(report: VerifyReport) -> str:
         f"{_f(obs['diameter'], 5)}"
     )
     lines.append(f"  tightness R*/observed = {_f(report.tightness, 4)}")
+    c = fal.counts
+    lines.append(
+        f"  search: {c.evaluations} V' evaluations, {c.runs} runs of {c.steps:,} steps"
+        f" (up to {c.continued} pieces), seed {fal.seed}"
+    )
+    if fal.stopped == "time-limit":
+        lines.append(
+            f"  WARNING: the search was cut short by --time-limit {_f(fal.time_limit)} s before"
+            " its counts ran out: its verdicts rest on fewer runs, and depend on the machine"
+        )
     if not report.consistent:
         lines.append("  WARNING: a converged run ended outside the certified bound")
     return "\n".join(lines)
@@ -320,6 +377,15 @@ def _write_folder(
     return written
 
 
+def _counts(args: argparse.Namespace) -> dict[str, int]:
+    """The counts given by ``--evaluations``, ``--runs``, ``--steps``, ``--continued``."""
+    return {
+        name: integer(getattr(args, name), key=f"--{name}", minimum=1, maximum=limit)
+        for name, limit in MAX_COUNTS.items()
+        if getattr(args, name) is not None
+    }
+
+
 def run(args: argparse.Namespace) -> int:
     """Execute ``fuzzynsb verify``."""
     from fuzzynsb.bounds.cutbalance_search import (
@@ -337,7 +403,10 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         check_output(args.out, key="--out", kind="folder")
     dim = dimension(args.dim, key="--dim")
-    budget = positive_number(args.budget, key="--budget")
+    counts = _counts(args)
+    time_limit = None
+    if args.time_limit is not None:
+        time_limit = positive_number(args.time_limit, key="--time-limit")
     cell_ratio = MIN_RATIO
     if args.min_cell_ratio is not None:
         cell_ratio = number(args.min_cell_ratio, key="--min-cell-ratio", above=1, below=CELL_RATIO)
@@ -369,9 +438,9 @@ def run(args: argparse.Namespace) -> int:
         design,
         sizes,
         dim,
-        budget=budget,
-        shared=table,
+        counts=counts,
         seed=seed,
+        time_limit=time_limit,
         equilibrium_bound=args.equilibrium_bound,
         min_cell_ratio=cell_ratio,
         band_nodes=band_nodes,

@@ -25,13 +25,16 @@ fuzzynsb.errors.LimitError: output.points: 1000000000 points is over the limit o
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
+from types import MappingProxyType
 from typing import Final
 
 from fuzzynsb.errors import LimitError
 
 __all__ = [
     "MAX_BAND_NODES",
+    "MAX_COUNTS",
     "MAX_DOCUMENT_BYTES",
     "MAX_DOCUMENT_DEPTH",
     "MAX_DOCUMENT_NODES",
@@ -74,6 +77,12 @@ MAX_MAGNITUDE: Final = 10**15
 MAX_BAND_NODES: Final = 10**9
 #: Largest random seed (numpy's seeds are 0 .. 2**32 - 1 for the legacy generator).
 MAX_SEED: Final = 2**32 - 1
+#: Largest count of each kind a falsification search may be given (``verify --evaluations``,
+#: ``--runs``, ``--steps``, ``--continued``, a sweep's ``counts:``): a run of ``steps`` Euler
+#: steps of N robots costs ``steps * N**2 / 2`` pair interactions.
+MAX_COUNTS: Final[Mapping[str, int]] = MappingProxyType(
+    {"evaluations": 10**7, "runs": 10**5, "steps": 10**8, "continued": 10**4}
+)
 
 _GIB = 2**30
 

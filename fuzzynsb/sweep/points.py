@@ -29,7 +29,7 @@ from fuzzynsb import __version__
 from fuzzynsb.errors import InputError
 from fuzzynsb.io.yamldoc import load_yaml
 from fuzzynsb.sweep.spec import Axis, SweepSpec
-from fuzzynsb.theory.results import Counts
+from fuzzynsb.theory.counts import Counts
 
 __all__ = ["DEFAULT_ROBOTS", "PointJob", "content_hash", "design_text", "expand"]
 

@@ -43,7 +43,7 @@ from fuzzynsb.fuzzy.rules import TOP_KEYS as RULES_KEYS
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, load_yaml
 from fuzzynsb.swarm.overrides import apply_overrides, parse_override
-from fuzzynsb.theory.results import Counts
+from fuzzynsb.theory.counts import Counts
 
 __all__ = [
     "SCENARIO_KEYS",

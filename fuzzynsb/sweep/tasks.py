@@ -147,9 +147,9 @@ def _verify(job: PointJob) -> dict[str, Any]:
         design,
         int(job.robots or 0),
         int(job.dim or 2),
-        budget=job.budget,
-        seed=int(job.seed or 0),
         counts=job.counts,
+        seed=int(job.seed or 0),
+        time_limit=job.budget if job.counts is None else None,
     )
     cert = rep.certificate
     eq = rep.equilibria

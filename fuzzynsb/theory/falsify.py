@@ -1,7 +1,7 @@
 """Falsification engine for the paper's radius :math:`\\sigma` (:mod:`fuzzynsb.theory.paper`).
 
-Within a budget (wall-clock seconds, or :class:`~fuzzynsb.theory.results.Counts`) and from a
-seed, two searches look for counterexamples:
+Within a count budget (:class:`~fuzzynsb.theory.results.Counts`: the same answer on any
+machine) and from a seed, two searches look for counterexamples:
 
 (a) **Lyapunov search** (:func:`fuzzynsb.theory.lyapunov.search_vdot`) -- configurations with
     :math:`\\sum_i\\lVert e_i\\rVert^2 > \\sigma^2` and :math:`\\dot V \\ge 0`, contradicting
@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynsb.io.validate import dimension, robot_count
+from fuzzynsb.theory.counts import default_counts
 from fuzzynsb.theory.lyapunov import search_vdot
 from fuzzynsb.theory.paper import READINGS, DesignLike, Reading, paper_bound, reading_limit
 from fuzzynsb.theory.results import (
@@ -43,15 +44,13 @@ from fuzzynsb.theory.simulation import simulate_starts
 
 __all__ = ["falsify_paper"]
 
-_BUDGET = SearchBudget(30.0)
-
 
 def falsify_paper(
     design: DesignLike,
     robots: int,
     dim: int = 2,
     *,
-    budget: SearchBudget = _BUDGET,
+    budget: SearchBudget | None = None,
     vdot_share: float = 0.25,
     max_runs: int | None = None,
 ) -> FalsificationResult:
@@ -64,12 +63,15 @@ def falsify_paper(
     robots, dim:
         ``N >= 2`` and ``n`` in 1..3.
     budget:
-        What both searches together may spend (seconds, or counts of evaluations, runs and
-        steps, so that the result does not depend on the machine's speed or load), and the
-        random seed. The start shapes are tried in a fixed order, so a larger budget only
-        adds runs.
+        What both searches may spend: counts of evaluations (a), runs and steps (b), so that
+        the result does not depend on the machine's speed or load; the random seed; and an
+        optional wall-clock cap over both (default: the counts of
+        :func:`~fuzzynsb.theory.counts.default_counts` for ``robots``, seed 0, no cap). The
+        start shapes are tried in a fixed order, so larger counts only add configurations and
+        runs.
     vdot_share:
-        Fraction of the budget for the Lyapunov search (a).
+        Fraction of the optional wall-clock cap for the Lyapunov search (a); (b) has the
+        rest.
     max_runs:
         Cap on the number of simulations (b).
 
@@ -81,22 +83,31 @@ def falsify_paper(
     """
     robot_count(robots)
     dimension(dim)
+    if budget is None:
+        budget = SearchBudget(default_counts(robots))
     t0 = time.perf_counter()
     sigma = paper_bound(design, robots).sigma
-    seconds = budget.seconds
-    vs = search_vdot(design, robots, dim, budget=replace(budget, seconds=vdot_share * seconds))
-    extra: tuple[tuple[str, NDArray[np.float64]], ...] = ()
-    if vs.counterexample is not None:
-        extra = (("vdot-counterexample", np.asarray(vs.counterexample.positions)),)
-    remaining = max(seconds - (time.perf_counter() - t0), 0.05 * seconds)
-    obs = simulate_starts(
+    cap = budget.seconds
+    vs = search_vdot(
         design,
         robots,
         dim,
-        budget=replace(budget, seconds=remaining),
+        budget=replace(budget, seconds=None if cap is None else vdot_share * cap),
+    )
+    extra: tuple[tuple[str, NDArray[np.float64]], ...] = ()
+    if vs.counterexample is not None:
+        extra = (("vdot-counterexample", np.asarray(vs.counterexample.positions)),)
+    if cap is not None:  # what (a) left, and at least 5% of the cap
+        cap = max(cap - (time.perf_counter() - t0), 0.05 * cap)
+    sims = simulate_starts(
+        design,
+        robots,
+        dim,
+        budget=replace(budget, seconds=cap),
         extra_starts=extra,
         max_runs=max_runs,
     )
+    obs = sims.observations
     converged = [o for o in obs if o.converged]
     observed = {
         name: (max(o.final[name] for o in converged) if converged else math.nan)
@@ -143,7 +154,6 @@ def falsify_paper(
         dim=dim,
         sigma=sigma,
         seed=budget.seed,
-        budget=seconds,
         status=status,
         readings=verdicts,
         vdot_search=vs,
@@ -151,4 +161,6 @@ def falsify_paper(
         observed=observed,
         elapsed=time.perf_counter() - t0,
         counts=budget.counts,
+        time_limit=budget.seconds,
+        stopped="time-limit" if "time-limit" in (vs.stopped, sims.stopped) else "counts",
     )

@@ -29,9 +29,10 @@ from fuzzynsb.bounds.recheck import CertificateRecheck, recheck_certificate
 from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
 from fuzzynsb.fuzzy.design import Design, load_design
 from fuzzynsb.theory import symbolic
+from fuzzynsb.theory.counts import DEFAULT_COUNTS, Counts
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.paper import paper_constants
-from fuzzynsb.theory.results import Counterexample, Counts, FalsificationResult, SearchBudget
+from fuzzynsb.theory.results import Counterexample, FalsificationResult, SearchBudget
 
 __all__ = [
     "LEMMAS",
@@ -63,10 +64,9 @@ class LemmaContext:
         A :class:`fuzzynsb.fuzzy.design.Design`.
     robots, dim:
         ``N`` and ``n``.
-    budget, seed:
-        For checks that search (the falsification engine).
-    counts:
-        A count budget for the search instead of ``budget`` seconds.
+    counts, seed, time_limit:
+        For checks that search (the falsification engine): its count budget, its seed and an
+        optional wall-clock cap in seconds (:class:`~fuzzynsb.theory.results.SearchBudget`).
     falsification:
         A precomputed :class:`fuzzynsb.theory.results.FalsificationResult` (else computed on
         demand).
@@ -85,13 +85,13 @@ class LemmaContext:
     design: Design
     robots: int = 30
     dim: int = 2
-    budget: float = 5.0
     seed: int = 0
     falsification: FalsificationResult | None = None
     certificate: RadiusCertificate | None = None
     checked: bool | None = None
     recheck: CertificateRecheck | None = None
-    counts: Counts | None = None
+    counts: Counts = DEFAULT_COUNTS
+    time_limit: float | None = None
     force: ExactForce | None = None
 
     @property
@@ -233,7 +233,7 @@ def _check_eq18(ctx: LemmaContext) -> CheckResult:
 def _falsification(ctx: LemmaContext) -> FalsificationResult:
     if ctx.falsification is not None:
         return ctx.falsification
-    search = SearchBudget(ctx.budget, ctx.seed, ctx.counts)
+    search = SearchBudget(ctx.counts, ctx.seed, ctx.time_limit)
     return falsify_paper(ctx.design, ctx.robots, ctx.dim, budget=search)
 
 
@@ -417,7 +417,7 @@ def run_lemmas(ctx: LemmaContext, names: tuple[str, ...] | None = None) -> tuple
 
 
 def obligation(name: str) -> tuple[Lemma, Callable[..., LemmaResult]]:
-    """The lemma ``name`` and a ``check(design, *, budget=3.0, **context)`` that runs it.
+    """The lemma ``name`` and a ``check(design, **context)`` that runs it.
 
     ``context`` holds further :class:`LemmaContext` fields (``robots``, ``dim``, ``seed``,
     ``counts``, ...), with that class's defaults. This is what each module in ``proofs/``
@@ -425,9 +425,9 @@ def obligation(name: str) -> tuple[Lemma, Callable[..., LemmaResult]]:
     """
     lemma = get_lemma(name)
 
-    def check(design: Design, *, budget: float = 3.0, **context: Any) -> LemmaResult:
+    def check(design: Design, **context: Any) -> LemmaResult:
         """Run the obligation for ``design``."""
-        return run_lemma(lemma, LemmaContext(design, budget=budget, **context))
+        return run_lemma(lemma, LemmaContext(design, **context))
 
     return lemma, check
 

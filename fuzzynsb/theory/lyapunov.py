@@ -4,8 +4,9 @@ Random configurations of several shapes (:func:`fuzzynsb.theory.simulation.start
 are scored by :math:`\\dot V` (:func:`fuzzynsb.theory.paper.vdot`), then the best are improved
 by local optimisation (L-BFGS-B, scipy) with the constraint
 :math:`\\sum\\lVert e_i\\rVert^2 \\ge \\kappa\\sigma^2` built in by rescaling. The budget
-(:class:`~fuzzynsb.theory.results.SearchBudget`) is seconds, or a number of evaluations
-(:class:`~fuzzynsb.theory.results.Counts`).
+(:class:`~fuzzynsb.theory.results.SearchBudget`) is a number of evaluations
+(:class:`~fuzzynsb.theory.results.Counts`), so the search gives the same answer on any machine;
+an optional wall-clock cap can end it sooner, and the result then says so.
 """
 
 from __future__ import annotations
@@ -18,16 +19,19 @@ from numpy.typing import NDArray
 
 from fuzzynsb.io.validate import dimension, robot_count
 from fuzzynsb.theory.paper import DesignLike, offsets, paper_bound, readings, sum_sq, vdot
-from fuzzynsb.theory.results import Counterexample, SearchBudget, VdotSearch, positions_tuple
+from fuzzynsb.theory.results import (
+    Counterexample,
+    SearchBudget,
+    StopReason,
+    VdotSearch,
+    positions_tuple,
+)
 from fuzzynsb.theory.simulation import simulation_dt, start_configurations
 
 __all__ = ["search_vdot"]
 
-#: The default budget of :func:`search_vdot`: five seconds, seed 0.
-_BUDGET = SearchBudget(5.0)
-
-#: Swarms above this size need only 6 random configurations within the time budget.
-_LARGE = 2000
+#: The default budget of :func:`search_vdot`: the default counts, seed 0, no time cap.
+_BUDGET = SearchBudget()
 
 
 def _scaled(x: NDArray[np.float64], floor: float) -> NDArray[np.float64]:
@@ -65,9 +69,9 @@ def search_vdot(
     robots, dim:
         ``N >= 2`` and ``n``.
     budget:
-        Seconds (default 5) or, with ``budget.counts``, ``counts.evaluations`` evaluations
-        of :math:`\\dot V` (then the search never reads the clock, so its answer does not
-        depend on the machine's load); and the seed.
+        ``budget.counts.evaluations`` evaluations of :math:`\\dot V` (30% on random
+        configurations, at least 20 or all of them, the rest on local optimisation from the
+        best of them), the seed, and an optional wall-clock cap ``budget.seconds``.
     kappa:
         Safety factor > 1 on the constraint, so a counterexample is strict.
     vdot_margin:
@@ -81,8 +85,9 @@ def search_vdot(
     from scipy.optimize import minimize
 
     t0 = time.perf_counter()
-    seconds, counts = budget.seconds, budget.counts
-    max_evaluations = None if counts is None else counts.evaluations
+    max_evaluations = budget.counts.evaluations
+    deadline = budget.deadline(t0)
+    stopped: StopReason = "counts"
     rng = np.random.default_rng([budget.seed, robots, dim, 1])
     bound = paper_bound(design, robots)
     sigma = bound.sigma
@@ -107,18 +112,17 @@ def search_vdot(
         if v > best_v:
             best_v, best_p, best_label = v, _scaled(x, floor), label
 
-    def spent(share: float) -> bool:
-        if max_evaluations is not None:
-            return evals >= share * max_evaluations
-        return time.perf_counter() - t0 >= share * seconds
+    def out_of_time() -> bool:
+        nonlocal stopped
+        if budget.seconds is not None and time.perf_counter() >= deadline:
+            stopped = "time-limit"
+        return stopped == "time-limit"
 
-    # random phase: ~30% of the budget
+    # random phase: 30% of the evaluations, at least 20 configurations (all of them when the
+    # budget is smaller: a large swarm's default)
     gen = start_configurations(robots, dim, d, rng)
     scales = [0.02, 0.1, 0.3, 1.0, 3.0]
-    # at least 20 random configurations; for a large swarm on a time budget, each start shape
-    # of start_configurations once
-    least = 20 if max_evaluations is not None or robots <= _LARGE else 6
-    while not spent(0.3) or evals < least:
+    while evals < max(0.3 * max_evaluations, min(20, max_evaluations)) and not out_of_time():
         label, x = next(gen)
         x = x * scales[evals % len(scales)]
         v = score(x)
@@ -129,30 +133,19 @@ def search_vdot(
     pool.sort(key=lambda t: -t[0])
     # local phase, only when random search found nothing
     for _v0, label, x0 in pool[:20] if not best_v > vdot_margin else []:
-        if spent(1.0):
-            break
         # the first finite-difference gradient alone costs x0.size + 1 evaluations
-        if max_evaluations is None:
-            per_eval = (time.perf_counter() - t0) / max(evals, 1)
-            if per_eval * (x0.size + 1) > seconds - (time.perf_counter() - t0):
-                break
-        elif x0.size + 1 > max_evaluations - evals:
+        if evals >= max_evaluations or x0.size + 1 > max_evaluations - evals or out_of_time():
             break
         shape = x0.shape
 
         def fun(z: NDArray[np.float64], shape: tuple[int, ...] = shape) -> float:
             return -score(z.reshape(shape))
 
-        if max_evaluations is None:
-            short = seconds - (time.perf_counter() - t0) <= 1
-            maxfun = 4000
-        else:
-            short, maxfun = False, max(min(4000, max_evaluations - evals), 1)
         res = minimize(
             fun,
             x0.ravel(),
             method="L-BFGS-B",
-            options={"maxiter": 5 if short else 60, "maxfun": maxfun},
+            options={"maxiter": 60, "maxfun": max(min(4000, max_evaluations - evals), 1)},
         )
         z = np.asarray(res.x, dtype=np.float64).reshape(shape)
         consider(-float(res.fun), label + "+lbfgs", z)
@@ -160,12 +153,12 @@ def search_vdot(
             break
     elapsed = time.perf_counter() - t0
     if best_p is None or not best_v >= vdot_margin:
-        return VdotSearch("not-falsified", None, best_v, evals, elapsed)
+        return VdotSearch("not-falsified", None, best_v, evals, elapsed, stopped)
     p = best_p
     v = vdot(p, force, d)
     ss = sum_sq(p)
     if not (v >= vdot_margin and ss > sigma * sigma):
-        return VdotSearch("not-falsified", None, v, evals, elapsed)
+        return VdotSearch("not-falsified", None, v, evals, elapsed, stopped)
     cx = Counterexample(
         kind="vdot",
         reading="sum_sq",
@@ -184,4 +177,4 @@ def search_vdot(
         max_speed=math.nan,
         final=readings(p),
     )
-    return VdotSearch("falsified", cx, v, evals, elapsed)
+    return VdotSearch("falsified", cx, v, evals, elapsed, stopped)

@@ -3,11 +3,11 @@
 * :class:`Counterexample` -- a configuration or a run that contradicts the paper's bound,
   and :func:`counterexample_scenario`, the scenario that ``fuzzynsb simulate`` replays;
 * :class:`VdotSearch` -- the Lyapunov search's result, :class:`Observation` -- one
-  simulation, :class:`ReadingVerdict` -- the verdict on one reading,
+  simulation, :class:`SimulationSearch` -- the simulation search's result,
+  :class:`ReadingVerdict` -- the verdict on one reading,
   :class:`FalsificationResult` -- all of it for one swarm size;
-* :class:`Counts` -- a budget in evaluations, runs and steps instead of seconds, so a search
-  gives the same answer on a loaded machine; :class:`SearchBudget` -- the seconds or counts
-  and the seed one search is given.
+* :class:`SearchBudget` -- the counts (:class:`~fuzzynsb.theory.counts.Counts`), the seed and an
+  optional wall-clock cap one search is given, and :data:`StopReason`, which of them ended it.
 """
 
 from __future__ import annotations
@@ -20,17 +20,20 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzynsb.io.validate import integer
+from fuzzynsb.errors import InputError
+from fuzzynsb.io.validate import positive_number, type_name
+from fuzzynsb.theory.counts import DEFAULT_COUNTS, Counts
 from fuzzynsb.theory.paper import Reading
 
 __all__ = [
     "Counterexample",
-    "Counts",
     "FalsificationResult",
     "FalsifyStatus",
     "Observation",
     "ReadingVerdict",
     "SearchBudget",
+    "SimulationSearch",
+    "StopReason",
     "VdotSearch",
     "counterexample_scenario",
     "positions_tuple",
@@ -41,35 +44,9 @@ __all__ = [
 FalsifyStatus = Literal["falsified", "not-falsified"]
 
 
-@dataclass(frozen=True)
-class Counts:
-    """A search budget in counts: the same answer on any machine, however loaded.
-
-    Attributes
-    ----------
-    evaluations:
-        :math:`\\dot V` evaluations of the Lyapunov search (random phase and local
-        optimisation together).
-    runs:
-        Simulations of the simulation search; the adversarial starts always run, so this
-        caps the random ones after them (a continued start counts once).
-    steps:
-        Euler steps of one simulation piece; an adversarial start that has not converged is
-        continued from where it stopped, up to ``continued`` pieces in all.
-    continued:
-        Pieces one adversarial start may take.
-    """
-
-    evaluations: int = 400
-    runs: int = 12
-    steps: int = 20_000
-    continued: int = 10
-
-    def __post_init__(self) -> None:
-        integer(self.evaluations, key="evaluations", minimum=1)
-        integer(self.runs, key="runs", minimum=1)
-        integer(self.steps, key="steps", minimum=1)
-        integer(self.continued, key="continued", minimum=1)
+#: Why a search stopped: its counts ran out (the normal end), or the optional wall-clock cap
+#: cut it short first (then its answer depends on the machine's speed and load).
+StopReason = Literal["counts", "time-limit"]
 
 
 @dataclass(frozen=True)
@@ -78,18 +55,32 @@ class SearchBudget:
 
     Attributes
     ----------
-    seconds:
-        Wall-clock seconds (ignored when ``counts`` is given).
+    counts:
+        The budget in counts (:class:`Counts`): a search stops when they run out, so its
+        answer does not depend on the machine's speed or load.
     seed:
         Random seed.
-    counts:
-        A budget in counts instead of seconds: the search then never reads the clock, so its
-        answer does not depend on the machine's speed or load.
+    seconds:
+        An optional wall-clock cap (``None``: none). A search checks it between runs and
+        configurations and, when it stops the search before the counts run out, says so
+        (``stopped == "time-limit"``): the answer then depends on the machine.
     """
 
-    seconds: float
+    counts: Counts = DEFAULT_COUNTS
     seed: int = 0
-    counts: Counts | None = None
+    seconds: float | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.counts, Counts):
+            raise InputError(
+                f"got {type_name(self.counts)}", key="counts", expected="a Counts budget"
+            )
+        if self.seconds is not None:
+            positive_number(self.seconds, key="seconds")
+
+    def deadline(self, start: float) -> float:
+        """The :func:`time.perf_counter` reading at which the cap is reached (``inf``: none)."""
+        return math.inf if self.seconds is None else start + self.seconds
 
 
 def positions_tuple(p: NDArray[np.float64]) -> tuple[tuple[float, ...], ...]:
@@ -236,6 +227,8 @@ class VdotSearch:
         Number of :math:`\\dot V` evaluations.
     elapsed:
         Seconds used.
+    stopped:
+        ``"counts"``, or ``"time-limit"`` when the optional wall-clock cap ended it first.
     """
 
     status: FalsifyStatus
@@ -243,6 +236,7 @@ class VdotSearch:
     best_vdot: float
     evaluations: int
     elapsed: float
+    stopped: StopReason = "counts"
 
 
 @dataclass(frozen=True)
@@ -277,13 +271,29 @@ class Observation:
 
 
 @dataclass(frozen=True)
+class SimulationSearch:
+    """Result of the simulation search (b).
+
+    Attributes
+    ----------
+    observations:
+        Every simulation run (converged or not), in the order the starts were tried.
+    stopped:
+        ``"counts"``, or ``"time-limit"`` when the optional wall-clock cap ended it first.
+    """
+
+    observations: tuple[Observation, ...]
+    stopped: StopReason = "counts"
+
+
+@dataclass(frozen=True)
 class FalsificationResult:
     """Everything the engine found for one ``N`` and ``n``.
 
     Attributes
     ----------
-    robots, dim, sigma, seed, budget:
-        The problem and the search parameters.
+    robots, dim, sigma, seed:
+        The problem and the random seed.
     status:
         ``"falsified"`` if any reading is falsified, else ``"not-falsified"``.
     readings:
@@ -296,22 +306,27 @@ class FalsificationResult:
         Largest value of each reading over the *converged* runs (``nan`` if none converged).
     elapsed:
         Seconds used.
-    counts:
-        The count budget, when the search ran on counts instead of ``budget`` seconds.
+    counts, time_limit:
+        The count budget and the optional wall-clock cap (seconds, ``None``: none).
+    stopped:
+        ``"counts"`` when both searches ran to their counts, ``"time-limit"`` when the cap cut
+        either short (then the verdicts rest on fewer configurations and runs than the counts
+        allow, and depend on the machine).
     """
 
     robots: int
     dim: int
     sigma: float
     seed: int
-    budget: float
     status: FalsifyStatus
     readings: dict[Reading, ReadingVerdict]
     vdot_search: VdotSearch
     observations: tuple[Observation, ...]
     observed: dict[Reading, float]
     elapsed: float
-    counts: Counts | None = None
+    counts: Counts
+    time_limit: float | None = None
+    stopped: StopReason = "counts"
 
 
 def counterexample_scenario(

@@ -4,8 +4,10 @@ Eq. (8) is integrated with :func:`fuzzynsb.swarm.dynamics.aggregate` from advers
 (:func:`start_configurations`: a box, a line, a ring, a sphere shell, a tight cluster, two
 far clusters) and then random ones, until the largest speed falls below the tolerance; each
 run is an :class:`~fuzzynsb.theory.results.Observation` with the three readings of its final
-state. The budget (:class:`~fuzzynsb.theory.results.SearchBudget`) is seconds, or counts
-(:class:`~fuzzynsb.theory.results.Counts`).
+state. The budget (:class:`~fuzzynsb.theory.results.SearchBudget`) is counts
+(:class:`~fuzzynsb.theory.results.Counts`: runs, steps per run, pieces of a continued run), so
+the same call gives the same runs on any machine; an optional wall-clock cap can end it sooner,
+and the result then says so.
 """
 
 from __future__ import annotations
@@ -21,15 +23,12 @@ from fuzzynsb.errors import SimulationError
 from fuzzynsb.io.validate import dimension, robot_count
 from fuzzynsb.swarm.dynamics import aggregate
 from fuzzynsb.theory.paper import READINGS, DesignLike, readings, vdot
-from fuzzynsb.theory.results import Observation, SearchBudget
+from fuzzynsb.theory.results import Observation, SearchBudget, SimulationSearch, StopReason
 
 __all__ = ["simulate_starts", "simulation_dt", "start_configurations"]
 
-#: The default budget of :func:`simulate_starts`: ten seconds, seed 0.
-_BUDGET = SearchBudget(10.0)
-
-#: Above this many robots the step-cost probe is one step instead of twenty.
-_PROBE_ROBOTS = 1000
+#: The default budget of :func:`simulate_starts`: the default counts, seed 0, no time cap.
+_BUDGET = SearchBudget()
 
 
 def _lipschitz_scale(design: DesignLike) -> float:
@@ -106,49 +105,48 @@ def simulate_starts(
     tol: float = 1e-6,
     max_runs: int | None = None,
     patience: int = 25,
-) -> tuple[Observation, ...]:
+) -> SimulationSearch:
     """Search (b): simulate eq. (8) from adversarial then random starts within ``budget``.
-
-    Each run's step budget is sized from a measured step cost so that a run does not overrun
-    the remaining time by much; runs that do not converge are kept but marked.
 
     Parameters
     ----------
     design, robots, dim:
         The problem.
     budget:
-        Seconds for all runs (default 10), or with ``budget.counts`` a budget in runs and
-        steps (``counts.runs`` runs of ``counts.steps`` steps, an unsettled adversarial start
-        continued up to ``counts.continued`` times: the search then never reads the clock);
-        and the seed of the random starts.
+        ``budget.counts.runs`` runs of ``budget.counts.steps`` Euler steps each, an unsettled
+        adversarial start continued up to ``budget.counts.continued`` pieces; the seed of the
+        random starts; and an optional wall-clock cap, checked before each run.
     extra_starts:
         More ``(label, positions)`` starts tried right after the adversarial shapes.
     tol:
         Convergence tolerance passed to :func:`fuzzynsb.swarm.dynamics.aggregate` (relative to
         ``d``).
     max_runs:
-        Stop after this many runs (default: only the budget limits).
+        Stop after this many runs (default: ``budget.counts.runs``).
     patience:
         After the adversarial starts, stop once this many consecutive converged random runs
         have not raised any reading's maximum (relative 1e-9): more runs only repeat the same
         equilibria.
+
     Notes
     -----
-    An adversarial start that has not converged within its share of the budget is continued
-    later from where it stopped (the Euler state is the positions, so the pieces form one
-    trajectory); its :class:`Observation` keeps the original start and the total number of
-    steps, which is what a replay needs.
+    The adversarial starts always run (the run count caps the random ones after them). One
+    that has not converged within its steps is continued later from where it stopped (the
+    Euler state is the positions, so the pieces form one trajectory); its
+    :class:`Observation` keeps the original start and the total number of steps, which is
+    what a replay needs. Nothing here reads the clock unless ``budget.seconds`` is set.
 
     Returns
     -------
-    tuple of Observation
+    SimulationSearch
+        The observations, and whether the counts or the time cap ended the search.
     """
     robot_count(robots)
     dimension(dim)
     counts = budget.counts
-    if counts is not None:
-        max_runs = counts.runs if max_runs is None else min(max_runs, counts.runs)
-    t0 = time.perf_counter()
+    max_runs = counts.runs if max_runs is None else min(max_runs, counts.runs)
+    capped = budget.seconds is not None
+    deadline = budget.deadline(time.perf_counter()) if capped else math.inf
     rng = np.random.default_rng([budget.seed, robots, dim, 2])
     d = float(design.distance)
     force = design.force
@@ -167,50 +165,25 @@ def simulate_starts(
     n_fixed = len(queue)
     best: dict[str, float] = {name: -math.inf for name in READINGS}
     stale = 0
-    per_step = 1e-7
-    if counts is None:  # measure the cost of a step (a short probe for large swarms)
-        probe_steps = 20 if robots <= _PROBE_ROBOTS else 1
-        probe = time.perf_counter()
-        aggregate(queue[0][1], force, d, dt=dt, max_steps=probe_steps, tol=0.0)
-        per_step = max((time.perf_counter() - probe) / (probe_steps + 1), 1e-7)
-    longest = 2_000_000 if counts is None else counts.steps * counts.continued
+    longest = counts.steps * counts.continued
     failed = 0
-    while True:
-        remaining = budget.seconds - (time.perf_counter() - t0) if counts is None else math.inf
-        if remaining <= 0 or (max_runs is not None and len(out) >= max_runs and not queue):
+    stopped: StopReason = "counts"
+    while queue or (len(out) < max_runs and stale < patience):
+        if capped and time.perf_counter() >= deadline:
+            stopped = "time-limit"
             break
-        if not queue and stale >= patience:
-            break
-        # the fixed starts share the budget evenly; a continued one may finish in what is left
-        # (one converged run is worth more than several cut short); later random runs may use
-        # half of the rest
-        share = 1.0 / max(len(queue), 2) if queue else 0.5
         if queue:
             label, x0, cur, done, slot = queue.pop(0)
-            if done > 0:
-                share = 0.9
         else:
-            if max_runs is not None and len(out) >= max_runs:
-                break
             label, x0 = next(starts)
             cur, done, slot = x0, 0, -1
-        if counts is None:
-            fit = remaining / per_step  # steps that fit in what is left
-            if fit < 2:
-                break
-            steps = int(min(400_000, max(min(200.0, fit), share * remaining / per_step)))
-        else:
-            steps = counts.steps
-        t_run = time.perf_counter()
         try:
-            run = aggregate(cur, force, d, dt=dt, max_steps=steps, tol=tol)
+            run = aggregate(cur, force, d, dt=dt, max_steps=counts.steps, tol=tol)
         except SimulationError:  # a run that blew up is not an observation
             failed += 1
-            if counts is not None and failed >= counts.runs:
-                break  # on counts nothing else would end a stream of failing runs
+            if failed >= counts.runs:
+                break  # nothing else would end a stream of failing runs
             continue
-        if run.steps >= 200:  # track the step cost (the 20-step probe is optimistic)
-            per_step = 0.5 * per_step + 0.5 * (time.perf_counter() - t_run) / run.steps
         final = np.asarray(run.positions, dtype=np.float64)
         obs = Observation(
             start=label,
@@ -240,4 +213,4 @@ def simulate_starts(
                     best[name] = value
                     improved = True
             stale = 0 if improved else stale + 1
-    return tuple(out)
+    return SimulationSearch(tuple(out), stopped)

@@ -6,8 +6,9 @@ For one swarm size :func:`verify_design` runs, in order,
    :func:`~fuzzynsb.bounds.check.check_certificate` and the independent sympy re-check
    (:func:`fuzzynsb.bounds.recheck.recheck_certificate`) on its certificate;
 2. the falsification engine (:func:`fuzzynsb.theory.falsify.falsify_paper`) against the paper's
-   :math:`\\sigma` under the three readings, within the budget (seconds, or
-   :class:`~fuzzynsb.theory.results.Counts`);
+   :math:`\\sigma` under the three readings, within its count budget
+   (:class:`~fuzzynsb.theory.results.Counts`; an optional wall-clock cap may end it sooner,
+   and the report then says so);
 3. the V-based statement (:func:`fuzzynsb.bounds.vbound.vdot_sum_sq_bound`);
 4. the eventual radius (:func:`fuzzynsb.bounds.eventual_search.certify_eventual`), started
    from the checked :math:`R^*`, or from the V-based statement where :math:`R^*` fails;
@@ -20,16 +21,16 @@ For one swarm size :func:`verify_design` runs, in order,
    N), handed the results of 1-4 so that nothing is computed twice;
 
 and reports the worst radius observed in converged simulations and the tightness
-:math:`R^*/\\text{observed}`. :func:`verify_sizes` does this for several sizes, sharing one
-budget over them (:func:`budget_share`).
+:math:`R^*/\\text{observed}`. :func:`verify_sizes` does this for several sizes, each with the
+same counts.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import asdict, dataclass
 from fractions import Fraction
 from typing import Literal
 
@@ -55,11 +56,12 @@ from fuzzynsb.fuzzy.design import Design
 from fuzzynsb.fuzzy.envelope import LowerEnvelope, envelope_failures, lower_envelope
 from fuzzynsb.io.limits import MAX_BAND_NODES
 from fuzzynsb.io.validate import dimension, integer, number, positive_number, robot_count
+from fuzzynsb.theory.counts import Counts, counts_for
 from fuzzynsb.theory.equilibria import EquilibriumSearch, find_equilibria
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.lemmas import LemmaContext, LemmaResult, run_lemmas
 from fuzzynsb.theory.paper import Reading
-from fuzzynsb.theory.results import Counts, FalsificationResult, SearchBudget
+from fuzzynsb.theory.results import FalsificationResult, SearchBudget
 
 __all__ = [
     "DEFAULT_ROBOTS",
@@ -67,9 +69,7 @@ __all__ = [
     "EQUILIBRIA_CHAIN_MAX",
     "EQUILIBRIA_FULL_MAX",
     "VerifyReport",
-    "budget_share",
     "certified_force",
-    "split_budget",
     "verify_design",
     "verify_sizes",
 ]
@@ -226,6 +226,7 @@ class VerifyReport:
                 },
                 "simulations": len(fal.observations),
                 "converged": sum(1 for o in fal.observations if o.converged),
+                "search": _search_dict(fal),
             },
             "corrected": {
                 "bound": self.bound,
@@ -260,6 +261,16 @@ class VerifyReport:
             "consistent": self.consistent,
             "elapsed": self.elapsed,
         }
+
+
+def _search_dict(fal: FalsificationResult) -> dict[str, object]:
+    """What the falsification search was given and what ended it."""
+    return {
+        "counts": asdict(fal.counts),
+        "seed": fal.seed,
+        "time_limit": fal.time_limit,
+        "stopped": fal.stopped,
+    }
 
 
 def _force_dict(env: LowerEnvelope | None) -> dict[str, object]:
@@ -314,40 +325,14 @@ def _finite(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
-def budget_share(remaining: float, robots: Sequence[int]) -> float:
-    """Seconds for ``robots[0]`` when ``remaining`` is shared over ``robots`` by :math:`\\sqrt N`.
-
-    >>> budget_share(10.0, (4, 16))
-    3.3333333333333335
-    """
-    weights = [math.sqrt(n) for n in robots]
-    return remaining * weights[0] / sum(weights)
-
-
-def split_budget(total: float, robots: Sequence[int]) -> list[float]:
-    """Share ``total`` seconds over swarm sizes, proportional to :math:`\\sqrt N`.
-
-    The shares :func:`verify_sizes` gives when every size uses exactly its share.
-
-    >>> [round(b, 2) for b in split_budget(10.0, (4, 16))]
-    [3.33, 6.67]
-    """
-    out: list[float] = []
-    remaining = total
-    for k in range(len(robots)):
-        out.append(budget_share(remaining, robots[k:]))
-        remaining -= out[-1]
-    return out
-
-
 def verify_design(
     design: Design,
     robots: int,
     dim: int = 2,
     *,
-    budget: float = 30.0,
+    counts: Counts | Mapping[str, int] | None = None,
     seed: int = 0,
-    counts: Counts | None = None,
+    time_limit: float | None = None,
     equilibrium_starts: int = 8,
     equilibrium_bound: bool = False,
     min_cell_ratio: float = MIN_RATIO,
@@ -366,14 +351,17 @@ def verify_design(
         ``N >= 2``.
     dim:
         ``n`` in 1..3.
-    budget:
-        Seconds for the falsification search (the certificate and lemmas are extra, and
-        fast).
+    counts:
+        The falsification search's count budget (:class:`fuzzynsb.theory.counts.Counts`; the
+        same counts give the same report on any machine), or a mapping of the fields that
+        differ from :func:`~fuzzynsb.theory.counts.default_counts` of ``robots``, or ``None``
+        for those defaults (:func:`~fuzzynsb.theory.counts.counts_for`).
     seed:
         Random seed of the search.
-    counts:
-        A count budget for the search instead of ``budget`` seconds
-        (:class:`fuzzynsb.theory.results.Counts`).
+    time_limit:
+        An optional wall-clock cap on the falsification search, in seconds (``None``: none).
+        When it ends the search before the counts, ``falsification.stopped`` is
+        ``"time-limit"`` and the verdicts depend on the machine.
     equilibrium_starts:
         Random starts of the equilibrium search (on top of its structured seeds).
     equilibrium_bound:
@@ -404,7 +392,9 @@ def verify_design(
     """
     robot_count(robots)
     dimension(dim)
-    positive_number(budget, key="budget")
+    if time_limit is not None:
+        positive_number(time_limit, key="time_limit")
+    counts = counts_for(robots, counts)
     number(min_cell_ratio, key="min_cell_ratio", above=1, below=CELL_RATIO)
     integer(band_nodes, key="band_nodes", minimum=0, maximum=MAX_BAND_NODES)
     valid_window_width(window_width, key="window_width")
@@ -415,7 +405,7 @@ def verify_design(
     checked = bool(check_certificate(cert, exact)) if cert.status == "proved" else False
     entry = _entry(exact, cert, robots, dim) if checked else None
     recheck = recheck_certificate(cert, exact)
-    fal = falsify_paper(design, robots, dim, budget=SearchBudget(budget, seed, counts))
+    fal = falsify_paper(design, robots, dim, budget=SearchBudget(counts, seed, time_limit))
     vb = vdot_sum_sq_bound(exact, robots)
     eventual = _eventual(exact, cert if checked else None, vb)
     equilibria = _equilibria(design, robots, dim, starts=equilibrium_starts, seed=seed)
@@ -436,13 +426,13 @@ def verify_design(
         design=design,
         robots=robots,
         dim=dim,
-        budget=budget,
         seed=seed,
         falsification=fal,
         certificate=cert,
         checked=checked,
         recheck=recheck,
         counts=counts,
+        time_limit=time_limit,
         force=envelope,
     )
     lemmas = run_lemmas(ctx)
@@ -536,10 +526,9 @@ def verify_sizes(
     robots: Sequence[int],
     dim: int = 2,
     *,
-    budget: float = 30.0,
-    shared: bool = False,
+    counts: Counts | Mapping[str, int] | None = None,
     seed: int = 0,
-    counts: Counts | None = None,
+    time_limit: float | None = None,
     equilibrium_bound: bool = False,
     min_cell_ratio: float = MIN_RATIO,
     band_nodes: int = BAND_NODES,
@@ -550,17 +539,13 @@ def verify_sizes(
 
     Parameters
     ----------
-    design, dim, seed, counts, equilibrium_bound, min_cell_ratio, band_nodes:
-        As for :func:`verify_design`.
+    design, dim, counts, seed, time_limit, equilibrium_bound, min_cell_ratio, band_nodes:
+        As for :func:`verify_design`, for each size (a mapping of ``counts`` is applied to
+        each size's default counts).
     window_width, max_windows:
         As for :func:`verify_design`.
     robots:
         The swarm sizes.
-    budget:
-        Seconds per size, or in total when ``shared``.
-    shared:
-        Share ``budget`` over the sizes in proportion to :math:`\\sqrt N`
-        (:func:`budget_share`); time a size does not use passes to the later ones.
 
     Yields
     ------
@@ -569,18 +554,14 @@ def verify_sizes(
     """
     sizes = tuple(robot_count(n) for n in robots)
     force = certified_force(design)
-    remaining = budget
-    for k, n in enumerate(sizes):
-        share = budget
-        if shared:  # at least 1% of the planned share, should earlier sizes overrun
-            share = max(budget_share(remaining, sizes[k:]), 0.01 * budget_share(budget, sizes))
-        report = verify_design(
+    for n in sizes:
+        yield verify_design(
             design,
             n,
             dim,
-            budget=share,
-            seed=seed,
             counts=counts,
+            seed=seed,
+            time_limit=time_limit,
             equilibrium_bound=equilibrium_bound,
             min_cell_ratio=min_cell_ratio,
             band_nodes=band_nodes,
@@ -588,5 +569,3 @@ def verify_sizes(
             max_windows=max_windows,
             force=force,
         )
-        remaining = max(remaining - report.elapsed, 0.0)
-        yield report

@@ -50,7 +50,18 @@ def test_verify_replays_of_a_fis_without_distance_load(
 
     fis = Path(__file__).resolve().parent / "data" / "paper_matlab.fis"
     out = tmp_path / "v"
-    argv = ["verify", str(fis), "--distance", "10", "--robots", "2", "--budget", "0.5"]
+    argv = [
+        "verify",
+        str(fis),
+        "--distance",
+        "10",
+        "--robots",
+        "2",
+        "--runs",
+        "2",
+        "--steps",
+        "2000",
+    ]
     assert main([*argv, "--out", str(out), "--json"]) in (0, 1)
     capsys.readouterr()
     replays = sorted((out / "N2").glob("*.yaml"))

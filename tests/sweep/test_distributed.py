@@ -20,7 +20,6 @@ from fuzzynsb.sweep.study import SweepResult, run_sweep  # noqa: E402
 from tests.sweep.conftest import aggregation, write  # noqa: E402
 from tests.sweep.test_runner import timeless  # noqa: E402
 
-
 #: The port a dask scheduler's HTTP server takes when it is not told otherwise.
 DASK_DEFAULT_HTTP_PORT = 8787
 

@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 import yaml
 
+from fuzzynsb.theory.counts import Counts
 from fuzzynsb.theory.falsify import falsify_paper
 from fuzzynsb.theory.lyapunov import search_vdot
-from fuzzynsb.theory.results import Counts, SearchBudget, counterexample_scenario
+from fuzzynsb.theory.results import SearchBudget, counterexample_scenario
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -19,7 +20,7 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 SHORT = Counts(evaluations=100, runs=6, steps=1000, continued=1)
 SMALL_SWARM = Counts(evaluations=100, runs=6, steps=5000, continued=1)
 #: The Lyapunov search alone: 100 evaluations of V', seed 0.
-BUDGET_100 = SearchBudget(5.0, seed=0, counts=Counts(evaluations=100))
+BUDGET_100 = SearchBudget(Counts(evaluations=100), seed=0)
 
 
 def _vdot_ref(p: np.ndarray, design) -> float:  # type: ignore[no-untyped-def]
@@ -35,7 +36,7 @@ def _vdot_ref(p: np.ndarray, design) -> float:  # type: ignore[no-untyped-def]
 
 @pytest.fixture(scope="module")
 def result30(paper):  # type: ignore[no-untyped-def]
-    return falsify_paper(paper, 30, 2, budget=SearchBudget(30.0, seed=1, counts=SHORT))
+    return falsify_paper(paper, 30, 2, budget=SearchBudget(SHORT, seed=1))
 
 
 def test_vdot_counterexample_rechecked(paper) -> None:  # type: ignore[no-untyped-def]
@@ -81,7 +82,7 @@ def test_simulation_counterexample_converged(result30) -> None:  # type: ignore[
 
 def test_small_swarm_not_falsified(paper) -> None:  # type: ignore[no-untyped-def]
     # N = 2: sigma = 50/sqrt(2) = 35.4, equilibrium at distance d = 10: nothing to find
-    res = falsify_paper(paper, 2, 2, budget=SearchBudget(30.0, seed=0, counts=SMALL_SWARM))
+    res = falsify_paper(paper, 2, 2, budget=SearchBudget(SMALL_SWARM, seed=0))
     assert res.status == "not-falsified"
     assert all(v.counterexample is None for v in res.readings.values())
     assert res.observed["diameter"] == pytest.approx(10.0, abs=1e-3)
@@ -108,7 +109,7 @@ def test_scenario_replays(result30, tmp_path: Path) -> None:  # type: ignore[no-
 
 def test_count_budget_is_reproducible(paper, result30) -> None:  # type: ignore[no-untyped-def]
     """On counts the engine never reads the clock: a second run finds exactly the same."""
-    again = falsify_paper(paper, 30, 2, budget=SearchBudget(30.0, seed=1, counts=SHORT))
+    again = falsify_paper(paper, 30, 2, budget=SearchBudget(SHORT, seed=1))
     assert again.counts == SHORT
     assert [(o.start, o.steps, o.converged) for o in again.observations] == [
         (o.start, o.steps, o.converged) for o in result30.observations

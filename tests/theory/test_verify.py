@@ -14,11 +14,15 @@ import yaml
 
 from fuzzynsb.cli import main
 from fuzzynsb.fuzzy.design import load_design
-from fuzzynsb.theory.results import Counts
-from fuzzynsb.theory.verify import split_budget, verify_design
+from fuzzynsb.theory.counts import Counts
+from fuzzynsb.theory.verify import verify_design
 from tests.reference import euler, radius
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+#: Small count budgets of the falsification search (``verify --evaluations ... --continued``).
+QUICK = ["--evaluations", "20", "--runs", "2", "--steps", "2000", "--continued", "1"]
+SEARCH = ["--evaluations", "100", "--runs", "6", "--steps", "5000", "--continued", "2"]
 
 KEYS = {
     "robots",
@@ -32,12 +36,6 @@ KEYS = {
     "observed",
     "tightness",
 }
-
-
-def test_split_budget_sums() -> None:
-    parts = split_budget(30.0, (2, 5, 10))
-    assert sum(parts) == pytest.approx(30.0)
-    assert parts[0] < parts[1] < parts[2]
 
 
 def test_report_keys_and_consistency() -> None:
@@ -67,9 +65,7 @@ def test_cli_json_and_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     rules = tmp_path / "paper.yaml"
     rules.write_text((EXAMPLES / "paper.yaml").read_text())
     out = tmp_path / "out"
-    code = main(
-        ["verify", str(rules), "--robots", "30", "--budget", "3", "--json", "--out", str(out)]
-    )
+    code = main(["verify", str(rules), "--robots", "30", *SEARCH, "--json", "--out", str(out)])
     assert code == 0
     obj = json.loads(capsys.readouterr().out.strip())
     assert set(obj) >= KEYS
@@ -87,8 +83,45 @@ def test_cli_json_and_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     assert replay["final_max_radius"] <= obj["eventual"]["bound"]
 
 
+def test_time_limit_cut_is_reported(capsys: pytest.CaptureFixture[str]) -> None:
+    """A cap that ends the search before its counts shows in the JSON and the report."""
+    argv = ["verify", str(EXAMPLES / "paper.yaml"), "--robots", "5", *QUICK]
+    assert main([*argv, "--json", "--time-limit", "1e-9"]) == 0
+    search = json.loads(capsys.readouterr().out)["paper"]["search"]
+    assert search["stopped"] == "time-limit" and search["time_limit"] == 1e-9
+    assert main([*argv, "--json"]) == 0
+    search = json.loads(capsys.readouterr().out)["paper"]["search"]
+    assert search == {
+        "counts": {"evaluations": 20, "runs": 2, "steps": 2000, "continued": 1},
+        "seed": 0,
+        "time_limit": None,
+        "stopped": "counts",
+    }
+    assert main([*argv, "--time-limit", "1e-9"]) == 0
+    assert "cut short by --time-limit" in capsys.readouterr().out
+
+
+def test_same_counts_same_report(capsys: pytest.CaptureFixture[str]) -> None:
+    """On counts the report does not depend on the clock: a second run prints the same JSON,
+    elapsed times aside, although the two runs take different times."""
+
+    def timeless(obj: Any) -> Any:
+        if isinstance(obj, dict):
+            return {k: timeless(v) for k, v in obj.items() if k != "elapsed"}
+        if isinstance(obj, list):
+            return [timeless(v) for v in obj]
+        return obj
+
+    argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "4", "--json", *QUICK]
+    runs = []
+    for _ in range(2):
+        assert main(argv) == 0
+        runs.append(timeless(json.loads(capsys.readouterr().out)))
+    assert runs[0] == runs[1]
+
+
 def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
-    code = main(["verify", str(EXAMPLES / "strong.yaml"), "--robots", "5", "--budget", "1"])
+    code = main(["verify", str(EXAMPLES / "strong.yaml"), "--robots", "5", *QUICK])
     assert code == 0
     text = capsys.readouterr().out
     assert "farthest_robot" in text and "tightness" in text
@@ -101,7 +134,12 @@ def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
         ["verify", "does-not-exist.yaml"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--robots", "1"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--dim", "4"],
-        ["verify", str(EXAMPLES / "paper.yaml"), "--budget", "0"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--time-limit", "0"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--time-limit", "nan"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--runs", "0"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--steps", str(10**9)],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--evaluations", "-1"],
+        ["verify", str(EXAMPLES / "paper.yaml"), "--continued", "1.5"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--min-cell-ratio", "1"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--min-cell-ratio", "1.25"],
         ["verify", str(EXAMPLES / "paper.yaml"), "--min-cell-ratio", "nan"],
@@ -126,7 +164,7 @@ def test_not_proved_exit_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     path = tmp_path / "gauss_ca.yaml"
     text = (EXAMPLES / "gaussian.yaml").read_text()
     path.write_text(text.replace("defuzzify: centroid", "defuzzify: center-average"))
-    code = main(["verify", str(path), "--robots", "3", "--budget", "1", "--json"])
+    code = main(["verify", str(path), "--robots", "3", *QUICK, "--json"])
     obj = json.loads(capsys.readouterr().out.strip())
     assert obj["corrected"]["certificate"]["status"] == "not-proved"
     # no exact pieces: neither the farthest-robot nor the V-based statement can be proved
@@ -173,7 +211,7 @@ def test_out_writes_the_envelope_of_a_centroid_design(
     from fuzzynsb.fuzzy.envelope import LowerEnvelope, envelope_failures
 
     design = load_design(EXAMPLES / "gaussian.yaml")
-    argv = ["verify", str(EXAMPLES / "gaussian.yaml"), "--robots", "3", "--budget", "1"]
+    argv = ["verify", str(EXAMPLES / "gaussian.yaml"), "--robots", "3", *QUICK]
     assert main([*argv, "--out", str(tmp_path / "o")]) == 0
     capsys.readouterr()
     data = json.loads((tmp_path / "o" / "N3" / "envelope.json").read_text())
@@ -194,8 +232,7 @@ def test_out_writes_the_envelope_of_a_centroid_design(
                 str(EXAMPLES / "paper.yaml"),
                 "--robots",
                 "3",
-                "--budget",
-                "1",
+                *QUICK,
                 "--out",
                 str(tmp_path / "p"),
             ]
@@ -214,7 +251,7 @@ def test_weak_attraction_falls_back_to_v_bound(
         "distance: 10\npartition:\n  u: [-10, -6, -3, 0, 10, 25, 50]\n"
         "  a: [-1, -0.6, -0.3, 0, 0.02, 0.05, 0.1]\n"
     )
-    code = main(["verify", str(rules), "--robots", "10", "--budget", "1", "--json"])
+    code = main(["verify", str(rules), "--robots", "10", *QUICK, "--json"])
     obj = json.loads(capsys.readouterr().out.strip())
     cert = obj["corrected"]["certificate"]
     assert cert["status"] == "not-proved" and "attraction too weak" in cert["reason"]
@@ -297,7 +334,7 @@ def test_narrower_cells_give_a_lower_bound(capsys: pytest.CaptureFixture[str]) -
     """``--min-cell-ratio``: the default 1.004 reaches lower than wider cells (measured: wiggly,
     N = 4, on the line, 10.63 with 1.02 and 10.56 with the default)."""
     argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "4", "--dim", "1"]
-    argv += ["--json", "--budget", "1", "--equilibrium-bound"]
+    argv += ["--json", *QUICK, "--equilibrium-bound"]
     bounds = []
     for extra in (["--min-cell-ratio", "1.02"], []):
         assert main([*argv, *extra]) == 0
@@ -342,7 +379,7 @@ def test_window_options_reach_the_search(
         return real(*args, **kwargs)
 
     monkeypatch.setattr(module, "certify_cut_balance", spy)
-    argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "2", "--json", "--budget", "1"]
+    argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "2", "--json", *QUICK]
     for extra in ([], [option, str(value)]):
         assert main([*argv, "--equilibrium-bound", *extra]) == 0
         assert json.loads(capsys.readouterr().out)["equilibrium_bound"] is not None
@@ -359,7 +396,7 @@ def test_window_width_help_states_the_default(capsys: pytest.CaptureFixture[str]
 def test_human_report_names_the_lowest_cell(capsys: pytest.CaptureFixture[str]) -> None:
     """The human report says where the bound stopped: the lowest cell, its window count and
     width (the count is the ceiling of 2 R_b / w, recomputed here from the printed numbers)."""
-    argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "3", "--budget", "1"]
+    argv = ["verify", str(EXAMPLES / "wiggly.yaml"), "--robots", "3", *QUICK]
     assert main([*argv, "--equilibrium-bound"]) == 0
     out = capsys.readouterr().out
     found = re.search(
@@ -381,7 +418,7 @@ def test_max_windows_help_states_the_range(capsys: pytest.CaptureFixture[str]) -
 
 
 def test_equilibrium_bound_is_off_by_default(capsys: pytest.CaptureFixture[str]) -> None:
-    rc = main(["verify", str(EXAMPLES / "paper.yaml"), "--robots", "2", "--json", "--budget", "1"])
+    rc = main(["verify", str(EXAMPLES / "paper.yaml"), "--robots", "2", "--json", *QUICK])
     assert rc == 0
     d = json.loads(capsys.readouterr().out)
     assert d["equilibrium_bound"] is None and d["bracket_equilibria"] is None
