@@ -32,6 +32,7 @@ from fuzzynsb.formats.metadata import Metadata
 from fuzzynsb.fuzzy.membership import SHAPES
 from fuzzynsb.fuzzy.rules import parse_rules
 from fuzzynsb.fuzzy.spec import RuleSpec
+from fuzzynsb.io.limits import MAX_MAGNITUDE
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument
 
 __all__ = [
@@ -63,16 +64,29 @@ def fail(
 
 
 def parse_number(text: str, *, source: Path | None, line: int | None, construct: str) -> Fraction:
-    """The finite number written ``text`` (``1``, ``-0.25``, ``1e-3``), exactly."""
+    """The finite number written ``text`` (``1``, ``-0.25``, ``1e-3``), exactly.
+
+    Refused where it is written: not a number, or beyond :data:`~fuzzynsb.io.limits.MAX_MAGNITUDE`
+    (so the error names the term that holds it, not one computed from it).
+    """
     t = text.strip()
     try:
         if re.fullmatch(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d{1,3})?", t) is None:
             raise ValueError(t)
-        return Fraction(t)
+        x = Fraction(t)
     except ValueError:
         raise fail(
             source, line, construct, f"{text.strip()!r} is not a number", "a finite number"
         ) from None
+    if abs(x) > MAX_MAGNITUDE:
+        raise fail(
+            source,
+            line,
+            construct,
+            f"{t[:40]!r} is beyond +-{MAX_MAGNITUDE:.0e}",
+            f"a number of magnitude at most {MAX_MAGNITUDE:.0e}",
+        )
+    return x
 
 
 @dataclass

@@ -33,7 +33,7 @@ paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS PB OR u 
 paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS NOT PB THEN f IS PB; | NOT
 paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS very PB THEN f IS PB; | hedge
 paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS PB THEN f IS PB WITH 0.5; | weight
-paper_points.fcl | TERM PM := (10, 0) (25, 1) (50, 0); | TERM PM := sigm 2 25; | unknown membership shape 'sigm'
+paper_points.fcl | TERM PM := (10, 0) (25, 1) (50, 0); | TERM PM := sigm 2 25; | unsupported membership shape 'sigm'
 paper_points.fcl | TERM PM := (10, 0) (25, 1) (50, 0); | TERM PM := (10, 0) (25, 0.5) (50, 0); | not a triangle
 paper_points.fcl | METHOD : COGS; | METHOD : COA; | COA
 paper_points.fcl |     u : REAL; |     u : REAL;\n    v : REAL; | second input
