@@ -10,6 +10,9 @@ format     extensions            module
 =========  ====================  ================================================
 
 A file with any other extension is read as ``rules.yaml``, as before these formats existed.
+Every file is read up to the limit of a YAML document
+(:data:`~fuzzynsb.io.limits.MAX_DOCUMENT_BYTES`, 16 MiB) and refused beyond it, before it is
+parsed.
 The desired distance ``d`` (``distance``) overrides the file's own; a ``.fis``, ``.fcl`` or
 ``.fll`` file has one only in the ``fuzzynsb:`` comment that :func:`write_design` writes.
 
@@ -40,6 +43,7 @@ from fuzzynsb.fuzzy.design import Design, build_design
 from fuzzynsb.fuzzy.rules import parse_rules
 from fuzzynsb.fuzzy.spec import RuleSpec, spec_to_yaml
 from fuzzynsb.io.atomic import write_text
+from fuzzynsb.io.limits import MAX_DOCUMENT_BYTES
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import YamlDocument, load_yaml, parse_yaml_text
 
@@ -124,6 +128,7 @@ def parse_design(
     if fmt == "yaml":
         doc = parse_yaml_text(text, Path(source or "<string>"), error=RuleFileError)
         return parse_rules(_with_distance(doc, distance), source=source)
+    _check_size(len(text), source)
     return _PARSERS[fmt](text, source=source, distance=distance)
 
 
@@ -145,8 +150,10 @@ def load_spec(
 
 
 def _read(path: Path) -> str:
+    """The text of a design file, read up to :data:`~fuzzynsb.io.limits.MAX_DOCUMENT_BYTES`."""
     try:
-        return path.read_text(encoding="utf-8-sig")  # a BOM, as Windows editors write it
+        with open(path, "rb") as fh:
+            blob = fh.read(MAX_DOCUMENT_BYTES + 1)  # bounded: /dev/zero and FIFOs end here
     except FileNotFoundError:
         raise RuleFileError(
             "file not found", file=path, expected="a readable design file"
@@ -155,10 +162,26 @@ def _read(path: Path) -> str:
         raise RuleFileError(
             "is a directory", file=path, expected="a readable design file"
         ) from None
-    except (OSError, UnicodeDecodeError, ValueError) as exc:
+    except (OSError, ValueError) as exc:
         raise RuleFileError(
             f"cannot read file: {exc}", file=path, expected="a readable UTF-8 design file"
         ) from None
+    _check_size(len(blob), path)
+    try:
+        return blob.decode("utf-8-sig")  # a BOM, as Windows editors write it
+    except UnicodeDecodeError as exc:
+        raise RuleFileError(
+            f"cannot read file: {exc}", file=path, expected="a readable UTF-8 design file"
+        ) from None
+
+
+def _check_size(size: int, path: str | Path | None) -> None:
+    if size > MAX_DOCUMENT_BYTES:
+        raise RuleFileError(
+            f"file larger than {MAX_DOCUMENT_BYTES} bytes",
+            file=path,
+            expected=f"a design file of at most {MAX_DOCUMENT_BYTES // 2**20} MiB",
+        )
 
 
 def load_design(

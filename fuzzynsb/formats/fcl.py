@@ -139,7 +139,7 @@ def fcl_draft(text: str, *, source: str | Path | None = None) -> Draft:
     """
     src = Path(source) if source is not None else None
     body, meta = strip_comments(text, src)
-    p = FclParser(tokenize(body), src)
+    p = FclParser(tokenize(body, src), src)
     file = read_structure(p)
     for kind, what in (("VAR_INPUT", "input"), ("VAR_OUTPUT", "output")):
         if len(file.variables[kind]) > 1:  # the obstacle, whatever else the file holds

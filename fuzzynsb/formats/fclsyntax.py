@@ -29,6 +29,7 @@ from fuzzynsb.formats.draft import PARAM_COUNT, DraftTerm, fail, parse_number
 
 __all__ = [
     "FCL_SHAPES",
+    "MAX_TOKENS",
     "FclBlock",
     "FclFile",
     "FclParser",
@@ -63,6 +64,8 @@ _STATEMENTS = (
     | {"END_VAR", "END_FUZZIFY", "END_DEFUZZIFY", "END_RULEBLOCK", "END_FUNCTION_BLOCK"}
     | {"FUNCTION_BLOCK"}
 )
+#: Most tokens read from one file (a hostile 16 MiB file holds millions; real ones thousands).
+MAX_TOKENS = 200_000
 _NOT_TERMS = ("THEN", "AND", "OR", "WITH")
 _RULE_FORM = "RULE n : IF u IS A THEN f IS B;"
 _COMMENT = re.compile(r"\(\*|/\*|//|#")
@@ -72,7 +75,7 @@ _TOKEN = re.compile(
 )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Token:
     kind: str
     text: str
@@ -110,14 +113,22 @@ def strip_comments(text: str, src: Path | None) -> tuple[str, str]:
     return "".join(out), meta
 
 
-def tokenize(text: str) -> list[Token]:
+def tokenize(text: str, src: Path | None = None) -> list[Token]:
+    """The tokens of ``text`` (comments stripped), at most :data:`MAX_TOKENS`."""
     toks: list[Token] = []
     line, last = 1, 0
     for m in _TOKEN.finditer(text):
         line += text.count("\n", last, m.start())
         last = m.start()
-        kind = m.lastgroup or "other"
-        toks.append(Token(kind, m.group(), line))
+        if len(toks) == MAX_TOKENS:
+            raise fail(
+                src,
+                line,
+                "FCL",
+                f"more than {MAX_TOKENS} words and symbols",
+                f"at most {MAX_TOKENS} (real controllers have a few thousand)",
+            )
+        toks.append(Token(m.lastgroup or "other", m.group(), line))
     return toks
 
 

@@ -50,12 +50,21 @@ FIS_SHAPES = {"trimf": "trimf", "trapmf": "trapmf", "gaussmf": "gaussmf", "const
 
 _SECTION = re.compile(r"^\[(\w+)\]$")
 _MF = re.compile(r"^MF(\d+)\s*=\s*'([^']*)'\s*:\s*'([^']*)'\s*,\s*\[([^\]]*)\]$")
-_RULE = re.compile(r"^([^(]*)\(([^)]*)\)\s*:\s*(\S+)$")
+_NUM = r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?"
+#: One rule line: input index, output index, (weight) : connection (MATLAB, Octave, fuzzylite).
+_RULE = re.compile(rf"^({_NUM})\s*,\s*({_NUM})\s*\(\s*({_NUM})\s*\)\s*:\s*({_NUM})$")
+#: What a rule line of more inputs or outputs looks like: numbers, commas, one (weight) : c.
+_RULE_LIKE = re.compile(rf"^[-+\d.eE\s,]*\(\s*{_NUM}\s*\)\s*:\s*{_NUM}$")
 
 
-def _value(text: str) -> str:
+def _value(text: str, src: Path | None, line: int | None, key: str) -> str:
+    """A value with its quotes taken off; a quote left open is refused."""
     v = text.strip()
-    return v[1:-1] if len(v) >= 2 and v[0] == v[-1] == "'" else v
+    if v.count("'") == 0:
+        return v
+    if len(v) >= 2 and v[0] == v[-1] == "'" and v.count("'") == 2:
+        return v[1:-1]
+    raise fail(src, line, key, f"unbalanced quotes in {v[:60]!r}", "'text' or a bare value")
 
 
 def fis_draft(text: str, *, source: str | Path | None = None) -> Draft:
@@ -92,7 +101,16 @@ def fis_draft(text: str, *, source: str | Path | None = None) -> Draft:
         key, eq, value = line.partition("=")
         if not eq:
             raise fail(src, no, f"[{current}]", f"not a KEY=VALUE line: {line!r}", "KEY=VALUE")
-        keys[key.strip()] = (value.strip(), no)
+        key = key.strip()
+        if key in keys:
+            raise fail(
+                src,
+                no,
+                f"[{current}] {key}",
+                f"{key} given twice (first at line {keys[key][1]})",
+                f"one {key}= line",
+            )
+        keys[key] = (value.strip(), no)
     for name in ("System", "Input1", "Output1", "Rules"):
         if name not in sections:
             raise fail(src, None, f"[{name}]", "missing section", f"a [{name}] section")
@@ -100,7 +118,7 @@ def fis_draft(text: str, *, source: str | Path | None = None) -> Draft:
     def get(section: str, key: str, default: str | None = None) -> tuple[str, int | None]:
         line0, keys, _ = sections[section]
         if key in keys:
-            return _value(keys[key][0]), keys[key][1]
+            return _value(keys[key][0], src, keys[key][1], f"[{section}] {key}"), keys[key][1]
         if default is not None:
             return default, line0
         raise fail(src, line0, f"[{section}] {key}", f"missing {key}", f"a {key}= line")
@@ -230,6 +248,16 @@ def fis_draft(text: str, *, source: str | Path | None = None) -> Draft:
         rules.append(_rule(src, line, no, inp, out))
     if not rules:
         raise fail(src, rules_line, "[Rules]", "no rules", "one rule per input term")
+    if "NumRules" in sections["System"][1]:
+        count, count_line = get("System", "NumRules")
+        if count.strip() != str(len(rules)):
+            raise fail(
+                src,
+                count_line,
+                "[System] NumRules",
+                f"NumRules={count[:20]} but {len(rules)} rule lines",
+                "NumRules equal to the number of lines in [Rules]",
+            )
     description, _ = get("System", "Name", "")
     return Draft(
         src,
@@ -248,26 +276,25 @@ def _rule(
 ) -> tuple[str, str, int]:
     m = _RULE.match(line)
     if m is None:
+        if _RULE_LIKE.match(line):
+            fields = line.split("(")[0].replace(",", " ").split()
+            raise fail(
+                src,
+                no,
+                "[Rules]",
+                f"{len(fields)} indices in {line[:60]!r}",
+                "one input index and one output index",
+            )
         raise fail(
             src,
             no,
             "[Rules]",
-            f"cannot read rule {line!r}",
+            f"cannot read rule {line[:60]!r}",
             "IN, OUT (WEIGHT) : CONNECTION such as '1, 3 (1) : 1'",
         )
-    head, weight, conn = m.groups()
-    fields = head.replace(",", " ").split()
-    if len(fields) != 2:
-        raise fail(
-            src,
-            no,
-            "[Rules]",
-            f"{len(fields)} indices in {line!r}",
-            "one input index and one output index",
-        )
-    vals = [
-        parse_number(x, source=src, line=no, construct="[Rules]") for x in (*fields, weight, conn)
-    ]
+    weight = m.group(3)
+    conn = m.group(4)
+    vals = [parse_number(x, source=src, line=no, construct="[Rules]") for x in m.groups()]
     a, b, w, c = vals
     if w != 1:
         raise fail(src, no, "[Rules]", f"rule weight {weight.strip()}", "rule weights of 1")

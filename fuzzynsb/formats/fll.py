@@ -57,7 +57,7 @@ def _term(src: Path | None, value: str, line: int, is_input: bool) -> DraftTerm:
         )
     if shape not in FLL_SHAPES or (shape == "Constant" and is_input):
         allowed = "Triangle, Trapezoid, Gaussian" + ("" if is_input else " or Constant")
-        raise fail(src, line, construct, f"unknown membership shape {shape!r}", allowed)
+        raise fail(src, line, construct, f"unsupported membership shape {shape!r}", allowed)
     kind = FLL_SHAPES[shape]
     count = PARAM_COUNT[kind]
     if len(params) == count + 1 and kind != "constant":  # fuzzylite's optional height
@@ -147,8 +147,29 @@ def fll_draft(text: str, *, source: str | Path | None = None) -> Draft:
     rules_line: int | None = None
     description: str | None = None
     for kind, name, line0, body in sections:
-        values = {k: (v, no) for k, v, no in body if k not in ("term", "rule")}
+        values: dict[str, tuple[str, int]] = {}
+        for k, v, no in body:
+            if k in ("term", "rule"):
+                continue
+            if k in values:
+                raise fail(
+                    src,
+                    no,
+                    f"{kind} {k}",
+                    f"{k} given twice (first at line {values[k][1]})",
+                    f"one {k}: line",
+                )
+            values[k] = (v, no)
         settings[kind] = values
+        if values.get("enabled", ("true", 0))[0] != "true":
+            what = "rule block" if kind == "RuleBlock" else "variable"
+            raise fail(
+                src,
+                values["enabled"][1],
+                f"{kind} enabled",
+                f"a disabled {what} (fuzzylite computes nothing from it)",
+                "enabled: true",
+            )
         if kind == "Engine":
             description = values.get("description", (name, 0))[0] or name or None
         elif kind in ("InputVariable", "OutputVariable"):
@@ -164,14 +185,6 @@ def fll_draft(text: str, *, source: str | Path | None = None) -> Draft:
                         "range: low high",
                     )
                 var.universe = (bounds[0], bounds[1])
-            if values.get("enabled", ("true", 0))[0] != "true":
-                raise fail(
-                    src,
-                    values["enabled"][1],
-                    f"{kind} enabled",
-                    "a disabled variable",
-                    "enabled: true",
-                )
             var.terms = [
                 _term(src, v, no, kind == "InputVariable") for k, v, no in body if k == "term"
             ]
