@@ -276,15 +276,17 @@ def _rule(
 ) -> tuple[str, str, int]:
     m = _RULE.match(line)
     if m is None:
-        if _RULE_LIKE.match(line):
-            fields = line.split("(")[0].replace(",", " ").split()
-            raise fail(
-                src,
-                no,
-                "[Rules]",
-                f"{len(fields)} indices in {line[:60]!r}",
-                "one input index and one output index",
-            )
+        groups = line.split("(")[0].split(",")
+        if _RULE_LIKE.match(line) and len(groups) == 2:
+            for side, group in zip(("input", "output"), groups, strict=True):
+                if len(group.split()) != 1:
+                    raise fail(
+                        src,
+                        no,
+                        "[Rules]",
+                        f"{len(group.split())} {side} indices in {line[:60]!r}",
+                        f"one {side} index (one {side} variable)",
+                    )
         raise fail(
             src,
             no,
@@ -308,7 +310,8 @@ def _rule(
                 src,
                 no,
                 "[Rules]",
-                f"term index {float(x):g} of {var.name!r}",
+                f"term index {float(x):g} of {var.name!r}"
+                + (" (a fractional index is Octave's hedge)" if x.denominator != 1 else ""),
                 f"an integer from 1 to {len(var.terms)}",
             )
     return inp.terms[int(a) - 1].name, out.terms[int(b) - 1].name, no

@@ -11,11 +11,12 @@ from __future__ import annotations
 
 from fractions import Fraction
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 
-from fuzzynsb.formats import design_text, load_design, load_spec
+from fuzzynsb.formats import design_text, load_design, load_spec, parse_design
 from fuzzynsb.fuzzy.constants import derive_constants
 from fuzzynsb.fuzzy.design import build_design
 from fuzzynsb.fuzzy.rules import load_rules
@@ -34,6 +35,30 @@ PAIRS = {
     "gaussian_fuzzylite.fcl": "gaussian",
     "paper.fll": "paper",
     "gaussian.fll": "gaussian",
+    # each tool's own style: fuzzylite 6's FCL exporter (rules without ';', DEFAULT := nan | NC),
+    # jFuzzyLogic's examples (/* */ comments, RANGE after a declaration), Octave's .fis and
+    # fuzzylite's FLL exporter
+    "paper_fuzzylite6.fcl": "paper",
+    "gaussian_fuzzylite6.fcl": "gaussian",
+    "trapezoids_jfuzzylogic_range.fcl": "trapezoids",
+    "paper_octave.fis": "paper",
+    "trapezoids_fuzzylite.fll": "trapezoids",
+}
+#: fixture -> the .fll file fuzzylite writes for the same engine (its twin), read by fuzzylite
+TWINS = {
+    "paper_fuzzylite6.fcl": "paper.fll",
+    "paper_fuzzylite.fis": "paper.fll",
+    "paper_matlab.fis": "paper.fll",
+    "paper_octave.fis": "paper.fll",
+    "paper_points.fcl": "paper.fll",
+    "gaussian_fuzzylite6.fcl": "gaussian.fll",
+    "gaussian_fuzzylite.fcl": "gaussian.fll",
+    "gaussian_mamdani.fis": "gaussian.fll",
+    "trapezoids_jfuzzylogic.fcl": "trapezoids_fuzzylite.fll",
+    "trapezoids_jfuzzylogic_range.fcl": "trapezoids_fuzzylite.fll",
+    "paper.fll": "paper.fll",
+    "gaussian.fll": "gaussian.fll",
+    "trapezoids_fuzzylite.fll": "trapezoids_fuzzylite.fll",
 }
 
 
@@ -155,3 +180,51 @@ def test_windows_line_ends_and_bom(name: str, tmp_path: Path) -> None:
     path = tmp_path / name
     path.write_bytes(b"\xef\xbb\xbf" + (DATA / name).read_bytes().replace(b"\n", b"\r\n"))
     assert load_spec(path, distance=10).input == load_spec(DATA / name, distance=10).input
+
+
+@pytest.mark.parametrize("fmt", ["yaml", "fis", "fcl", "fll"])
+@pytest.mark.parametrize("name", sorted(PAIRS))
+def test_fixture_round_trips_through_every_format(name: str, fmt: str) -> None:
+    spec = load_spec(DATA / name, distance=Fraction(10))
+    back = parse_design(design_text(spec, fmt), fmt)
+    a, b = build_design(spec), build_design(back)
+    assert back.distance_exact == spec.distance_exact
+    assert back.rules == spec.rules
+    assert back.input == spec.input
+    assert derive_constants(a).to_dict() == derive_constants(b).to_dict()
+    if a.exact:
+        assert a.pieces == b.pieces
+    u = np.linspace(-12.0, 55.0, 671)
+    np.testing.assert_array_equal(a.force(u), b.force(u))
+
+
+def _fuzzylite_force(fl: Any, fll: Path, u: np.ndarray) -> np.ndarray:
+    engine = fl.FllImporter().from_file(fll)
+    engine.input_variable("u").value = u
+    engine.process()
+    return np.asarray(engine.output_variable("f").value, dtype=float)
+
+
+@pytest.mark.parametrize("name", sorted(TWINS))
+def test_fixture_against_its_twin_in_fuzzylite(name: str) -> None:
+    """fuzzylite evaluates the FLL twin (it reads no FCL or .fis); fuzzynsb reads the fixture."""
+    fl = pytest.importorskip("fuzzylite")
+    design = load_design(DATA / name, distance=Fraction(10))
+    u = np.linspace(*design.universe, 241)
+    got = _fuzzylite_force(fl, DATA / TWINS[name], u)
+    # centre-average is eq. (3) in both; fuzzylite integrates the centroid with its own
+    # resolution (200 points here), scikit-fuzzy sums on the discrete universe
+    tol = 1e-12 if design.spec.defuzzify == "center-average" else 1e-3
+    np.testing.assert_allclose(got, design.force(u), rtol=0, atol=tol)
+
+
+@pytest.mark.parametrize("name", sorted(PAIRS))
+def test_fixture_converted_to_fll_in_fuzzylite(name: str, tmp_path: Path) -> None:
+    """What `convert` writes from each fixture evaluates in fuzzylite as the fixture does."""
+    fl = pytest.importorskip("fuzzylite")
+    design = load_design(DATA / name, distance=Fraction(10))
+    path = tmp_path / "converted.fll"
+    path.write_text(design_text(design.spec, "fll"))
+    u = np.linspace(*design.universe, 241)
+    tol = 1e-12 if design.spec.defuzzify == "center-average" else 1e-3
+    np.testing.assert_allclose(_fuzzylite_force(fl, path, u), design.force(u), rtol=0, atol=tol)

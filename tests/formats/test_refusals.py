@@ -44,9 +44,59 @@ paper.fll | rule: if u is PB then f is PB | rule: if u is very PB then f is PB |
 paper.fll | rule: if u is PB then f is PB | rule: if u is PB then f is PB with 0.5 | weight
 paper.fll | term: PM Triangle 10.000 25.000 50.000 | term: PM Bell 25 10 2 | Bell
 paper.fll | defuzzifier: WeightedAverage TakagiSugeno | defuzzifier: WeightedSum | WeightedSum
+paper_fuzzylite6.fcl | RULE 7 : if u is PB then f is PB | RULE 7 : if u is PB or u is PM then f is PB | RULE 7 | OR in a rule
+paper_fuzzylite6.fcl | RULE 3 : if u is NS then f is NS | RULE 3 : if u is very NS then f is NS | hedge 'very'
+paper_fuzzylite6.fcl | RULE 3 : if u is NS then f is NS | RULE 3 : if u is NS then f is NS and f is NM | second conclusion
+paper_fuzzylite6.fcl | TERM PM := Triangle 10.000 25.000 50.000; | TERM PM := Sigmoid 25.000 0.500; | TERM PM | unsupported membership shape 'Sigmoid'
+paper_fuzzylite6.fcl | TERM PM := Triangle 10.000 25.000 50.000; | TERM PM := Triangle 10.000 25.000 50.000 0.500; | height 0.500
+paper_fuzzylite6.fcl | TERM PB := 1.000; | TERM PB := FUNCTION (u * 0.8); | TERM PB | FUNCTION term | first-order
+paper_fuzzylite6.fcl | DEFAULT := nan; | DEFAULT := nan \| NC;\n  ENABLED : FALSE; | ENABLED | disabled
+paper_fuzzylite6.fcl | RULEBLOCK rules | RULEBLOCK rules\n  ENABLED : FALSE; | ENABLED | disabled
+paper_fuzzylite6.fcl | METHOD : COGS; | METHOD : COGSS; | METHOD : COGSS
+paper_fuzzylite6.fcl | END_RULEBLOCK | END_RULEBLOCK\nRULEBLOCK more\n  RULE 1 : if u is PB then f is PB\nEND_RULEBLOCK | second RULEBLOCK
+trapezoids_jfuzzylogic_range.fcl | TERM PB := TRAPE 15 30 40 40; | TERM PB := SIGM 2 30; | TERM PB | unsupported membership shape 'SIGM'
+trapezoids_jfuzzylogic_range.fcl | TERM PS := TRAPE 0 5 15 25; | TERM PS := TRAPE 0 5 15 top; | 'top' is a name
+trapezoids_jfuzzylogic_range.fcl | RULE 5 : IF u IS PB THEN f IS PB; | RULE 5 : IF u IS PB AND u IS PS THEN f IS PB; | AND in a rule
+trapezoids_jfuzzylogic_range.fcl | RULE 5 : IF u IS PB THEN f IS PB; | RULE 5 : IF (u IS PB) THEN f IS PB; | parenthesised
+trapezoids_jfuzzylogic_range.fcl | RULE 5 : IF u IS PB THEN f IS PB; | RULE 5 : IF u IS NOT PB THEN f IS PB; | NOT in a rule
+trapezoids_jfuzzylogic_range.fcl | RULE 5 : IF u IS PB THEN f IS PB; | RULE 5 : IF u IS PB THEN f IS PB, f IS PS; | second conclusion
+trapezoids_jfuzzylogic_range.fcl | 	u : REAL; RANGE := (-10 .. 40); | 	u : REAL; RANGE := (-10 .. 40);\n	v : REAL; | second input variable 'v'
+trapezoids_jfuzzylogic_range.fcl | 	f : REAL; RANGE := (-0.95 .. 0.95); | 	f : REAL; RANGE := (-0.95 .. 0.95);\n	g : REAL; | second output variable 'g'
+trapezoids_jfuzzylogic_range.fcl | METHOD : COGS; | METHOD : COGS;\n	METHOD : COG; | METHOD given twice
+trapezoids_jfuzzylogic_range.fcl | ACT : MIN; | ACT : MIN;\n	ACT : PROD; | ACT given twice
+trapezoids_jfuzzylogic_range.fcl | TERM NB := TRAPE -10 -10 -8 -4; | RANGE := (-10 .. 40);\n	TERM NB := TRAPE -10 -10 -8 -4; | RANGE given twice
+trapezoids_jfuzzylogic_range.fcl | END_FUNCTION_BLOCK | END_FUNCTION_BLOCK\n\nFUNCTION_BLOCK second | second FUNCTION_BLOCK
+trapezoids_jfuzzylogic_range.fcl | END_FUNCTION_BLOCK | END_FUNCTION_BLOCK\nEND_VAR | text after it
+trapezoids_jfuzzylogic_range.fcl | TERM ZE := TRIAN -3 0 5; | TERM ZE := TRIAN -3 0 1e999; | TERM ZE | beyond
+trapezoids_jfuzzylogic_range.fcl | TERM PB := 0.95; | TERM PB := 1e999; | TERM PB | beyond
+trapezoids_jfuzzylogic_range.fcl | TERM PB := 0.95; | TERM PB := -9.5e15; | TERM PB | beyond
+trapezoids_jfuzzylogic_range.fcl | /* a trapezoid with a one-point plateau */ | /* a trapezoid with a one-point plateau | '/*' never closed
+trapezoids_jfuzzylogic_range.fcl | DEFAULT := 0; | DEFAULT := 0 \| 1; | DEFAULT | 'NC'
+trapezoids_jfuzzylogic_range.fcl | DEFAULT := 0; | DEFAULT = 0; | DEFAULT | ':='
+paper_octave.fis | NumRules = 7 | NumRules = 5 | NumRules=5 but 7 rule lines
+paper_octave.fis | NumRules = 7 | NumRules = 1000000000 | NumRules=1000000000 but 7
+paper_octave.fis | Name = 'paper' | Name = 'paper | unbalanced quotes
+paper_octave.fis | Type = 'sugeno' | Type = sugeno' | unbalanced quotes
+paper_octave.fis |  7, 7 (1) : 1 |  7 7 (1) : 1 | cannot read rule
+paper_octave.fis |  7, 7 (1) : 1 |  7, 7 (1) : 1 junk | cannot read rule
+paper_octave.fis |  7, 7 (1) : 1 |  7, 7, (1) : 1 | cannot read rule
+paper_octave.fis |  7, 7 (1) : 1 |  7 6, 7 (1) : 1 | 2 input indices
+paper_octave.fis |  7, 7 (1) : 1 |  7.2, 7 (1) : 1 | Octave's hedge
+paper_octave.fis | MF7 = 'PB' : 'trimf', [25 50 50] | MF7 = 'PB' : 'sigmf', [2 50] | 'sigmf'
+paper_matlab.fis | AndMethod='prod' | AndMethod='prod'\nAndMethod='min' | AndMethod given twice
+trapezoids_fuzzylite.fll | enabled: true\n  conjunction: none | enabled: false\n  conjunction: none | RuleBlock enabled | disabled rule block
+trapezoids_fuzzylite.fll | defuzzifier: WeightedAverage TakagiSugeno | defuzzifier: WeightedAverage TakagiSugeno\n  defuzzifier: Centroid 100 | defuzzifier given twice
+trapezoids_fuzzylite.fll | term: PB Trapezoid 15.000 30.000 40.000 40.000 | term: PB Sigmoid 30.000 0.500 | unsupported membership shape 'Sigmoid'
 """
+
+
+def _text(cell: str) -> str:
+    r"""A table cell: ``\n`` is a new line, ``\|`` a bar (cells are split on `` | ``)."""
+    return cell.replace("\\n", "\n").replace("\\|", "|")
+
+
 CASES = [
-    (name, old.replace("\\n", "\n"), "" if new == "-" else new.replace("\\n", "\n"), words)
+    (_text(name), _text(old), "" if new == "-" else _text(new), [_text(w) for w in words])
     for name, old, new, *words in (line.split(" | ") for line in _TABLE.strip().splitlines())
 ]
 
