@@ -228,3 +228,29 @@ def test_fixture_converted_to_fll_in_fuzzylite(name: str, tmp_path: Path) -> Non
     u = np.linspace(*design.universe, 241)
     tol = 1e-12 if design.spec.defuzzify == "center-average" else 1e-3
     np.testing.assert_allclose(_fuzzylite_force(fl, path, u), design.force(u), rtol=0, atol=tol)
+
+
+def _exact_centroid(u: np.ndarray, inputs: list[tuple[float, float]], outputs: list[Any]) -> Any:
+    """The centroid of the true max-min set (gaussian cuts, fine trapezoid quadrature)."""
+    z = np.linspace(-1.0, 1.0, 400_001)
+    sets = np.array([np.exp(-((z - m) ** 2) / (2 * s * s)) for m, s in outputs])
+    out = []
+    for x in u:
+        cut = np.array([np.exp(-((x - m) ** 2) / (2 * s * s)) for m, s in inputs])
+        g = np.max(np.minimum(cut[:, None], sets), axis=0)
+        out.append(np.trapezoid(z * g, z) / np.trapezoid(g, z))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("q", [51, 101, 201])
+def test_centroid_accuracy_of_the_output_grid(q: int) -> None:
+    """docs/formats.rst: the output grid's error is about c W / (Q - 1)**2, c = 1.2 .. 1.4 here."""
+    text = (EXAMPLES / "gaussian.yaml").read_text()
+    text = text.replace("points: 601", "points: 2401").replace("points: 201", f"points: {q}")
+    design = build_design(parse_design(text, "yaml"))
+    u = np.linspace(-10.0, 50.0, 61)
+    inputs = [(-10, 2.5), (-4, 2), (0, 3), (12, 6), (50, 12.5)]
+    outputs = [(-1, 0.25), (-0.4, 0.15), (0, 0.1), (0.4, 0.15), (1, 0.25)]
+    err = np.max(np.abs(design.force(u) - _exact_centroid(u, inputs, outputs)))
+    width = 2.0
+    assert 0.5 * width / (q - 1) ** 2 < err < 2.0 * width / (q - 1) ** 2, err
