@@ -36,6 +36,7 @@ from fuzzynsb.io.limits import MAX_MAGNITUDE
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument
 
 __all__ = [
+    "MAX_QUOTE",
     "PARAM_COUNT",
     "PLACEHOLDER_NAME",
     "Draft",
@@ -56,11 +57,32 @@ PARAM_COUNT: dict[str, int] = {**{k: len(v) for k, v in SHAPES.items()}, "consta
 PLACEHOLDER_NAME = "fuzzynsb"
 
 
+#: Longest text of a reader's message (what a hostile file puts in it is cut, then escaped).
+MAX_QUOTE = 200
+_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
+
+
+def _short(text: str) -> str:
+    if len(text) > MAX_QUOTE:
+        text = text[: MAX_QUOTE - 3] + "..."
+    return _CONTROL.sub(lambda m: f"\\x{ord(m.group()):02x}", text)
+
+
 def fail(
     source: Path | None, line: int | None, construct: str, message: str, expected: str
 ) -> RuleFileError:
-    """The error (to ``raise``) for ``construct`` at ``line`` of ``source``."""
-    return RuleFileError(message, file=source, line=line, key=construct, expected=expected)
+    """The error (to ``raise``) for ``construct`` at ``line`` of ``source``.
+
+    Each part is cut to :data:`MAX_QUOTE` characters and its control characters escaped, so
+    one error stays one short line whatever the file holds.
+    """
+    return RuleFileError(
+        _short(message),
+        file=source,
+        line=line,
+        key=_short(construct),
+        expected=_short(expected),
+    )
 
 
 def parse_number(text: str, *, source: Path | None, line: int | None, construct: str) -> Fraction:

@@ -138,3 +138,25 @@ def test_cli_refusal_is_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFi
     assert len(lines) == 1
     n = text.splitlines().index("7, 7 (1) : 2") + 1
     assert lines[0].startswith(f"fuzzynsb design: error: {path}:{n}: [Rules]: connection 2 (OR)")
+
+
+@pytest.mark.parametrize(
+    ("fmt", "text"),
+    [
+        ("fcl", "FUNCTION_BLOCK x\n" + "a" * 100_000 + "\n"),
+        ("fcl", "FUNCTION_BLOCK x\nVAR_INPUT\n  u\x00\x1b[2J : REAL;\nEND_VAR\n"),
+        ("fis", "[System]\nName='x'\n" + "MF1" + "=" * 50_000 + "\x00\n"),
+        ("fll", "Engine: x\n" + "\x00z" * 10_000 + "\n"),
+        ("fll", (DATA / "paper.fll").read_text().replace("WeightedAverage", "W\x1b[2J" * 300)),
+    ],
+)
+def test_message_is_short_and_escaped(fmt: str, text: str, tmp_path: Path) -> None:
+    from fuzzynsb.formats.draft import MAX_QUOTE
+
+    path = tmp_path / f"x.{fmt}"
+    path.write_text(text)
+    with pytest.raises(RuleFileError) as info:
+        load_spec(path, distance=Fraction(10))
+    message = str(info.value)
+    assert len(message) < len(str(path)) + 3 * MAX_QUOTE + 40
+    assert not any(ord(c) < 32 or ord(c) == 127 for c in message), repr(message)
