@@ -225,9 +225,9 @@ def _resolve_points(src: Path | None, var: DraftVariable, block: FclBlock) -> No
         if not xs:
             raise fail(src, var.line, f"{var.name} RANGE", "no RANGE", "RANGE := (low .. high);")
         var.universe = (min(xs, key=Fraction), max(xs, key=Fraction))
+    where = {id(t): k for k, t in enumerate(var.terms)}
     for term, pts in block.points:
-        k = var.terms.index(term)
-        var.terms[k] = points_term(src, term, pts, var.universe)
+        var.terms[where[id(term)]] = points_term(src, term, pts, var.universe)
 
 
 def parse_fcl(
