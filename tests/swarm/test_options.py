@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -226,25 +227,36 @@ def test_hysteresis_rows_reduce_to_the_papers() -> None:
     assert off.tolist() == [[False]]
 
 
-def test_hysteresis_cuts_switches_without_losing_clearance() -> None:
-    over = ["robots.count=10", "time.steps=2500", "time.dt=0.1"]
-    paper = simulate(load_scenario(EXAMPLES / "obstacles.yaml", overrides=over)).metrics()
-    hyst = simulate(
-        load_scenario(EXAMPLES / "obstacles.yaml", overrides=[*over, "nsb.hysteresis=0.2"])
-    ).metrics()
-    assert hyst["goal_switches"] * 20 < paper["goal_switches"]
-    assert hyst["obstacle_switches"] * 2 < paper["obstacle_switches"]
-    assert hyst["min_obstacle_clearance"] >= paper["min_obstacle_clearance"] - 0.05
+#: The obstacle scenario, small: 10 robots, 2500 steps, every frame kept.
+HYSTERESIS_RUN = ["robots.count=10", "time.steps=2500", "time.dt=0.1", "time.save_every=1"]
 
 
-def test_hysteresis_goal_task_off_only_within_the_tolerance() -> None:
+@pytest.fixture(scope="module")
+def hysteresis_run() -> tuple[Any, Any]:
+    """The obstacle scenario with hysteresis 0.2, run once for the tests below."""
+    over = [*HYSTERESIS_RUN, "nsb.hysteresis=0.2"]
+    sc = load_scenario(EXAMPLES / "obstacles.yaml", overrides=over)
+    return sc, simulate(sc)
+
+
+def test_hysteresis_cuts_switches_without_losing_clearance(
+    hysteresis_run: tuple[Any, Any],
+) -> None:
+    paper = simulate(load_scenario(EXAMPLES / "obstacles.yaml", overrides=HYSTERESIS_RUN))
+    paper_m, hyst = paper.metrics(), hysteresis_run[1].metrics()
+    assert hyst["goal_switches"] * 20 < paper_m["goal_switches"]
+    assert hyst["obstacle_switches"] * 2 < paper_m["obstacle_switches"]
+    assert hyst["min_obstacle_clearance"] >= paper_m["min_obstacle_clearance"] - 0.05
+
+
+def test_hysteresis_goal_task_off_only_within_the_tolerance(
+    hysteresis_run: tuple[Any, Any],
+) -> None:
     """Robots mode: a robot whose goal task is off is within the tolerance, so all arrive."""
-    over = ["robots.count=10", "time.steps=2500", "time.dt=0.1", "time.save_every=1"]
-    sc = load_scenario(EXAMPLES / "obstacles.yaml", overrides=[*over, "nsb.hysteresis=0.2"])
-    run = simulate(sc)
+    sc, run = hysteresis_run
     m = run.metrics()
     assert m["arrival_time"] is not None and m["reached_goal"] == 1.0
-    dist = np.linalg.norm(run.frames - np.array(sc.goal.at), axis=2)  # type: ignore[union-attr]
+    dist = np.linalg.norm(run.frames - np.array(sc.goal.at), axis=2)
     inside = np.all(dist <= 25.0, axis=1)
     assert run.frame_times[np.argmax(inside)] == pytest.approx(m["arrival_time"])
     # once arrived the robots stay: the goal task pulls back whoever leaves the tolerance
