@@ -70,10 +70,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     search = p.add_argument_group(
         "falsification search",
         "The search for counterexamples to the paper's sigma stops on counts, so the same"
-        " command gives the same report on any machine; the counts hold for each N.",
+        " command gives the same report on any machine; a count given holds for each N.",
     )
     defaults = DEFAULT_COUNTS
-    fewer = f" (default {{}}; fewer above N = {DEFAULT_COUNTS_UP_TO}, docs/cli.rst)"
+    fewer = f" (default {{}}; fewer above N = {DEFAULT_COUNTS_UP_TO}: see the CLI reference)"
     search.add_argument(
         "--evaluations",
         type=int,
