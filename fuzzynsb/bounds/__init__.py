@@ -18,25 +18,60 @@ May import: :mod:`fuzzynsb.errors`, :mod:`fuzzynsb.io`, :mod:`fuzzynsb.fuzzy`, n
 cvxpy (the searches only), sympy.
 """
 
-# Explicit re-exports (``import X as X``) of the public API; the names are documented on
-# their own modules' pages, so there is no ``__all__`` here to list them a second time.
-from fuzzynsb.bounds.certificate import THEOREM as THEOREM
-from fuzzynsb.bounds.certificate import CertCell as CertCell
-from fuzzynsb.bounds.certificate import ExactForce as ExactForce
-from fuzzynsb.bounds.certificate import PieceLike as PieceLike
-from fuzzynsb.bounds.certificate import RadiusCertificate as RadiusCertificate
-from fuzzynsb.bounds.certificate import usable_pieces as usable_pieces
-from fuzzynsb.bounds.check import check_certificate as check_certificate
-from fuzzynsb.bounds.cutbalance import CutBalanceCertificate as CutBalanceCertificate
-from fuzzynsb.bounds.cutbalance import check_cut_balance as check_cut_balance
-from fuzzynsb.bounds.cutbalance_search import certify_cut_balance as certify_cut_balance
-from fuzzynsb.bounds.eventual import EventualCertificate as EventualCertificate
-from fuzzynsb.bounds.eventual import check_eventual as check_eventual
-from fuzzynsb.bounds.eventual import explain_eventual as explain_eventual
-from fuzzynsb.bounds.eventual_search import certify_eventual as certify_eventual
-from fuzzynsb.bounds.farthest import certify_radius as certify_radius
-from fuzzynsb.bounds.farthest import closed_form_tail_radius as closed_form_tail_radius
-from fuzzynsb.bounds.recheck import CertificateRecheck as CertificateRecheck
-from fuzzynsb.bounds.recheck import recheck_certificate as recheck_certificate
-from fuzzynsb.bounds.vbound import VdotBound as VdotBound
-from fuzzynsb.bounds.vbound import vdot_sum_sq_bound as vdot_sum_sq_bound
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from fuzzynsb.io.lazy import lazy_exports
+
+# Explicit re-exports for type checkers and IDEs; at run time each name is imported on first
+# use (:pep:`562`), so importing one module of this package does not import the others.
+if TYPE_CHECKING:
+    from fuzzynsb.bounds.certificate import THEOREM as THEOREM
+    from fuzzynsb.bounds.certificate import CertCell as CertCell
+    from fuzzynsb.bounds.certificate import ExactForce as ExactForce
+    from fuzzynsb.bounds.certificate import PieceLike as PieceLike
+    from fuzzynsb.bounds.certificate import RadiusCertificate as RadiusCertificate
+    from fuzzynsb.bounds.certificate import usable_pieces as usable_pieces
+    from fuzzynsb.bounds.check import check_certificate as check_certificate
+    from fuzzynsb.bounds.cutbalance import CutBalanceCertificate as CutBalanceCertificate
+    from fuzzynsb.bounds.cutbalance import check_cut_balance as check_cut_balance
+    from fuzzynsb.bounds.cutbalance_search import certify_cut_balance as certify_cut_balance
+    from fuzzynsb.bounds.eventual import EventualCertificate as EventualCertificate
+    from fuzzynsb.bounds.eventual import check_eventual as check_eventual
+    from fuzzynsb.bounds.eventual import explain_eventual as explain_eventual
+    from fuzzynsb.bounds.eventual_search import certify_eventual as certify_eventual
+    from fuzzynsb.bounds.farthest import certify_radius as certify_radius
+    from fuzzynsb.bounds.farthest import closed_form_tail_radius as closed_form_tail_radius
+    from fuzzynsb.bounds.recheck import CertificateRecheck as CertificateRecheck
+    from fuzzynsb.bounds.recheck import recheck_certificate as recheck_certificate
+    from fuzzynsb.bounds.vbound import VdotBound as VdotBound
+    from fuzzynsb.bounds.vbound import vdot_sum_sq_bound as vdot_sum_sq_bound
+
+#: Where each lazily exported name lives.
+_EXPORTS: dict[str, str] = {
+    "THEOREM": "fuzzynsb.bounds.certificate",
+    "CertCell": "fuzzynsb.bounds.certificate",
+    "ExactForce": "fuzzynsb.bounds.certificate",
+    "PieceLike": "fuzzynsb.bounds.certificate",
+    "RadiusCertificate": "fuzzynsb.bounds.certificate",
+    "usable_pieces": "fuzzynsb.bounds.certificate",
+    "check_certificate": "fuzzynsb.bounds.check",
+    "CutBalanceCertificate": "fuzzynsb.bounds.cutbalance",
+    "check_cut_balance": "fuzzynsb.bounds.cutbalance",
+    "certify_cut_balance": "fuzzynsb.bounds.cutbalance_search",
+    "EventualCertificate": "fuzzynsb.bounds.eventual",
+    "check_eventual": "fuzzynsb.bounds.eventual",
+    "explain_eventual": "fuzzynsb.bounds.eventual",
+    "certify_eventual": "fuzzynsb.bounds.eventual_search",
+    "certify_radius": "fuzzynsb.bounds.farthest",
+    "closed_form_tail_radius": "fuzzynsb.bounds.farthest",
+    "CertificateRecheck": "fuzzynsb.bounds.recheck",
+    "recheck_certificate": "fuzzynsb.bounds.recheck",
+    "VdotBound": "fuzzynsb.bounds.vbound",
+    "vdot_sum_sq_bound": "fuzzynsb.bounds.vbound",
+}
+
+# The names are documented on their own modules' pages, so there is no ``__all__`` here to
+# list them a second time.
+__getattr__, __dir__ = lazy_exports("fuzzynsb.bounds", _EXPORTS, globals(), list(_EXPORTS))

@@ -12,12 +12,53 @@ May import: everything below it (up to :mod:`fuzzynsb.sweep`), numpy.
 
 from __future__ import annotations
 
-from fuzzynsb.experiments.data import FIELD_GOAL, FIELD_OBSTACLES, PAPER_TABLE1, paper_design
-from fuzzynsb.experiments.figures import Fig5Data, Fig6Data, Fig7Data, GainRun, figures_dict
-from fuzzynsb.experiments.options import ReproduceOptions, default_options, plan_size
-from fuzzynsb.experiments.reproduce import ReproduceResult
-from fuzzynsb.experiments.scenarios import make_scenario
-from fuzzynsb.experiments.table1 import Table1, display_table, markdown_table, table1_csv_rows
+from typing import TYPE_CHECKING
+
+from fuzzynsb.io.lazy import lazy_exports
+
+# Explicit re-exports for type checkers and IDEs; at run time each name is imported on first
+# use (:pep:`562`), so importing one module of this package does not import the others.
+if TYPE_CHECKING:
+    from fuzzynsb.experiments.data import FIELD_GOAL as FIELD_GOAL
+    from fuzzynsb.experiments.data import FIELD_OBSTACLES as FIELD_OBSTACLES
+    from fuzzynsb.experiments.data import PAPER_TABLE1 as PAPER_TABLE1
+    from fuzzynsb.experiments.data import paper_design as paper_design
+    from fuzzynsb.experiments.figures import Fig5Data as Fig5Data
+    from fuzzynsb.experiments.figures import Fig6Data as Fig6Data
+    from fuzzynsb.experiments.figures import Fig7Data as Fig7Data
+    from fuzzynsb.experiments.figures import GainRun as GainRun
+    from fuzzynsb.experiments.figures import figures_dict as figures_dict
+    from fuzzynsb.experiments.options import ReproduceOptions as ReproduceOptions
+    from fuzzynsb.experiments.options import default_options as default_options
+    from fuzzynsb.experiments.options import plan_size as plan_size
+    from fuzzynsb.experiments.reproduce import ReproduceResult as ReproduceResult
+    from fuzzynsb.experiments.scenarios import make_scenario as make_scenario
+    from fuzzynsb.experiments.table1 import Table1 as Table1
+    from fuzzynsb.experiments.table1 import display_table as display_table
+    from fuzzynsb.experiments.table1 import markdown_table as markdown_table
+    from fuzzynsb.experiments.table1 import table1_csv_rows as table1_csv_rows
+
+#: Where each lazily exported name lives.
+_EXPORTS: dict[str, str] = {
+    "FIELD_GOAL": "fuzzynsb.experiments.data",
+    "FIELD_OBSTACLES": "fuzzynsb.experiments.data",
+    "PAPER_TABLE1": "fuzzynsb.experiments.data",
+    "paper_design": "fuzzynsb.experiments.data",
+    "Fig5Data": "fuzzynsb.experiments.figures",
+    "Fig6Data": "fuzzynsb.experiments.figures",
+    "Fig7Data": "fuzzynsb.experiments.figures",
+    "GainRun": "fuzzynsb.experiments.figures",
+    "figures_dict": "fuzzynsb.experiments.figures",
+    "ReproduceOptions": "fuzzynsb.experiments.options",
+    "default_options": "fuzzynsb.experiments.options",
+    "plan_size": "fuzzynsb.experiments.options",
+    "ReproduceResult": "fuzzynsb.experiments.reproduce",
+    "make_scenario": "fuzzynsb.experiments.scenarios",
+    "Table1": "fuzzynsb.experiments.table1",
+    "display_table": "fuzzynsb.experiments.table1",
+    "markdown_table": "fuzzynsb.experiments.table1",
+    "table1_csv_rows": "fuzzynsb.experiments.table1",
+}
 
 __all__ = [
     "FIELD_GOAL",
@@ -39,3 +80,5 @@ __all__ = [
     "plan_size",
     "table1_csv_rows",
 ]
+
+__getattr__, __dir__ = lazy_exports("fuzzynsb.experiments", _EXPORTS, globals(), __all__)

@@ -21,22 +21,53 @@ scikit-fuzzy.
 
 from __future__ import annotations
 
-from fuzzynsb.formats.dispatch import (
-    EXTENSIONS,
-    FORMATS,
-    Format,
-    design_text,
-    format_of,
-    load_design,
-    load_spec,
-    parse_design,
-    parse_distance,
-    write_design,
-)
-from fuzzynsb.formats.fcl import fcl_text, parse_fcl
-from fuzzynsb.formats.fis import fis_text, parse_fis
-from fuzzynsb.formats.fll import fll_text, parse_fll
-from fuzzynsb.formats.skfuzzy import from_control_system, to_control_system
+from typing import TYPE_CHECKING
+
+from fuzzynsb.io.lazy import lazy_exports
+
+# Explicit re-exports for type checkers and IDEs; at run time each name is imported on first
+# use (:pep:`562`), so importing one module of this package does not import the others.
+if TYPE_CHECKING:
+    from fuzzynsb.formats.dispatch import EXTENSIONS as EXTENSIONS
+    from fuzzynsb.formats.dispatch import FORMATS as FORMATS
+    from fuzzynsb.formats.dispatch import Format as Format
+    from fuzzynsb.formats.dispatch import design_text as design_text
+    from fuzzynsb.formats.dispatch import format_of as format_of
+    from fuzzynsb.formats.dispatch import load_design as load_design
+    from fuzzynsb.formats.dispatch import load_spec as load_spec
+    from fuzzynsb.formats.dispatch import parse_design as parse_design
+    from fuzzynsb.formats.dispatch import parse_distance as parse_distance
+    from fuzzynsb.formats.dispatch import write_design as write_design
+    from fuzzynsb.formats.fcl import fcl_text as fcl_text
+    from fuzzynsb.formats.fcl import parse_fcl as parse_fcl
+    from fuzzynsb.formats.fis import fis_text as fis_text
+    from fuzzynsb.formats.fis import parse_fis as parse_fis
+    from fuzzynsb.formats.fll import fll_text as fll_text
+    from fuzzynsb.formats.fll import parse_fll as parse_fll
+    from fuzzynsb.formats.skfuzzy import from_control_system as from_control_system
+    from fuzzynsb.formats.skfuzzy import to_control_system as to_control_system
+
+#: Where each lazily exported name lives.
+_EXPORTS: dict[str, str] = {
+    "EXTENSIONS": "fuzzynsb.formats.dispatch",
+    "FORMATS": "fuzzynsb.formats.dispatch",
+    "Format": "fuzzynsb.formats.dispatch",
+    "design_text": "fuzzynsb.formats.dispatch",
+    "format_of": "fuzzynsb.formats.dispatch",
+    "load_design": "fuzzynsb.formats.dispatch",
+    "load_spec": "fuzzynsb.formats.dispatch",
+    "parse_design": "fuzzynsb.formats.dispatch",
+    "parse_distance": "fuzzynsb.formats.dispatch",
+    "write_design": "fuzzynsb.formats.dispatch",
+    "fcl_text": "fuzzynsb.formats.fcl",
+    "parse_fcl": "fuzzynsb.formats.fcl",
+    "fis_text": "fuzzynsb.formats.fis",
+    "parse_fis": "fuzzynsb.formats.fis",
+    "fll_text": "fuzzynsb.formats.fll",
+    "parse_fll": "fuzzynsb.formats.fll",
+    "from_control_system": "fuzzynsb.formats.skfuzzy",
+    "to_control_system": "fuzzynsb.formats.skfuzzy",
+}
 
 __all__ = [
     "EXTENSIONS",
@@ -58,3 +89,5 @@ __all__ = [
     "to_control_system",
     "write_design",
 ]
+
+__getattr__, __dir__ = lazy_exports("fuzzynsb.formats", _EXPORTS, globals(), __all__)

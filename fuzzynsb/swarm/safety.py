@@ -34,10 +34,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import nnls
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 from fuzzynsb.swarm.nsb import obstacle_directions
 
@@ -65,6 +61,8 @@ def close_pairs(positions: NDArray[np.float64], radius: float) -> NDArray[np.int
     p = np.asarray(positions, dtype=np.float64)
     if len(p) < 2:
         return np.zeros((0, 2), dtype=np.int64)
+    from scipy.spatial import cKDTree  # scipy only when the safety task runs (start-up)
+
     found = cKDTree(p).query_pairs(float(radius), output_type="ndarray")
     pairs: NDArray[np.int64] = np.asarray(found, dtype=np.int64).reshape(-1, 2)
     d = np.linalg.norm(p[pairs[:, 0]] - p[pairs[:, 1]], axis=1)
@@ -155,6 +153,8 @@ def least_distance(g: NDArray[np.float64], h: NDArray[np.float64]) -> NDArray[np
     e = np.vstack([g.T, h[None, :]])
     f = np.zeros(n + 1)
     f[n] = 1.0
+    from scipy.optimize import nnls
+
     u, _ = nnls(e, f, maxiter=50 * max(m, n + 1))
     r = e @ u - f
     if abs(r[n]) <= 1e-12:
@@ -308,6 +308,9 @@ def _solve(
     broken = rate_now < c
     if not broken.any():
         return out
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
     links = coo_matrix((np.ones(a.size), (a, b_or_a)), shape=(n_rob, n_rob))
     _, group = connected_components(links, directed=False)
     for label in np.unique(group[a[broken]]):

@@ -12,12 +12,39 @@ May import: everything below it (up to :mod:`fuzzynsb.optimize`), numpy, and
 
 from __future__ import annotations
 
-from fuzzynsb.sweep.points import PointJob, expand
-from fuzzynsb.sweep.runner import RunSummary, run_jobs
-from fuzzynsb.sweep.spec import SweepSpec, load_sweep, parse_sweep
-from fuzzynsb.sweep.store import PointStore
-from fuzzynsb.sweep.study import SweepResult, run_sweep
-from fuzzynsb.sweep.tasks import run_point
+from typing import TYPE_CHECKING
+
+from fuzzynsb.io.lazy import lazy_exports
+
+# Explicit re-exports for type checkers and IDEs; at run time each name is imported on first
+# use (:pep:`562`), so importing one module of this package does not import the others.
+if TYPE_CHECKING:
+    from fuzzynsb.sweep.points import PointJob as PointJob
+    from fuzzynsb.sweep.points import expand as expand
+    from fuzzynsb.sweep.runner import RunSummary as RunSummary
+    from fuzzynsb.sweep.runner import run_jobs as run_jobs
+    from fuzzynsb.sweep.spec import SweepSpec as SweepSpec
+    from fuzzynsb.sweep.spec import load_sweep as load_sweep
+    from fuzzynsb.sweep.spec import parse_sweep as parse_sweep
+    from fuzzynsb.sweep.store import PointStore as PointStore
+    from fuzzynsb.sweep.study import SweepResult as SweepResult
+    from fuzzynsb.sweep.study import run_sweep as run_sweep
+    from fuzzynsb.sweep.tasks import run_point as run_point
+
+#: Where each lazily exported name lives.
+_EXPORTS: dict[str, str] = {
+    "PointJob": "fuzzynsb.sweep.points",
+    "expand": "fuzzynsb.sweep.points",
+    "RunSummary": "fuzzynsb.sweep.runner",
+    "run_jobs": "fuzzynsb.sweep.runner",
+    "SweepSpec": "fuzzynsb.sweep.spec",
+    "load_sweep": "fuzzynsb.sweep.spec",
+    "parse_sweep": "fuzzynsb.sweep.spec",
+    "PointStore": "fuzzynsb.sweep.store",
+    "SweepResult": "fuzzynsb.sweep.study",
+    "run_sweep": "fuzzynsb.sweep.study",
+    "run_point": "fuzzynsb.sweep.tasks",
+}
 
 __all__ = [
     "PointJob",
@@ -32,3 +59,5 @@ __all__ = [
     "run_point",
     "run_sweep",
 ]
+
+__getattr__, __dir__ = lazy_exports("fuzzynsb.sweep", _EXPORTS, globals(), __all__)
