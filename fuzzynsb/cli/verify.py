@@ -30,6 +30,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import re
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -158,6 +159,29 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
 
 
+#: Plain-text mathematics of the detail lines, and how the report prints it.
+_UNICODE = (
+    ("sum|e|^2", "Σ‖e_i‖²"),
+    ("max|e_i|", "max‖e_i‖"),
+    ("sigma^2", "σ²"),
+    ("sigma", "σ"),
+    (" <= ", " ≤ "),
+    (" >= ", " ≥ "),
+)
+
+
+def _unicode(line: str) -> str:
+    for plain, nice in _UNICODE:  # whole words only: the lemma paper_sigma keeps its name
+        before = r"(?<!\w)" if plain[0].isalnum() else ""
+        after = r"(?!\w)" if plain[-1].isalnum() else ""
+        line = re.sub(before + re.escape(plain) + after, nice, line)
+    return line
+
+
+#: The paper's three readings of its bound, as the report names them.
+READING_TEXT = {"sum_sq": "Σ‖e_i‖² ≤ σ²", "max_radius": "max‖e_i‖ ≤ σ", "diameter": "diameter ≤ σ"}
+
+
 def _f(x: float | int | str | None, digits: int = 4) -> str:
     if x is None:
         return "-"
@@ -168,10 +192,41 @@ def _f(x: float | int | str | None, digits: int = 4) -> str:
     return str(x)
 
 
+def _answer(report: VerifyReport) -> list[str]:
+    """The report's first lines: what is proved, what was found, and the paper's verdict."""
+    out: list[str] = []
+    ev = report.eventual
+    if ev.status == "proved" and ev.bound is not None:
+        out.append(f"  ends up within: max‖e_i‖ ≤ {_f(float(ev.bound), 6)} eventually (proved)")
+    cb = report.cut_balance
+    if cb is not None and cb.status == "proved" and cb.bound is not None:
+        out.append(
+            f"  equilibria: max‖e_i‖ < {_f(float(cb.bound), 6)} at every equilibrium (proved;"
+            " the eventual radius too if the robots stay apart)"
+        )
+    if report.bound is not None:
+        out.append(f"  at all times: R ≤ {_f(report.bound, 6)} once R has entered it (proved)")
+    else:
+        out.append(f"  at all times: no bound proved ({report.certificate.reason or 'see below'})")
+    eq = report.equilibria
+    if eq is not None and eq.status == "found":
+        out.append(
+            f"  widest equilibrium found: {_f(eq.worst_radius, 6)} (a measurement; bracket"
+            f" {_f(report.bracket_equilibria or report.bracket, 4)})"
+        )
+    fal = report.falsification
+    bad = [READING_TEXT[n] for n, v in fal.readings.items() if v.status == "falsified"]
+    verdict = "falsified under " + ", ".join(bad) if bad else "not falsified by the search"
+    out.append(f"  the paper's σ = {_f(fal.sigma, 6)}: {verdict}")
+    return out
+
+
 def format_report(report: VerifyReport) -> str:
     """Human-readable report for one N."""
     fal = report.falsification
     lines = [f"N = {report.robots}, n = {report.dim}"]
+    lines.extend(_answer(report))
+    lines.append("  details:")
     lines.append("  lemmas:")
     for lem in report.lemmas:
         lines.append(f"    {lem.name:<18} {lem.status:<14} {lem.detail}")
@@ -278,7 +333,7 @@ def format_report(report: VerifyReport) -> str:
         )
     if not report.consistent:
         lines.append("  WARNING: a converged run ended outside the certified bound")
-    return "\n".join(lines)
+    return "\n".join(_unicode(line) for line in lines)
 
 
 def _table(reports: list[VerifyReport]) -> str:

@@ -175,7 +175,7 @@ def _symbolic(which: str) -> CheckResult:
         return "fails", f"residual {r.residual} at N = {r.robots}", {"robots": r.robots}
     return (
         "holds",
-        f"exact sympy simplification to 0 for N = 2..5, n = 2: ${results[0].latex}$",
+        "exact sympy simplification to 0 for N = 2..5, n = 2",
         None,
     )
 

@@ -128,6 +128,25 @@ def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
     assert "eventual:" in text and "widest equilibrium" in text and "bracket" in text
 
 
+def test_cli_human_answer_first(capsys: pytest.CaptureFixture[str]) -> None:
+    """The answer (proved radii, the widest equilibrium, the paper's verdict) comes first, with
+    the same numbers as the JSON, and no raw LaTeX anywhere."""
+    argv = ["verify", str(EXAMPLES / "paper.yaml"), "--robots", "10", *QUICK]
+    assert main([*argv, "--json"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    head = text.splitlines()[:10]
+    assert head[0] == "N = 10, n = 2" and "  details:" in head
+    first = "\n".join(head)
+    assert f"max‖e_i‖ ≤ {obj['eventual']['bound']:.6g} eventually (proved)" in first
+    assert f"R ≤ {obj['corrected']['bound']:.6g}" in first
+    assert f"widest equilibrium found: {obj['equilibria']['worst_radius']:.6g}" in first
+    falsified = [k for k, v in obj["paper"]["readings"].items() if v["status"] == "falsified"]
+    assert falsified and "falsified under" in first
+    assert "$" not in text and "\\" not in text
+
+
 @pytest.mark.parametrize(
     "argv",
     [
@@ -405,7 +424,7 @@ def test_human_report_names_the_lowest_cell(capsys: pytest.CaptureFixture[str]) 
     assert found is not None, out
     r_lo, r_hi, count, width = (float(x) for x in found.groups())
     assert 0 < r_lo < r_hi and count == math.ceil(2 * r_hi / width - 1e-9)
-    bound = re.search(r"every equilibrium has max\|e_i\| < ([0-9.]+)", out)
+    bound = re.search(r"every equilibrium has max‖e_i‖ < ([0-9.]+)", out)
     assert bound is not None and float(bound.group(1)) == r_lo
 
 
