@@ -15,7 +15,10 @@ to one (the command line's ``main`` uses nothing else):
   invalid input (:class:`InputError`, :class:`RuleFileError`, :class:`ScenarioError`, and
   argparse's usage errors), a simulation that cannot go on (:class:`SimulationError`) or a
   solver failure (:class:`OptimizationError`);
-* :data:`EXIT_INTERRUPTED` (130) -- interrupted with Ctrl-C;
+* :data:`EXIT_INTERRUPTED` (130) -- interrupted with Ctrl-C (SIGINT);
+* :data:`EXIT_TERMINATED` (143) -- ended by SIGTERM (``kill PID``): 128 + SIGTERM. The command
+  line turns SIGTERM into :class:`Terminated`, a :class:`KeyboardInterrupt`, so a run unwinds
+  from it exactly as from Ctrl-C;
 * :data:`EXIT_BROKEN_PIPE` (141) -- the reader of the output went away (``| head``): 128 +
   SIGPIPE, as shells report a program ended by a closed pipe. Not a negative result.
 
@@ -24,8 +27,8 @@ resource limits of :mod:`fuzzynsb.io.limits` a :class:`LimitError`: both are inp
 
 >>> exit_code(ScenarioError("bad")), exit_code(OptimizationError("solver failed"))
 (2, 2)
->>> exit_code(KeyboardInterrupt()), exit_code(BrokenPipeError())
-(130, 141)
+>>> exit_code(KeyboardInterrupt()), exit_code(Terminated()), exit_code(BrokenPipeError())
+(130, 143, 141)
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ __all__ = [
     "EXIT_ERROR",
     "EXIT_INTERRUPTED",
     "EXIT_NEGATIVE",
+    "EXIT_TERMINATED",
     "FuzzyNSBError",
     "InputError",
     "LimitError",
@@ -46,6 +50,7 @@ __all__ = [
     "RuleFileError",
     "ScenarioError",
     "SimulationError",
+    "Terminated",
     "exit_code",
 ]
 
@@ -55,6 +60,8 @@ EXIT_NEGATIVE: Final = 1
 EXIT_ERROR: Final = 2
 #: Interrupted (Ctrl-C): 128 + SIGINT, as shells report it.
 EXIT_INTERRUPTED: Final = 130
+#: Ended by SIGTERM (``kill PID``): 128 + SIGTERM, as shells report it.
+EXIT_TERMINATED: Final = 143
 #: The output pipe was closed by its reader: 128 + SIGPIPE, as shells report it.
 EXIT_BROKEN_PIPE: Final = 141
 
@@ -164,6 +171,14 @@ class OptimizationError(FuzzyNSBError, RuntimeError):
     """
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM received: unwinds like Ctrl-C (a :class:`KeyboardInterrupt`), exit 143.
+
+    Deliberately not a :class:`FuzzyNSBError` (nor an :class:`Exception`): nothing that handles
+    errors may catch it, and everything that cleans up after Ctrl-C cleans up after it too.
+    """
+
+
 def exit_code(exc: BaseException) -> int:
     """The command line's exit code for ``exc``.
 
@@ -171,8 +186,9 @@ def exit_code(exc: BaseException) -> int:
     ----------
     exc:
         A :class:`FuzzyNSBError` (its :attr:`~FuzzyNSBError.exit_code`), a
-        :class:`KeyboardInterrupt` (:data:`EXIT_INTERRUPTED`) or a :class:`BrokenPipeError`
-        (the reader of the output went away: :data:`EXIT_NEGATIVE`, the output is incomplete).
+        :class:`Terminated` (:data:`EXIT_TERMINATED`), any other :class:`KeyboardInterrupt`
+        (:data:`EXIT_INTERRUPTED`) or a :class:`BrokenPipeError` (the reader of the output went
+        away: :data:`EXIT_BROKEN_PIPE`, the output is incomplete).
 
     Raises
     ------
@@ -181,6 +197,8 @@ def exit_code(exc: BaseException) -> int:
     """
     if isinstance(exc, FuzzyNSBError):
         return exc.exit_code
+    if isinstance(exc, Terminated):
+        return EXIT_TERMINATED
     if isinstance(exc, KeyboardInterrupt):
         return EXIT_INTERRUPTED
     if isinstance(exc, BrokenPipeError):

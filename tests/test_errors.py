@@ -17,6 +17,7 @@ from fuzzynsb.errors import (
     RuleFileError,
     ScenarioError,
     SimulationError,
+    Terminated,
     exit_code,
 )
 
@@ -41,6 +42,8 @@ def test_every_error_exits_2(exc: FuzzyNSBError) -> None:
 
 def test_other_exceptions() -> None:
     assert exit_code(KeyboardInterrupt()) == 130
+    assert exit_code(Terminated()) == 143 == 128 + 15  # 128 + SIGTERM
+    assert isinstance(Terminated(), KeyboardInterrupt) and not isinstance(Terminated(), Exception)
     assert exit_code(BrokenPipeError()) == 141
     with pytest.raises(TypeError, match="no exit code for ZeroDivisionError"):
         exit_code(ZeroDivisionError())

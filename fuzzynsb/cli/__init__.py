@@ -16,6 +16,7 @@ imports it. Exit codes are shared by every command and defined in :mod:`fuzzynsb
   error, an input over a resource limit, an output path that cannot be written, a run that
   cannot go on, or a solver failure: one error line, no traceback;
 * 130 -- interrupted (Ctrl-C): nothing of the run is left behind;
+* 143 -- ended by SIGTERM (``kill PID``), handled as Ctrl-C is: nothing is left behind;
 * 141 -- the reader of the output went away (``fuzzynsb ... | head``): quietly, no message.
 """
 
@@ -34,7 +35,14 @@ from typing import TYPE_CHECKING, Any, NoReturn
 
 from fuzzynsb import __version__
 from fuzzynsb.cli.commands import COMMAND_TEXT
-from fuzzynsb.errors import EXIT_ERROR, EXIT_INTERRUPTED, FuzzyNSBError, exit_code
+from fuzzynsb.errors import (
+    EXIT_ERROR,
+    EXIT_INTERRUPTED,
+    EXIT_TERMINATED,
+    FuzzyNSBError,
+    Terminated,
+    exit_code,
+)
 from fuzzynsb.io.atomic import discard_staging
 
 __all__ = ["COMMANDS", "build_parser", "main"]
@@ -42,8 +50,16 @@ __all__ = ["COMMANDS", "build_parser", "main"]
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMANDS: tuple[str, ...] = tuple(COMMAND_TEXT)
 
-#: Seconds between Ctrl-C and a forced exit if the run does not unwind by itself.
+#: Seconds between Ctrl-C (or SIGTERM) and a forced exit if the run does not unwind by itself.
 INTERRUPT_GRACE = 1.0
+
+#: The line each signal leaves on stderr, and its exit code.
+_SIGNALS: dict[int, tuple[str, int]] = {
+    signal.SIGINT: ("fuzzynsb: interrupted", EXIT_INTERRUPTED),
+    signal.SIGTERM: ("fuzzynsb: terminated", EXIT_TERMINATED),
+}
+_said: list[str] = []  # the signal line, once printed
+_say_lock = threading.Lock()
 
 
 class _Parser(argparse.ArgumentParser):
@@ -131,22 +147,42 @@ def _run(argv: Sequence[str] | None) -> int:
     return code
 
 
-def _quit_now(code: int) -> NoReturn:
+def _say(line: str) -> None:
+    """Print the signal line on stderr, once per process."""
+    with _say_lock:
+        if _said:
+            return
+        _said.append(line)
+    with contextlib.suppress(OSError, ValueError):
+        print(line, file=sys.stderr)
+
+
+def _quit_now(code: int, line: str | None = None) -> NoReturn:
     """Remove staging folders, flush and end the process at once (lingering threads too)."""
     discard_staging()
+    if line is not None:
+        _say(line)
     for stream in (sys.stdout, sys.stderr):
         with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing more to say
             stream.flush()
     os._exit(code)
 
 
-def _on_interrupt(signum: int, frame: FrameType | None) -> None:
-    """First Ctrl-C: unwind with KeyboardInterrupt, and force the exit if that stalls."""
-    timer = threading.Timer(INTERRUPT_GRACE, _quit_now, (EXIT_INTERRUPTED,))
+def _on_signal(signum: int, frame: FrameType | None) -> None:
+    """First Ctrl-C or SIGTERM: unwind, and force the exit if that stalls.
+
+    Raises :class:`KeyboardInterrupt` for SIGINT and :class:`~fuzzynsb.errors.Terminated` (a
+    subclass) for SIGTERM, so everything that cleans up after Ctrl-C cleans up after both. A
+    second signal of either kind, or :data:`INTERRUPT_GRACE` seconds without unwinding, ends
+    the process at once with the first signal's code.
+    """
+    line, code = _SIGNALS[signum]
+    timer = threading.Timer(INTERRUPT_GRACE, _quit_now, (code, line))
     timer.daemon = True
     timer.start()
-    signal.signal(signal.SIGINT, lambda s, f: _quit_now(EXIT_INTERRUPTED))
-    raise KeyboardInterrupt
+    for other in _SIGNALS:
+        signal.signal(other, lambda s, f: _quit_now(code, line))
+    raise Terminated if signum == signal.SIGTERM else KeyboardInterrupt
 
 
 def _silence_stdout() -> None:
@@ -161,20 +197,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI with ``argv`` (default: ``sys.argv[1:]``) and return the exit code.
 
     Usage errors and every :class:`~fuzzynsb.errors.FuzzyNSBError` are one line on stderr;
-    Ctrl-C returns 130 and a closed output pipe 141 (see :mod:`fuzzynsb.errors`). Run as the
-    program (``argv`` omitted, in the main thread), an interrupted run ends the process with
-    :func:`os._exit` once the staging folders are removed, so worker threads still draining
-    their queues cannot hold it; so does a Ctrl-C that has not unwound within
-    :data:`INTERRUPT_GRACE` seconds.
+    Ctrl-C returns 130, SIGTERM 143 (run as the program) and a closed output pipe 141 (see
+    :mod:`fuzzynsb.errors`). Run as the program (``argv`` omitted, in the main thread), an
+    interrupted or terminated run ends the process with :func:`os._exit` once the staging
+    folders are removed, so worker threads still draining their queues cannot hold it; so does
+    a signal that has not unwound within :data:`INTERRUPT_GRACE` seconds.
     """
     program = argv is None and threading.current_thread() is threading.main_thread()
     if program:
-        signal.signal(signal.SIGINT, _on_interrupt)
+        for signum in _SIGNALS:
+            signal.signal(signum, _on_signal)
     try:
         return _run(argv)
     except KeyboardInterrupt as exc:
-        print("fuzzynsb: interrupted", file=sys.stderr)
         code = exit_code(exc)
+        line = _SIGNALS[signal.SIGTERM if code == EXIT_TERMINATED else signal.SIGINT][0]
+        if program:
+            _say(line)
+        else:
+            print(line, file=sys.stderr)
     except BrokenPipeError as exc:  # e.g. `fuzzynsb design x.yaml --json | head -c 100`
         _silence_stdout()
         code = exit_code(exc)
