@@ -14,6 +14,8 @@ import json
 import os
 import resource
 import signal
+import socket
+import stat
 import subprocess
 import sys
 import threading
@@ -447,6 +449,110 @@ def test_check_output_probe_leaves_nothing(tmp_path: Path) -> None:
     check_output(tmp_path / "x" / "y" / "p.png", key="--plot", suffixes={".png"})
     check_output(tmp_path / "out", key="--out", kind="folder")
     assert list(tmp_path.iterdir()) == []
+
+
+# ------------------------------------------------------ 4b. special files and links as outputs
+
+NODES = ["chardev", "fifo", "socket", "link-file", "link-folder", "link-stdout", "link-dangling"]
+
+
+def _make_node(path: Path, kind: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Create ``path`` as a special file or a link (a target beside it for the links)."""
+    if kind == "chardev":
+        if os.geteuid() != 0:
+            pytest.skip("mknod of a device node needs root")
+        os.mknod(path, 0o666 | stat.S_IFCHR, os.makedev(1, 7))  # as /dev/full
+    elif kind == "fifo":
+        os.mkfifo(path)
+    elif kind == "socket":
+        monkeypatch.chdir(path.parent)  # a relative name: socket paths are short
+        with socket.socket(socket.AF_UNIX) as sock:
+            sock.bind(path.name)
+    elif kind == "link-file":
+        (path.parent / "target.txt").write_text("the target")
+        path.symlink_to("target.txt")
+    elif kind == "link-folder":
+        (path.parent / "target").mkdir()
+        (path.parent / "target" / "inside.txt").write_text("inside")
+        path.symlink_to("target")
+    elif kind == "link-stdout":
+        path.symlink_to("/proc/self/fd/1")
+    else:
+        path.symlink_to("nowhere")
+
+
+def _node_state(folder: Path) -> dict[str, tuple[int, int, int, str, str]]:
+    """Each entry's inode, mode, device number, link target and (regular files) content."""
+    out = {}
+    for p in sorted(folder.rglob("*")):
+        st_ = p.lstat()
+        target = os.readlink(p) if p.is_symlink() else ""
+        text = p.read_text() if stat.S_ISREG(st_.st_mode) else ""
+        out[str(p.relative_to(folder))] = (st_.st_ino, st_.st_mode, st_.st_rdev, target, text)
+    return out
+
+
+#: Each output option, the name its path needs and what is written there.
+OUTPUT_OPTIONS = [
+    (["convert", str(PAPER), "{}", "--to", "fis"], "out.fis", "OUT", "file"),
+    (["design", str(PAPER), "--plot", "{}"], "plot.png", "--plot", "file"),
+    (["optimize", str(PAPER), "-o", "{}"], "new.yaml", "--output", "file"),
+    (["optimize", str(PAPER), "--plot", "{}"], "opt.png", "--plot", "file"),
+    (["simulate", "{scen}", "--animate", "{}"], "run.gif", "--animate", "file"),
+    (["simulate", "{scen}", "--out", "{}"], "run", "--out", "folder"),
+    (["verify", str(PAPER), "--robots", "2", "--out", "{}"], "ver", "--out", "folder"),
+    (["reproduce", "--quick", "--out", "{}"], "rep", "--out", "folder"),
+]
+
+
+@pytest.mark.parametrize("kind", NODES)
+@pytest.mark.parametrize(("argv", "name", "key", "what"), OUTPUT_OPTIONS)
+def test_special_files_and_links_are_refused_and_untouched(
+    work: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+    argv: list[str],
+    name: str,
+    key: str,
+    what: str,
+    kind: str,
+) -> None:
+    nodes = work / "nodes"
+    nodes.mkdir()
+    node = nodes / name
+    _make_node(node, kind, monkeypatch)
+    before = _node_state(nodes)
+    scen = str(work / "scenario.yaml")
+    args = [node.as_posix() if a == "{}" else scen if a == "{scen}" else a for a in argv]
+    line = refuses(capsys, work, args)
+    assert key in line and name in line, line
+    if kind.startswith("link"):
+        assert "symbolic link" in line and "not a link" in line, line
+        assert ("--json" in line) == (kind == "link-stdout"), line
+    else:
+        assert {"chardev": "character device", "fifo": "FIFO", "socket": "socket"}[kind] in line
+    assert f"expected a {what}" in line, line
+    assert _node_state(nodes) == before
+
+
+def test_a_device_node_is_refused_by_a_process(work: Path) -> None:
+    if os.geteuid() != 0:
+        pytest.skip("mknod of a device node needs root")
+    node = work / "full.fis"
+    os.mknod(node, 0o666 | stat.S_IFCHR, os.makedev(1, 3))  # as /dev/null
+    before = _node_state(work)
+    proc = cli("convert", str(PAPER), str(node), "--to", "fis", cwd=work)
+    assert proc.returncode == 2 and "character device" in _one_error_line(proc.stderr)
+    assert stat.S_ISCHR(node.lstat().st_mode) and _node_state(work) == before
+
+
+def test_a_link_to_stdout_is_refused_by_a_process(work: Path) -> None:
+    link = work / "stdout.png"
+    link.symlink_to("/dev/stdout")
+    proc = cli("design", str(PAPER), "--plot", str(link), cwd=work)
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert "--json" in _one_error_line(proc.stderr)
+    assert os.readlink(link) == "/dev/stdout"
 
 
 # ------------------------------------------------------------------ 7. strict JSON output

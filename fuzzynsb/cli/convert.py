@@ -17,6 +17,7 @@ from fuzzynsb.cli.commands import add_command
 from fuzzynsb.cli.rules_args import add_rules_arguments, load_rules_design
 from fuzzynsb.errors import RuleFileError
 from fuzzynsb.formats import FORMATS, format_of, load_spec, write_design
+from fuzzynsb.io.atomic import check_output
 
 __all__ = ["register", "run"]
 
@@ -32,6 +33,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``fuzzynsb convert``."""
+    check_output(args.output, key="OUT")
     design = load_rules_design(args)
     fmt = format_of(args.output, args.to)
     write_design(design.spec, args.output, format=fmt)

@@ -12,6 +12,13 @@ old folder that the new run does not write are kept.
 :func:`check_output` tests an output path *before* anything is computed (it creates and removes
 one probe file), so a run that could not save its result refuses at once.
 
+An output path that exists must be of the kind written there: a regular file for a file, a
+folder for a folder. A symbolic link (``/dev/stdout`` too), a device node (``/dev/null``,
+``/dev/full``), a FIFO or a socket is refused, never replaced and never written through:
+:func:`check_output` refuses it before the run, and the same check runs again when the
+temporary is created and just before it is renamed into place (the path may have changed while
+the run computed).
+
 >>> import tempfile, pathlib
 >>> root = pathlib.Path(tempfile.mkdtemp())
 >>> with outputs() as out:
@@ -30,9 +37,11 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import ctypes.util
+import errno
 import fcntl
 import os
 import shutil
+import stat
 import tempfile
 from collections.abc import Callable, Collection, Iterator
 from contextlib import contextmanager
@@ -49,6 +58,7 @@ __all__ = [
     "check_output",
     "discard_staging",
     "outputs",
+    "refuse_special",
     "write_bytes",
     "write_json",
     "write_text",
@@ -70,6 +80,72 @@ def _remove(path: Path) -> None:
         shutil.rmtree(path, ignore_errors=True)
     else:
         path.unlink(missing_ok=True)
+
+
+#: What :func:`os.lstat` found, as the messages name it.
+_NODE_NAMES: dict[int, str] = {
+    stat.S_IFREG: "a file",
+    stat.S_IFDIR: "a folder",
+    stat.S_IFCHR: "a character device",
+    stat.S_IFBLK: "a block device",
+    stat.S_IFIFO: "a FIFO (named pipe)",
+    stat.S_IFSOCK: "a socket",
+    stat.S_IFLNK: "a symbolic link",
+}
+
+#: Link targets that are a standard stream (``/dev/stdout`` and the like).
+_STREAMS = ("/proc/self/fd/", "/dev/fd/", "/dev/stdin", "/dev/stdout", "/dev/stderr", "/dev/tty")
+
+
+def refuse_special(
+    path: str | Path, *, key: str | None, kind: Literal["file", "folder"] = "file"
+) -> None:
+    """Refuse an existing ``path`` that is a link, or not a regular file (or folder) as wanted.
+
+    A path that does not exist passes; so does one that cannot be examined (the write reports
+    that itself). Nothing is followed: ``path`` itself is examined with :func:`os.lstat`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The destination.
+    key : str or None
+        The option naming it, for the message.
+    kind : {"file", "folder"}
+        What will be written there.
+
+    Raises
+    ------
+    OutputError
+        If ``path`` is a symbolic link, a device node, a FIFO, a socket, or a file where a folder
+        is written (or a folder where a file is).
+    """
+    dest = Path(path)
+    try:
+        mode = os.lstat(dest).st_mode
+    except OSError:  # absent (or unreadable: the write itself says why)
+        return
+    want = "a file path" if kind == "file" else "a folder that can be written"
+    node = stat.S_IFMT(mode)
+    if node == stat.S_IFLNK:
+        try:
+            target = os.readlink(dest)
+        except OSError:  # pragma: no cover - removed meanwhile
+            target = "?"
+        hint = (
+            "; for output on standard output use --json where the command has it"
+            if target.startswith(_STREAMS)
+            else ""
+        )
+        raise OutputError(
+            f"is a symbolic link (to {target}); outputs are never written through a link",
+            file=dest,
+            key=key,
+            expected=f"{want}, not a link{hint}",
+        )
+    if node != (stat.S_IFREG if kind == "file" else stat.S_IFDIR):
+        name = _NODE_NAMES.get(node, "not a regular file")
+        raise OutputError(f"is {name}", file=dest, key=key, expected=want)
 
 
 def _nearest_existing(path: Path) -> Path:
@@ -107,11 +183,14 @@ def check_output(
     Raises
     ------
     OutputError
-        If ``path`` is of the wrong kind, has a wrong extension, or its folder cannot be written
-        (read-only, not a folder, a pseudo file system such as ``/proc``).
+        If ``path`` is of the wrong kind (a link, a device node, a FIFO or socket, a file for a
+        folder or a folder for a file: see :func:`refuse_special`), has a wrong extension, or
+        its folder cannot be written (read-only, not a folder, a pseudo file system such as
+        ``/proc``).
     """
     dest = Path(path)
     want = "a file path" if kind == "file" else "a folder that can be written"
+    refuse_special(dest, key=key, kind=kind)
     if kind == "file" and (dest.is_dir() or str(path).endswith(os.sep)):
         raise OutputError("is a folder", file=dest, key=key, expected=want)
     if suffixes is not None and dest.suffix.lower() not in suffixes:
@@ -179,15 +258,14 @@ def _exchange(a: Path, b: Path) -> bool:
     raise OSError(err, os.strerror(err), str(b))
 
 
-def _publish_folder(staging: Path, dest: Path) -> None:
+def _publish_folder(staging: Path, dest: Path, key: str | None) -> None:
     fd = os.open(dest.parent, os.O_RDONLY)
     try:
         fcntl.flock(fd, fcntl.LOCK_EX)  # one publisher at a time into this parent folder
-        if not dest.exists():
+        refuse_special(dest, key=key, kind="folder")  # it may have changed during the run
+        if not os.path.lexists(dest):
             os.rename(staging, dest)
             return
-        if not dest.is_dir():
-            raise OutputError("is a file", file=dest, expected="a folder that can be written")
         for entry in dest.iterdir():  # keep what the old folder has and the new run did not write
             if not (staging / entry.name).exists():
                 if entry.is_dir() and not entry.is_symlink():
@@ -207,6 +285,28 @@ def _publish_folder(staging: Path, dest: Path) -> None:
         os.close(fd)
 
 
+_RENAME_NOREPLACE = 1
+
+
+def _publish_file(tmp: Path, dest: Path, key: str | None) -> None:
+    """Rename ``tmp`` onto ``dest``, unless ``dest`` has become a link or special file.
+
+    A new ``dest`` is created with ``renameat2(RENAME_NOREPLACE)``, which fails if anything
+    appeared there meanwhile; only a ``dest`` that is, just now, a regular file is replaced.
+    """
+    if _renameat2 is not None:
+        rc = _renameat2(
+            _AT_FDCWD, os.fsencode(tmp), _AT_FDCWD, os.fsencode(dest), _RENAME_NOREPLACE
+        )
+        if rc == 0:
+            return
+        err = ctypes.get_errno()
+        if err not in (errno.EEXIST, errno.ENOSYS, errno.EINVAL, errno.EOPNOTSUPP):
+            raise OSError(err, os.strerror(err), str(dest))
+    refuse_special(dest, key=key, kind="file")
+    os.replace(tmp, dest)
+
+
 class Outputs:
     """The outputs of one run, published together when the ``with`` block succeeds.
 
@@ -224,6 +324,7 @@ class Outputs:
         self._made: list[Path] = []
 
     def _temp_beside(self, dest: Path, key: str | None, folder: bool) -> Path:
+        refuse_special(dest, key=key, kind="folder" if folder else "file")
         try:
             _make_parents(dest.parent, self._made)
             if folder:
@@ -283,7 +384,7 @@ class Outputs:
         for tmp, dest, key in self._folders:
             try:
                 os.chmod(tmp, 0o777 & ~mask)
-                _publish_folder(tmp, dest)
+                _publish_folder(tmp, dest, key)
             except OSError as exc:
                 raise _output_error(exc, dest, key) from None
             _PENDING.discard(tmp)
@@ -291,7 +392,7 @@ class Outputs:
             try:
                 # mkstemp creates the file with mode 0600; give it the mode a plain open() would
                 os.chmod(tmp, 0o666 & ~mask)
-                os.replace(tmp, dest)
+                _publish_file(tmp, dest, key)
             except OSError as exc:
                 raise _output_error(exc, dest, key) from None
             _PENDING.discard(tmp)
