@@ -71,15 +71,16 @@ def _env() -> dict[str, str]:
 
 
 def cli(*args: str, cwd: Path, timeout: float = 60, **kw: Any) -> subprocess.CompletedProcess[str]:
-    """``python -m fuzzynsb ARGS`` under a memory cap and a timeout."""
+    """``python -m fuzzynsb ARGS`` under a memory cap and a timeout (``kw``: more of ``run``)."""
+    kw.setdefault("env", _env())
+    if "stdout" not in kw and "stderr" not in kw:
+        kw["capture_output"] = True
     return subprocess.run(
         [sys.executable, "-m", "fuzzynsb", *args],
         cwd=cwd,
-        capture_output=True,
         text=True,
         timeout=timeout,
         preexec_fn=_limit_memory,
-        env=_env(),
         check=False,
         **kw,
     )
@@ -553,6 +554,126 @@ def test_a_link_to_stdout_is_refused_by_a_process(work: Path) -> None:
     assert proc.returncode == 2 and proc.stdout == ""
     assert "--json" in _one_error_line(proc.stderr)
     assert os.readlink(link) == "/dev/stdout"
+
+
+# --------------------------------------------------------------- 6b. faults of the environment
+
+
+def _env_with(**extra: str) -> dict[str, str]:
+    return {**_env(), **extra}
+
+
+def _closed_stdout() -> None:  # pragma: no cover - runs in the child
+    _limit_memory()
+    os.close(1)
+
+
+def test_a_closed_stdout_is_silence(work: Path) -> None:
+    for argv in (["design", str(PAPER)], ["design", str(PAPER), "--json", "--plot", "p.png"]):
+        proc = subprocess.run(
+            [sys.executable, "-m", "fuzzynsb", *argv],
+            cwd=work,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=60,
+            preexec_fn=_closed_stdout,
+            env=_env(),
+            check=False,
+        )
+        assert (proc.returncode, proc.stderr) == (0, ""), proc.stderr  # as if to /dev/null
+    assert (work / "p.png").stat().st_size > 10_000  # the file outputs are still written
+
+
+@pytest.mark.parametrize("argv", [["design", str(PAPER)], ["design", str(PAPER), "--json"]])
+def test_a_full_stdout_is_one_line(work: Path, argv: list[str]) -> None:
+    with open("/dev/full", "w") as full:
+        proc = cli(*argv, cwd=work, stdout=full, stderr=subprocess.PIPE)
+    assert proc.returncode == 2
+    assert "cannot write to standard output: No space left" in _one_error_line(proc.stderr)
+
+
+@pytest.mark.parametrize(
+    ("name", "value"),
+    [
+        ("NUMBA_NUM_THREADS", "0"),
+        ("NUMBA_NUM_THREADS", "-1"),
+        ("NUMBA_NUM_THREADS", "two"),
+        ("NUMBA_NUM_THREADS", "100000"),  # numba crashes starting that many threads
+        ("MPLBACKEND", "nosuch"),
+        ("MPLBACKEND", "module"),
+    ],
+)
+def test_bad_environment_variables_are_one_line(work: Path, name: str, value: str) -> None:
+    before = _tree(work)
+    for argv in (
+        ["design", str(PAPER), "--plot", "p.png"],
+        ["simulate", "scenario.yaml", "--out", "run"],
+    ):
+        proc = cli(*argv, cwd=work, env=_env_with(**{name: value}))
+        assert proc.returncode == 2 and proc.stdout == ""
+        line = _one_error_line(proc.stderr)
+        assert line.startswith(f"fuzzynsb: error: environment variable {name}:"), line
+        assert repr(value) in line
+    assert _tree(work) == before
+
+
+def test_good_environment_variables_pass(work: Path) -> None:
+    env = _env_with(NUMBA_NUM_THREADS="1", MPLBACKEND="Agg")
+    proc = cli("simulate", "scenario.yaml", "--out", "run", cwd=work, env=env)
+    assert proc.returncode == 0 and proc.stderr == ""
+    assert (work / "run" / "metrics.json").is_file()
+
+
+def test_an_ascii_terminal_gets_escapes(work: Path) -> None:
+    text = PAPER.read_text()
+    assert "\ndescription:" in "\n" + text
+    rules = work / "caf\u00e9.yaml"
+    rules.write_text(
+        "\n".join(
+            'description: "Caf\u00e9 \u2013 \u03a9 \u2713"'
+            if line.startswith("description:")
+            else line
+            for line in text.splitlines()
+        )
+    )
+    env = _env_with(PYTHONIOENCODING="ascii")
+    proc = cli("design", str(rules), cwd=work, env=env)
+    assert proc.returncode == 0 and proc.stderr == ""
+    assert "Caf\\xe9 \\u2013 \\u03a9 \\u2713" in proc.stdout and proc.stdout.isascii()
+    proc = cli("design", str(rules), "--distance", "\u03a9", cwd=work, env=env)
+    assert proc.returncode == 2 and "\\u03a9" in _one_error_line(proc.stderr)
+
+
+HUGE = "9" * 5000  # over Python's 4,300-digit limit of int("...")
+
+
+@pytest.mark.parametrize(
+    "override",
+    [
+        f"robots.init.box[{HUGE}]=1",
+        f"robots.init.box[0][{HUGE}]=1",
+        f"obstacles[{HUGE}].at=[1, 2]",
+        f"robots.count={HUGE}",
+        f"robots.seed=-{HUGE}",
+        f"time.steps=0x{'f' * 5000}",
+    ],
+)
+def test_huge_integers_in_overrides(
+    work: Path, capsys: pytest.CaptureFixture[str], override: str
+) -> None:
+    line = refuses(capsys, work, ["simulate", str(work / "scenario.yaml"), "--set", override])
+    assert ("digits" in line or "characters long" in line) and "override" in line, line
+
+
+def test_huge_integers_in_files(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    scen = work / "huge.yaml"
+    scen.write_text(SCENARIO.replace("count: 6", f"count: {HUGE}"))
+    line = refuses(capsys, work, ["simulate", str(scen)])
+    assert "huge.yaml:2:" in line and "an integer 5000 characters long" in line
+    rules = work / "huge-rules.yaml"
+    rules.write_text(PAPER.read_text().replace("distance: 10.0", f"distance: {HUGE}"))
+    line = refuses(capsys, work, ["design", str(rules)])
+    assert "huge-rules.yaml:" in line and "an integer 5000 characters long" in line
 
 
 # ------------------------------------------------------------------ 7. strict JSON output

@@ -18,6 +18,13 @@ imports it. Exit codes are shared by every command and defined in :mod:`fuzzynsb
 * 130 -- interrupted (Ctrl-C): nothing of the run is left behind;
 * 143 -- ended by SIGTERM (``kill PID``), handled as Ctrl-C is: nothing is left behind;
 * 141 -- the reader of the output went away (``fuzzynsb ... | head``): quietly, no message.
+
+Run as the program, the environment is checked before anything is imported for a command: a
+``NUMBA_NUM_THREADS`` that is not a whole number in 1 .. :data:`~fuzzynsb.io.limits.MAX_THREADS`
+or an ``MPLBACKEND`` that matplotlib does not know is one error line (exit 2). A closed standard
+output or error (``>&-``) is treated as ``/dev/null``; text the terminal's encoding cannot show
+(``PYTHONIOENCODING=ascii``) is printed with backslash escapes; a standard output that fails
+otherwise (``> /dev/full``) is one error line, exit 2.
 """
 
 from __future__ import annotations
@@ -25,6 +32,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib
+import io
 import os
 import signal
 import sys
@@ -40,10 +48,13 @@ from fuzzynsb.errors import (
     EXIT_INTERRUPTED,
     EXIT_TERMINATED,
     FuzzyNSBError,
+    InputError,
+    OutputError,
     Terminated,
     exit_code,
 )
 from fuzzynsb.io.atomic import discard_staging
+from fuzzynsb.io.limits import MAX_THREADS
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
@@ -131,7 +142,120 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: matplotlib's built-in backends (``MPLBACKEND``); any other name is checked by matplotlib.
+_BACKEND_NAMES = (
+    "agg cairo gtk3agg gtk3cairo gtk4agg gtk4cairo macosx nbagg notebook pdf pgf ps qt5agg "
+    "qt5cairo qtagg qtcairo svg template tkagg tkcairo webagg wx wxagg wxcairo"
+)
+_BACKENDS = frozenset(_BACKEND_NAMES.split())
+
+
+def _check_environment() -> None:
+    """Refuse environment variables the libraries would crash on, before importing them."""
+    threads = os.environ.get("NUMBA_NUM_THREADS")
+    if threads is not None:
+        text = threads.strip()
+        if not (text.isdigit() and len(text) <= 6 and 1 <= int(text) <= MAX_THREADS):
+            raise InputError(
+                f"got {threads[:40]!r}",
+                key="environment variable NUMBA_NUM_THREADS",
+                expected=f"a whole number from 1 to {MAX_THREADS}, or the variable unset",
+            )
+    backend = os.environ.get("MPLBACKEND")
+    if backend and backend.lower() not in _BACKENDS and not backend.startswith("module://"):
+        try:
+            import matplotlib  # noqa: F401  (it validates MPLBACKEND on import)
+        except ValueError:
+            raise InputError(
+                f"{backend[:40]!r} is not a matplotlib backend",
+                key="environment variable MPLBACKEND",
+                expected="a backend such as agg (fuzzynsb draws only to files), or the variable "
+                "unset",
+            ) from None
+
+
+class _Stdout(io.TextIOBase):
+    """Standard output whose write failures (a full disk, a bad descriptor) are errors.
+
+    A failed write or flush raises :class:`~fuzzynsb.errors.OutputError` (exit 2, one line);
+    after it, nothing more is written. A closed pipe stays a :class:`BrokenPipeError` (141).
+    """
+
+    def __init__(self, stream: io.TextIOBase) -> None:
+        super().__init__()
+        self._stream = stream
+        self._failed = False
+
+    def _guard(self, action: Any, *args: Any) -> Any:
+        if self._failed:
+            return None
+        try:
+            return action(*args)
+        except BrokenPipeError:
+            raise
+        except OSError as exc:
+            self._failed = True
+            raise OutputError(
+                f"cannot write to standard output: {exc.strerror or exc}",
+                expected="a standard output that can be written",
+            ) from None
+
+    def write(self, text: str) -> int:
+        written = self._guard(self._stream.write, text)
+        return len(text) if written is None else int(written)
+
+    def flush(self) -> None:
+        self._guard(self._stream.flush)
+
+    def writable(self) -> bool:
+        return True
+
+    def fileno(self) -> int:
+        return self._stream.fileno()
+
+    def isatty(self) -> bool:
+        return self._stream.isatty()
+
+    @property
+    def encoding(self) -> str:  # type: ignore[override]
+        return self._stream.encoding
+
+    @property
+    def errors(self) -> str | None:  # type: ignore[override]
+        return self._stream.errors
+
+
+def _open_streams() -> None:
+    """Standard streams that cannot crash the program (see the module)."""
+    for fd, name in ((0, "stdin"), (1, "stdout"), (2, "stderr")):
+        try:
+            os.fstat(fd)
+        except OSError:  # closed (``>&-``): /dev/null, so no file opened later becomes fd 0-2
+            devnull = os.open(os.devnull, os.O_RDONLY if fd == 0 else os.O_WRONLY)
+            if devnull != fd:
+                os.dup2(devnull, fd)
+                os.close(devnull)
+            mode = "r" if fd == 0 else "w"
+            setattr(sys, name, open(fd, mode, closefd=False, errors="backslashreplace"))  # noqa: SIM115
+    for stream in (sys.stdout, sys.stderr):
+        if isinstance(stream, io.TextIOWrapper):
+            stream.reconfigure(errors="backslashreplace")
+    if isinstance(sys.stdout, io.TextIOWrapper):
+        sys.stdout = _Stdout(sys.stdout)
+
+
+def _say_error(line: str) -> None:
+    """Print an error line on stderr (a standard error that fails cannot be told anything)."""
+    with contextlib.suppress(OSError, ValueError):
+        print(line, file=sys.stderr)
+
+
 def _run(argv: Sequence[str] | None) -> int:
+    try:
+        _check_environment()
+    except InputError as exc:
+        _say_error(f"fuzzynsb: error: {' '.join(str(exc).split())}")
+        return exit_code(exc)
     parser = build_parser()
     try:
         args = parser.parse_args(None if argv is None else list(argv))
@@ -139,11 +263,11 @@ def _run(argv: Sequence[str] | None) -> int:
         return int(exc.code) if isinstance(exc.code, int) else EXIT_ERROR
     try:
         code: int = args.func(args)
+        sys.stdout.flush()  # a closed pipe or a full disk shows here, not at interpreter exit
     except FuzzyNSBError as exc:
         message = " ".join(str(exc).split())
-        print(f"fuzzynsb {args.command}: error: {message}", file=sys.stderr)
+        _say_error(f"fuzzynsb {args.command}: error: {message}")
         return exit_code(exc)
-    sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
     return code
 
 
@@ -205,6 +329,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     program = argv is None and threading.current_thread() is threading.main_thread()
     if program:
+        _open_streams()
         for signum in _SIGNALS:
             signal.signal(signum, _on_signal)
     try:

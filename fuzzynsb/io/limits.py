@@ -42,6 +42,7 @@ __all__ = [
     "MAX_PAIR_STEPS",
     "MAX_SAMPLES",
     "MAX_SEED",
+    "MAX_THREADS",
     "MAX_VERIFY_ROBOTS",
     "check_count",
     "check_document_size",
@@ -74,6 +75,8 @@ MAX_MAGNITUDE: Final = 10**15
 MAX_BAND_NODES: Final = 10**9
 #: Largest random seed (numpy's seeds are 0 .. 2**32 - 1 for the legacy generator).
 MAX_SEED: Final = 2**32 - 1
+#: Largest ``NUMBA_NUM_THREADS`` (numba crashes starting 100,000 threads; 4,096 run).
+MAX_THREADS: Final = 1024
 
 _GIB = 2**30
 

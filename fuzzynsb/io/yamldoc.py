@@ -8,10 +8,11 @@ read exactly as written (``0.1`` is 1/10, not the nearest double).
 A document is refused before any object is built when it is larger than
 :data:`~fuzzynsb.io.limits.MAX_DOCUMENT_BYTES`, nested deeper than
 :data:`~fuzzynsb.io.limits.MAX_DOCUMENT_DEPTH`, or has more than
-:data:`~fuzzynsb.io.limits.MAX_DOCUMENT_NODES` nodes once every alias is counted at its
-expanded size (a "billion laughs" file of a few hundred bytes): the budget is counted on the
-composed node graph, where an alias is one shared node, so the check itself costs one pass over
-the text.
+:data:`~fuzzynsb.io.limits.MAX_DOCUMENT_NODES` values once every alias is counted at its
+expanded size (a "billion laughs" file of a few hundred bytes), or holds an integer longer than
+Python reads from text (4,300 digits): the budget is counted on the parser's events, before any
+node is built, and the count stops where the limit is passed, so the check costs at most one
+pass over the text (a large file is refused after its first million values).
 
 >>> laughs = "a: &a [x, x, x, x, x, x, x, x, x, x]\\n" + "".join(
 ...     f"{chr(98 + i)}: &{chr(98 + i)} [" + ", ".join([f"*{chr(97 + i)}"] * 10) + "]\\n"
@@ -20,11 +21,13 @@ the text.
 >>> parse_yaml_text(laughs, Path("laughs.yaml"))
 Traceback (most recent call last):
 ...
-fuzzynsb.errors.InputError: laughs.yaml: invalid YAML: more than 1000000 values once aliases ...
+fuzzynsb.errors.InputError: laughs.yaml:6: invalid YAML: more than 1000000 values once aliases ...
 """
 
 from __future__ import annotations
 
+import re
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -132,39 +135,90 @@ def _walk(
 _TOO_DEEP = f"nested too deeply (over {MAX_DOCUMENT_DEPTH} levels)"
 
 
-def _budget(node: yaml.Node, source: Path, error: type[InputError]) -> None:
-    """Refuse a node graph too deep or too large once aliases are expanded."""
-    sizes: dict[int, int] = {}
-    open_nodes: set[int] = set()
+#: Python's limit on the digits of an integer read from text (``sys.get_int_max_str_digits``).
+_INT_DIGITS = sys.get_int_max_str_digits() or 4300
+_INT_TAG = "tag:yaml.org,2002:int"
+#: A plain scalar PyYAML would read as an integer, roughly (decimal, hex, octal, binary).
+_INT_RE = re.compile(r"[-+]?(0x[0-9a-fA-F_]+|0b[01_]+|0o?[0-7_]+|[0-9][0-9_]*)")
 
-    def size(n: yaml.Node, depth: int) -> int:
-        key = id(n)
-        if key in sizes:
-            return sizes[key]
-        if depth > MAX_DOCUMENT_DEPTH or key in open_nodes:  # too deep, or a recursive alias
-            raise error(
-                f"invalid YAML: {_TOO_DEEP}",
-                file=source,
-                line=n.start_mark.line + 1,
-                expected="a document without recursive aliases",
-            )
-        open_nodes.add(key)
-        total = 1
-        if isinstance(n, yaml.SequenceNode):
-            total += sum(size(c, depth + 1) for c in n.value)
-        elif isinstance(n, yaml.MappingNode):
-            total += sum(size(k, depth + 1) + size(v, depth + 1) for k, v in n.value)
-        open_nodes.discard(key)
-        if total > MAX_DOCUMENT_NODES:
-            raise error(
-                f"invalid YAML: more than {MAX_DOCUMENT_NODES} values once aliases are expanded",
-                file=source,
-                expected="a document without deeply repeated aliases",
-            )
-        sizes[key] = total
-        return total
 
-    size(node, 0)
+def _budget(text: str, source: Path, error: type[InputError]) -> None:
+    """Refuse a document too deep, too large once aliases are expanded, or with a huge integer.
+
+    One pass over the parser's events, before any node or object is built, that stops as soon
+    as a limit is passed: the running count of values (an alias counts its anchor's expanded
+    size) is the size of the document once expanded.
+    """
+    anchors: dict[str, tuple[int, int]] = {}  # anchor -> (expanded size, height)
+    stack: list[tuple[int, str | None]] = []  # open collections: (count at start, anchor)
+    # the tallest child so far of each open collection (-1: none yet), and of the stream; the
+    # height of a node is the depth of its deepest descendant below it (a scalar's is 0)
+    heights: list[int] = [-1]
+    total = 0
+    aliased = False
+
+    def refuse(message: str, event: yaml.Event, expected: str) -> InputError:
+        mark = event.start_mark
+        line = None if mark is None else mark.line + 1
+        return error(f"invalid YAML: {message}", file=source, line=line, expected=expected)
+
+    def too_many(event: yaml.Event) -> None:
+        if total <= MAX_DOCUMENT_NODES:
+            return
+        if aliased:
+            raise refuse(
+                f"more than {MAX_DOCUMENT_NODES} values once aliases are expanded",
+                event,
+                "a document without deeply repeated aliases",
+            )
+        raise refuse(
+            f"more than {MAX_DOCUMENT_NODES} values",
+            event,
+            f"a document of at most {MAX_DOCUMENT_NODES} values",
+        )
+
+    for event in yaml.parse(text, Loader=_Loader):
+        if isinstance(event, yaml.AliasEvent):
+            size, height = anchors.get(str(event.anchor), (0, 0))  # undefined: compose says so
+            if any(anchor == event.anchor for _, anchor in stack):
+                raise refuse(_TOO_DEEP, event, "a document without recursive aliases")
+            aliased = True
+        elif isinstance(event, yaml.ScalarEvent):
+            size, height = 1, 0
+            value = event.value
+            if len(value) > _INT_DIGITS and (
+                event.tag == _INT_TAG
+                or (event.implicit[0] and not event.style and _INT_RE.fullmatch(value))
+            ):
+                raise refuse(
+                    f"an integer {len(value)} characters long",
+                    event,
+                    f"at most {_INT_DIGITS} digits",
+                )
+            if event.anchor is not None:
+                anchors[str(event.anchor)] = (1, 0)
+        elif isinstance(event, yaml.CollectionStartEvent):
+            if len(stack) > MAX_DOCUMENT_DEPTH:  # its depth: the collections around it
+                raise refuse(_TOO_DEEP, event, "a document without recursive aliases")
+            stack.append((total, event.anchor))
+            heights.append(-1)  # no child yet
+            total += 1
+            too_many(event)
+            continue
+        elif isinstance(event, yaml.CollectionEndEvent):
+            start, anchor = stack.pop()
+            height = heights.pop() + 1
+            heights[-1] = max(heights[-1], height)
+            if anchor is not None:
+                anchors[str(anchor)] = (total - start, height)
+            continue
+        else:  # stream and document start and end
+            continue
+        total += size
+        heights[-1] = max(heights[-1], height)
+        if len(stack) + height > MAX_DOCUMENT_DEPTH:
+            raise refuse(_TOO_DEEP, event, "a document without recursive aliases")
+        too_many(event)
 
 
 def load_value(text: str) -> Any:
@@ -177,18 +231,20 @@ def load_value(text: str) -> Any:
     [1, 2.5, {'a': None}]
     """
     try:
+        _budget(text, Path("<value>"), InputError)
         node = yaml.compose(text, Loader=_Loader)
     except yaml.MarkedYAMLError as exc:
         if "nesting depth" in (exc.problem or ""):  # libyaml's own limit (newer PyYAML wheels)
             raise yaml.YAMLError(_TOO_DEEP) from None
         raise
+    except InputError as exc:
+        raise yaml.YAMLError(exc.message.removeprefix("invalid YAML: ")) from None
     if node is None:
         return None
     try:
-        _budget(node, Path("<value>"), InputError)
-    except InputError as exc:
-        raise yaml.YAMLError(exc.message.removeprefix("invalid YAML: ")) from None
-    return _Loader(text).construct_document(node)
+        return _Loader(text).construct_document(node)
+    except ValueError as exc:  # a value PyYAML's constructors reject outright
+        raise yaml.YAMLError(str(exc)) from None
 
 
 def parse_yaml_text(
@@ -196,8 +252,8 @@ def parse_yaml_text(
 ) -> YamlDocument:
     """Parse YAML ``text`` (attributed to ``source``) into a :class:`YamlDocument`.
 
-    The text is composed once; the size and alias budget is checked on the node graph (see the
-    module) before the Python objects are constructed from it.
+    The size and alias budget is checked on the parser's events (see the module) before the
+    text is composed and the Python objects are constructed from it.
     """
     if len(text) > MAX_DOCUMENT_BYTES:
         raise error(
@@ -206,6 +262,7 @@ def parse_yaml_text(
             expected="a YAML file of at most 16 MiB",
         )
     try:
+        _budget(text, source, error)  # before a single node is built
         node = yaml.compose(text, Loader=_Loader)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
@@ -220,7 +277,6 @@ def parse_yaml_text(
         raise error("invalid YAML: nested too deeply", file=source) from None
     if node is None:
         return YamlDocument(path=source, data=None)
-    _budget(node, source, error)  # before a single object is built
     try:
         data = _Loader(text).construct_document(node)
     except yaml.MarkedYAMLError as exc:

@@ -30,6 +30,9 @@ from fuzzynsb.io.yamldoc import KeyPath, format_key, load_value
 
 __all__ = ["apply_overrides", "parse_override"]
 
+#: Most digits of a list index in a key (more than any list a document can hold).
+_INDEX_DIGITS = 9
+
 _KEY_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\[\d+\])*(\.[A-Za-z_][A-Za-z0-9_]*(\[\d+\])*)*$")
 
 
@@ -68,7 +71,15 @@ def parse_override(text: str) -> tuple[KeyPath, Any]:
     for part in key.split("."):
         name, *idx = part.split("[")
         path.append(name)
-        path.extend(int(i.rstrip("]")) for i in idx)
+        for i in idx:
+            digits = i.rstrip("]")
+            if len(digits) > _INDEX_DIGITS:  # no list is that long (and int() has a limit)
+                raise ScenarioError(
+                    f"list index of {len(digits)} digits in override {_short(text)}",
+                    key="--set",
+                    expected="an index of an existing list item",
+                )
+            path.append(int(digits))
     try:
         parsed = load_value(value) if value.strip() else None
     except (yaml.YAMLError, RecursionError) as exc:
