@@ -25,6 +25,11 @@ to one (the command line's ``main`` uses nothing else):
 An output path that cannot be written is an :class:`OutputError`, and an input over one of the
 resource limits of :mod:`fuzzynsb.io.limits` a :class:`LimitError`: both are input errors (2).
 
+An error is printed as one line through :func:`message_line`: whitespace collapsed, control
+characters escaped (no raw NUL or terminal escape reaches the screen), every quoted value or
+unbroken word longer than :data:`MAX_QUOTED` characters cut in the middle, and the line at most
+:data:`MAX_MESSAGE` characters.
+
 >>> exit_code(ScenarioError("bad")), exit_code(OptimizationError("solver failed"))
 (2, 2)
 >>> exit_code(KeyboardInterrupt()), exit_code(Terminated()), exit_code(BrokenPipeError())
@@ -33,6 +38,7 @@ resource limits of :mod:`fuzzynsb.io.limits` a :class:`LimitError`: both are inp
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import ClassVar, Final
 
@@ -42,6 +48,8 @@ __all__ = [
     "EXIT_INTERRUPTED",
     "EXIT_NEGATIVE",
     "EXIT_TERMINATED",
+    "MAX_MESSAGE",
+    "MAX_QUOTED",
     "FuzzyNSBError",
     "InputError",
     "LimitError",
@@ -52,6 +60,7 @@ __all__ = [
     "SimulationError",
     "Terminated",
     "exit_code",
+    "message_line",
 ]
 
 #: A valid input with a negative result (returned by a command, not raised).
@@ -64,6 +73,39 @@ EXIT_INTERRUPTED: Final = 130
 EXIT_TERMINATED: Final = 143
 #: The output pipe was closed by its reader: 128 + SIGPIPE, as shells report it.
 EXIT_BROKEN_PIPE: Final = 141
+
+
+#: Longest quoted value or unbroken word an error line shows (longer: cut in the middle).
+MAX_QUOTED: Final = 200
+#: Longest error line printed (longer: cut in the middle).
+MAX_MESSAGE: Final = 1000
+
+# a quoted value (as repr writes it) or a word; a quote left open is taken as a word
+_TOKEN = re.compile(r"""'(?:[^'\\]|\\.)*'|"(?:[^"\\]|\\.)*"|\S+""")
+
+
+def _middle(text: str, limit: int) -> str:
+    """``text`` with its middle replaced by `` ... ``: at most ``limit`` characters."""
+    if len(text) <= limit:
+        return text
+    head = (limit - 5) // 2
+    return text[:head] + " ... " + text[len(text) - (limit - 5 - head) :]
+
+
+def message_line(text: str) -> str:
+    r"""``text`` as one printable line of bounded length (see the module).
+
+    >>> print(message_line("bad key 'a\x00b'  and\n\x1b[31m red"))
+    bad key 'a\x00b' and \x1b[31m red
+    >>> line = message_line("got '" + "9" * 5000 + "' (expected a number)")
+    >>> len(line), line[-30:]
+    (224, "999999999' (expected a number)")
+    """
+    text = _middle(text, 100 * MAX_MESSAGE)  # bounds the work below
+    text = "".join(c if c.isprintable() or c.isspace() else repr(c)[1:-1] for c in text)
+    text = " ".join(text.split())
+    text = _TOKEN.sub(lambda m: _middle(m.group(0), MAX_QUOTED), text)
+    return _middle(text, MAX_MESSAGE)
 
 
 class FuzzyNSBError(Exception):

@@ -30,6 +30,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fuzzynsb.cli import main
+from fuzzynsb.errors import MAX_MESSAGE, MAX_QUOTED
 from fuzzynsb.io.atomic import check_output, outputs
 from fuzzynsb.io.jsontext import json_text
 
@@ -779,6 +780,56 @@ def test_help_imports_no_numpy(tmp_path: Path) -> None:
     )
     assert proc.stdout.strip().splitlines()[-1] == "[] []"
     assert " numpy" not in proc.stderr  # -X importtime lists every module imported
+
+
+def _long_key_file(work: Path) -> Path:
+    bad = work / "longkey.yaml"
+    bad.write_text(PAPER.read_text() + '? "bad\\0key\\e[31m' + "x" * 300_000 + '"\n: 1\n')
+    return bad
+
+
+def _long_value_file(work: Path) -> Path:
+    bad = work / "longvalue.yaml"
+    value = '"\\0\\e[2J' + "y" * 300_000 + '"'
+    bad.write_text(PAPER.read_text().replace("distance: 10.0", f"distance: {value}"))
+    return bad
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda w: ["design", str(_long_key_file(w))],
+        lambda w: ["verify", str(_long_value_file(w)), "--robots", "2"],
+        lambda w: ["verify", str(PAPER), "--robots", "9" * 100_000],  # a usage error
+        lambda w: ["simulate", str(w / "scenario.yaml"), "--set", "a" * 100_000 + "=1"],
+        lambda w: ["simulate", str(w / "scenario.yaml"), "--set", "gains.k_vg=\x1b[2J\x07"],
+        lambda w: ["convert", str(PAPER), str(w / ("\x1b[31m" + "z" * 200 + ".fis")), "--to", "x"],
+    ],
+)
+def test_error_lines_are_bounded_and_escaped(
+    work: Path, capsys: pytest.CaptureFixture[str], make: Any
+) -> None:
+    argv = make(work)
+    line = refuses(capsys, work, argv)
+    assert len(line) <= MAX_MESSAGE and line.isprintable(), line[:300]
+    quoted = [w for w in line.split() if len(w) > MAX_QUOTED]
+    assert not quoted, quoted[0][:100]
+    if "\\0" in " ".join(argv) or "longkey" in argv[1] or "longvalue" in argv[1]:
+        assert "\\x00" in line and "\\x1b" in line, line[:300]
+
+
+@pytest.mark.parametrize("value", ["nan", "-1", "0", "inf", "ten"])
+def test_a_bad_distance_comment_is_named(
+    work: Path, capsys: pytest.CaptureFixture[str], value: str
+) -> None:
+    fis = work / "bad.fis"
+    text = (EXAMPLES / "paper.fis").read_text()
+    assert "% fuzzynsb: distance=10" in text
+    fis.write_text(text.replace("distance=10", f"distance={value}"))
+    line = refuses(capsys, work, ["design", str(fis)])
+    assert f"distance={value!r} is not a finite number > 0" in line, line
+    assert main(["design", str(fis), "--distance", "10"]) == 0  # --distance still decides
+    capsys.readouterr()
 
 
 # ------------------------------------------------ mutations of valid files through every command

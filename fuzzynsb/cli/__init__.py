@@ -52,6 +52,7 @@ from fuzzynsb.errors import (
     OutputError,
     Terminated,
     exit_code,
+    message_line,
 )
 from fuzzynsb.io.atomic import discard_staging
 from fuzzynsb.io.limits import MAX_THREADS
@@ -77,8 +78,8 @@ class _Parser(argparse.ArgumentParser):
     """An argparse parser whose usage errors are one line on stderr and exit code 2."""
 
     def error(self, message: str) -> NoReturn:
-        text = " ".join(message.split())
-        self.exit(EXIT_ERROR, f"{self.prog}: error: {text} (see {self.prog} --help)\n")
+        text = message_line(f"{self.prog}: error: {message} (see {self.prog} --help)")
+        self.exit(EXIT_ERROR, text + "\n")
 
 
 class _CommandParser(_Parser):
@@ -245,16 +246,19 @@ def _open_streams() -> None:
 
 
 def _say_error(line: str) -> None:
-    """Print an error line on stderr (a standard error that fails cannot be told anything)."""
+    """Print an error line on stderr, bounded and escaped (:func:`~fuzzynsb.errors.message_line`).
+
+    A standard error that cannot be written cannot be told anything.
+    """
     with contextlib.suppress(OSError, ValueError):
-        print(line, file=sys.stderr)
+        print(message_line(line), file=sys.stderr)
 
 
 def _run(argv: Sequence[str] | None) -> int:
     try:
         _check_environment()
     except InputError as exc:
-        _say_error(f"fuzzynsb: error: {' '.join(str(exc).split())}")
+        _say_error(f"fuzzynsb: error: {exc}")
         return exit_code(exc)
     parser = build_parser()
     try:
@@ -265,8 +269,7 @@ def _run(argv: Sequence[str] | None) -> int:
         code: int = args.func(args)
         sys.stdout.flush()  # a closed pipe or a full disk shows here, not at interpreter exit
     except FuzzyNSBError as exc:
-        message = " ".join(str(exc).split())
-        _say_error(f"fuzzynsb {args.command}: error: {message}")
+        _say_error(f"fuzzynsb {args.command}: error: {exc}")
         return exit_code(exc)
     return code
 

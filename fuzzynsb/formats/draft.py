@@ -209,6 +209,14 @@ def draft_to_spec(draft: Draft, *, distance: Fraction | None = None) -> RuleSpec
         whatever :func:`~fuzzynsb.fuzzy.rules.parse_rules` refuses.
     """
     d = distance if distance is not None else draft.meta.distance
+    if d is None and draft.meta.bad_distance is not None:
+        raise fail(
+            draft.source,
+            None,
+            "distance",
+            f"the comment's distance={draft.meta.bad_distance!r} is not a finite number > 0",
+            "a 'fuzzynsb: distance=D' comment with a number D > 0, or --distance D",
+        )
     if d is None:
         raise fail(
             draft.source,

@@ -67,6 +67,8 @@ class Metadata:
     input_points: int | None = None
     output_points: int | None = None
     exact: dict[str, Fraction] = field(default_factory=dict)
+    #: The text of a ``distance=`` item that is not a number > 0 (``nan``, ``-1``), if any.
+    bad_distance: str | None = None
 
 
 def metadata_text(
@@ -126,8 +128,11 @@ def read_metadata(comment: str) -> Metadata:
                         exact[text] = q
         except (ValueError, ZeroDivisionError):
             continue
+    given = re.search(r"(?:^|\s)distance=(\S*)", m.group(1))
+    ok = distance is not None and distance > 0
     return Metadata(
-        distance=distance if distance is not None and distance > 0 else None,
+        distance=distance if ok else None,
+        bad_distance=None if ok or given is None else given.group(1),
         input_points=points.get("input_points"),
         output_points=points.get("output_points"),
         exact=exact,
