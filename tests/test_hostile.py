@@ -215,12 +215,94 @@ def test_universe_points_over_the_limits(
         ["optimize", str(PAPER), "--max-force", "inf"],
         ["optimize", str(PAPER), "--max-force", "nan"],
         ["verify", str(PAPER), "--budget", "inf", "--robots", "2"],
+        ["optimize", str(PAPER), "--dim", "9"],
+        ["optimize", str(PAPER), "--dim", "0"],
     ],
 )
 def test_sizes_and_numbers_on_the_command_line(
     work: Path, capsys: pytest.CaptureFixture[str], argv: list[str]
 ) -> None:
     refuses(capsys, work, argv)
+
+
+@pytest.mark.parametrize(
+    ("override", "fragment"),
+    [
+        ("time.max_substeps=1e9", "time.max_substeps"),
+        ("time.max_substeps=100001", "from 1 to 100,000"),
+        ("robots.seed=4294967296", "from 0 to 4,294,967,295"),
+        ("robots.seed=1e100", "from 0 to 4,294,967,295"),
+        ("robots.seed=18446744073709551616", "from 0 to 4,294,967,295"),  # 2**64
+    ],
+)
+def test_scenario_counts_over_the_limits(
+    work: Path, capsys: pytest.CaptureFixture[str], override: str, fragment: str
+) -> None:
+    argv = ["simulate", str(work / "scenario.yaml"), "--set", "time.adaptive=true"]
+    line = refuses(capsys, work, [*argv, "--set", override, "--out", str(work / "o")])
+    assert fragment in line, line
+
+
+def test_tiny_sub_steps_end_at_their_budget(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # max_travel 1e-300: every step would need ~1e300 sub-steps; the per-step budget ends it
+    argv = ["simulate", str(work / "scenario.yaml"), "--out", str(work / "o")]
+    for o in ("time.adaptive=true", "time.max_travel=1e-300", "time.max_substeps=1000"):
+        argv += ["--set", o]
+    line = refuses(capsys, work, argv)
+    assert "needs more than time.max_substeps" in line and "= 1000 sub-steps" in line, line
+
+
+def _partition(n: int) -> str:
+    nf = (n - 1) // 2
+    u = [-10 * (nf - i) / nf for i in range(nf)] + [0.0] + [50 * (i + 1) / nf for i in range(nf)]
+    a = [-(nf - i) / nf for i in range(nf)] + [0.0] + [(i + 1) / nf for i in range(nf)]
+    return yaml.safe_dump({"distance": 10, "partition": {"u": u, "a": a}})
+
+
+def _terms(n: int) -> str:
+    doc = yaml.safe_load(_partition(n))
+    u, a = doc["partition"]["u"], doc["partition"]["a"]
+    w = 2 / (n - 1)
+    return yaml.safe_dump(
+        {
+            "distance": 10,
+            "input": {
+                "universe": [u[0], u[-1]],
+                "terms": {
+                    f"B{k}": ["trimf", u[max(k - 1, 0)], u[k], u[min(k + 1, n - 1)]]
+                    for k in range(n)
+                },
+            },
+            "output": {
+                "universe": [-1, 1],
+                "terms": {f"A{k}": ["trimf", a[k] - w, a[k], a[k] + w] for k in range(n)},
+            },
+            "rules": [[f"B{k}", f"A{k}"] for k in range(n)],
+        },
+        sort_keys=False,  # input sets in the order of their peaks
+    )
+
+
+@pytest.mark.parametrize("make", [_partition, _terms])
+@pytest.mark.parametrize("n", [203, 2001, 20001])
+def test_too_many_sets_are_refused_before_validation(
+    work: Path, capsys: pytest.CaptureFixture[str], make: Any, n: int
+) -> None:
+    (work / "many.yaml").write_text(make(n))
+    for argv in (
+        ["design", str(work / "many.yaml")],
+        ["convert", str(work / "many.yaml"), str(work / "many.fis")],
+        ["verify", str(work / "many.yaml"), "--robots", "2"],
+    ):
+        line = refuses(capsys, work, argv)
+        assert f"{n} " in line and "over the limit of 201" in line, line
+
+
+def test_the_most_sets_are_a_valid_design(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    for make in (_partition, _terms):
+        (work / "most.yaml").write_text(make(201))
+        assert main(["design", str(work / "most.yaml"), "--json"]) == 0
+        assert json.loads(capsys.readouterr().out)["nf"] == 100
 
 
 def test_overflowing_design_numbers_are_refused(

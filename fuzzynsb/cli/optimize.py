@@ -246,7 +246,7 @@ def _check_cli(values: dict[str, Any]) -> None:
 
     limits = {
         "robots": (2, None),
-        "dim": (1, None),
+        "dim": (1, 3),  # as io.validate.dimension: every command's dimensions are 1, 2 or 3
         "samples": (2, MAX_SAMPLES),
         "digits": (4, 15),
     }

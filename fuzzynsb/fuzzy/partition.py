@@ -19,17 +19,19 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Sized
 from fractions import Fraction
 
 from fuzzynsb.fuzzy.membership import Term
 from fuzzynsb.fuzzy.spec import DEFAULT_INPUT_POINTS, DEFAULT_OUTPUT_POINTS, Variable
-from fuzzynsb.io.limits import MAX_INPUT_POINTS, MAX_OUTPUT_POINTS
+from fuzzynsb.io.limits import MAX_INPUT_POINTS, MAX_OUTPUT_POINTS, MAX_SETS, check_count
 from fuzzynsb.io.validate import Reader
-from fuzzynsb.io.yamldoc import KeyPath
+from fuzzynsb.io.yamldoc import KeyPath, format_key
 
 __all__ = [
     "PARTITION_KEYS",
     "Partition",
+    "check_set_count",
     "partition_terms",
     "read_partition",
     "read_points",
@@ -82,6 +84,23 @@ def partition_terms(
     return tuple(inputs), tuple(outputs), (lo, hi)
 
 
+def check_set_count(reader: Reader, path: KeyPath, value: object, *, what: str) -> None:
+    """Refuse more than :data:`~fuzzynsb.io.limits.MAX_SETS` sets (or rules) at ``path``.
+
+    Checked on the list or mapping as read, before any of its items is validated.
+    """
+    if isinstance(value, Sized) and not isinstance(value, str):
+        check_count(
+            len(value),
+            limit=MAX_SETS,
+            key=format_key(path),
+            what=what,
+            file=reader.source,
+            line=reader.line(path),
+            hint=f"at most {MAX_SETS} {what} (Nf <= {(MAX_SETS - 1) // 2})",
+        )
+
+
 def read_points(reader: Reader, path: KeyPath, value: object, is_input: bool) -> int:
     """Number of points of a discrete universe (``None``: the default of that variable)."""
     if value is None:
@@ -101,6 +120,8 @@ def read_partition(reader: Reader, value: object) -> Partition:
         keys=PARTITION_KEYS,
         required=("u", "a"),
     )
+    check_set_count(reader, (*path, "u"), m["u"], what="breakpoints")
+    check_set_count(reader, (*path, "a"), m["a"], what="centres")
     u = reader.numbers((*path, "u"), m["u"])
     a = reader.numbers((*path, "a"), m["a"])
     if len(u) != len(a):

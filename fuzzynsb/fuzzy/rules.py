@@ -26,8 +26,8 @@ Examples
 
 from __future__ import annotations
 
-import itertools
-from collections.abc import Mapping, Sequence
+import heapq
+from collections.abc import Callable, Mapping, Sequence
 from fractions import Fraction
 from pathlib import Path
 from typing import Any, Literal, cast
@@ -36,7 +36,7 @@ import numpy as np
 
 from fuzzynsb.errors import InputError, RuleFileError
 from fuzzynsb.fuzzy.membership import SHAPES, Term, membership, membership_exact
-from fuzzynsb.fuzzy.partition import read_partition, read_points
+from fuzzynsb.fuzzy.partition import check_set_count, read_partition, read_points
 from fuzzynsb.fuzzy.spec import (
     DEFUZZIFY_METHODS,
     Defuzzify,
@@ -123,6 +123,7 @@ def _variable(reader: Reader, path: KeyPath, value: object, is_input: bool) -> V
     terms_map = reader.mapping(
         (*path, "terms"), m["terms"], expected="a mapping NAME: [shape, parameters...]"
     )
+    check_set_count(reader, (*path, "terms"), terms_map, what="sets")
     if not terms_map:
         raise reader.fail((*path, "terms"), "no terms", "at least one term")
     terms = tuple(
@@ -135,6 +136,7 @@ def _variable(reader: Reader, path: KeyPath, value: object, is_input: bool) -> V
 def _rules(reader: Reader, value: object) -> tuple[tuple[str, str], ...]:
     path: KeyPath = ("rules",)
     seq = reader.sequence(path, value, expected="a list of [input term, output term] pairs")
+    check_set_count(reader, path, seq, what="rules")
     out: list[tuple[str, str]] = []
     for i, rule in enumerate(seq):
         rp: KeyPath = (*path, i)
@@ -190,12 +192,13 @@ def _check_rules(
 ) -> tuple[tuple[tuple[str, str], ...], list[str]]:
     """Known terms, exactly one rule per input set; the rules in input order and warnings."""
     seen: dict[str, int] = {}
+    in_names, out_names = set(inp.names), set(out.names)
     for i, (a, b) in enumerate(rules):
-        if a not in inp.names:
+        if a not in in_names:
             raise reader.fail(
                 ("rules", i, 0), f"unknown input term {a!r}", "one of " + ", ".join(inp.names)
             )
-        if b not in out.names:
+        if b not in out_names:
             raise reader.fail(
                 ("rules", i, 1), f"unknown output term {b!r}", "one of " + ", ".join(out.names)
             )
@@ -217,7 +220,8 @@ def _check_rules(
     warnings = [
         f"output set {t.name!r} is used by no rule" for t in out.terms if t.name not in used
     ]
-    return tuple(sorted(rules, key=lambda r: inp.names.index(r[0]))), warnings
+    position = {name: k for k, name in enumerate(inp.names)}
+    return tuple(sorted(rules, key=lambda r: position[r[0]])), warnings
 
 
 def _check_outputs_visible(reader: Reader, out: Variable, used: set[str]) -> None:
@@ -232,14 +236,35 @@ def _check_outputs_visible(reader: Reader, out: Variable, used: set[str]) -> Non
             )
 
 
+def _sweep_total(terms: Sequence[Term]) -> Callable[[Fraction], Fraction]:
+    """The exact total membership of piecewise-linear ``terms``, asked at increasing points.
+
+    Each term is zero outside its support ``[first foot, last foot]``, so only the terms whose
+    support holds the point are summed: a sweep adds a term when the points reach its support
+    and drops it once they pass it, so a partition costs a few terms per point, not all.
+    """
+    order = sorted(terms, key=lambda t: t.exact[0])
+    active: list[tuple[Fraction, int, Term]] = []  # a heap by the support's right end
+    nxt = 0
+
+    def total(x: Fraction) -> Fraction:
+        nonlocal nxt
+        while nxt < len(order) and order[nxt].exact[0] <= x:
+            heapq.heappush(active, (order[nxt].exact[-1], nxt, order[nxt]))
+            nxt += 1
+        while active and active[0][0] < x:
+            heapq.heappop(active)
+        return sum((membership_exact(t, x) for _, _, t in active), Fraction(0))
+
+    return total
+
+
 def _check_coverage(reader: Reader, spec_input: Variable, path: KeyPath) -> None:
     """Raise if some input of the universe fires no rule (total membership zero)."""
     lo, hi = spec_input.universe_exact
     if all(t.piecewise_linear for t in spec_input.terms):
         knots = input_knots(spec_input)
-
-        def total(x: Fraction) -> Fraction:
-            return sum((membership_exact(t, x) for t in spec_input.terms), Fraction(0))
+        total = _sweep_total(spec_input.terms)  # asked below at increasing points only
 
         def fail(x: Fraction) -> InputError:
             return reader.fail(
@@ -248,10 +273,12 @@ def _check_coverage(reader: Reader, spec_input: Variable, path: KeyPath) -> None
                 "input sets that cover the whole input universe",
             )
 
-        for x in knots:
-            if total(x) <= 0:
-                raise fail(x)
-        for x0, x1 in itertools.pairwise(knots):
+        for k, x0 in enumerate(knots):
+            if total(x0) <= 0:
+                raise fail(x0)
+            if k + 1 == len(knots):
+                break
+            x1 = knots[k + 1]
             # the total is linear on the open interval (x0, x1): its end limits follow
             # exactly from two interior values
             p1, p2 = x0 + (x1 - x0) / 3, x0 + 2 * (x1 - x0) / 3

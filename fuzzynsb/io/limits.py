@@ -42,6 +42,8 @@ __all__ = [
     "MAX_PAIR_STEPS",
     "MAX_SAMPLES",
     "MAX_SEED",
+    "MAX_SETS",
+    "MAX_SUBSTEPS",
     "MAX_THREADS",
     "MAX_VERIFY_ROBOTS",
     "check_count",
@@ -75,6 +77,13 @@ MAX_MAGNITUDE: Final = 10**15
 MAX_BAND_NODES: Final = 10**9
 #: Largest random seed (numpy's seeds are 0 .. 2**32 - 1 for the legacy generator).
 MAX_SEED: Final = 2**32 - 1
+#: Most fuzzy sets of one variable of a design (and rules): the exact pieces of F grow with the
+#: square of it (``Nf`` up to 100; the paper's designs have 7 sets).
+MAX_SETS: Final = 201
+#: Largest ``time.max_substeps`` (sub-steps of one ``dt`` step of an adaptive simulation; each
+#: evaluates the velocity, about 0.1 ms for a few robots). Sub-steps count against
+#: :data:`MAX_PAIR_STEPS` too, as the run goes.
+MAX_SUBSTEPS: Final = 100_000
 #: Largest ``NUMBA_NUM_THREADS`` (numba crashes starting 100,000 threads; 4,096 run).
 MAX_THREADS: Final = 1024
 

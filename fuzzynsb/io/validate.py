@@ -45,6 +45,7 @@ from pathlib import Path
 from typing import Any
 
 from fuzzynsb.errors import InputError
+from fuzzynsb.io.limits import MAX_SEED
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, format_key, line_of
 
 __all__ = [
@@ -54,6 +55,7 @@ __all__ = [
     "number",
     "positive_number",
     "robot_count",
+    "seed",
     "type_name",
 ]
 
@@ -81,6 +83,17 @@ def robot_count(value: object, *, key: str = "robots") -> int:
 def dimension(value: object, *, key: str = "dim") -> int:
     """A spatial dimension: 1, 2 or 3."""
     return integer(value, key=key, minimum=1, maximum=3)
+
+
+def seed(value: object, *, key: str = "seed") -> int:
+    """A random seed: an integer from 0 to :data:`~fuzzynsb.io.limits.MAX_SEED` (everywhere).
+
+    >>> seed(2**32)
+    Traceback (most recent call last):
+    ...
+    fuzzynsb.errors.InputError: seed: seed must be an integer from 0 to 4294967295, got 4294967296
+    """
+    return integer(value, key=key, minimum=0, maximum=MAX_SEED)
 
 
 def number(

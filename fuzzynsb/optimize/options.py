@@ -9,6 +9,7 @@ from typing import Any, Literal
 
 from fuzzynsb.errors import RuleFileError
 from fuzzynsb.fuzzy.spec import RuleSpec
+from fuzzynsb.io.limits import MAX_SAMPLES
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath
 
@@ -40,13 +41,13 @@ CONSTRAINT_NAMES: dict[str, str] = {
 #: Keys accepted in the ``optimize:`` section of a rules file, with what each expects.
 OPTION_KEYS: dict[str, str] = {
     "robots": "an integer number of robots >= 2",
-    "dim": "an integer dimension >= 1",
+    "dim": "an integer dimension 1, 2 or 3",
     "objective": "one of " + ", ".join(OBJECTIVES),
     "max_force": "a number > 0",
     "min_repulsion": "a number >= 0",
     "min_slope": "a number >= 0",
     "sign_margin": "a number > 0",
-    "samples": "an integer >= 2 (grid points per piece of F)",
+    "samples": f"an integer from 2 to {MAX_SAMPLES} (grid points per piece of F)",
     "digits": "an integer from 4 to 15 (significant digits of the written centres)",
     "solver": "the name of an installed cvxpy LP solver (SCIPY, HIGHS, CLARABEL, ...)",
 }
@@ -54,8 +55,8 @@ OPTION_KEYS: dict[str, str] = {
 #: Integer options: their smallest (and largest) accepted value.
 _INTEGER_RANGES: dict[str, tuple[int, int | None]] = {
     "robots": (2, None),
-    "dim": (1, None),
-    "samples": (2, None),
+    "dim": (1, 3),
+    "samples": (2, MAX_SAMPLES),
     "digits": (4, 15),
 }
 #: Number options: strictly positive (``True``) or non-negative (``False``).

@@ -52,6 +52,7 @@ from numpy.typing import NDArray
 from fuzzynsb.errors import ScenarioError
 from fuzzynsb.formats import load_design
 from fuzzynsb.fuzzy.design import Design
+from fuzzynsb.io.limits import MAX_SEED, MAX_SUBSTEPS
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, load_yaml
 from fuzzynsb.swarm.options import (
@@ -287,7 +288,7 @@ def _robots(reader: Reader, raw: object) -> tuple[Robots, dict[str, Any]]:
     dim = reader.integer(
         (*path, "dim"), m.get("dim", 2), minimum=1, maximum=3, expected="1, 2 or 3"
     )
-    seed = reader.integer((*path, "seed"), m.get("seed", 0), minimum=0)
+    seed = reader.integer((*path, "seed"), m.get("seed", 0), minimum=0, maximum=MAX_SEED)
     init_path: KeyPath = (*path, "init")
     init = m.get("init")
     if init is None:
@@ -420,7 +421,10 @@ def _time(reader: Reader, raw: object, distance: float) -> TimeGrid:
     max_travel = _number(reader, (*path, "max_travel"), m.get("max_travel", distance), above=0)
     adaptive = read_flag(reader, (*path, "adaptive"), m.get("adaptive", False))
     max_sub = reader.integer(
-        (*path, "max_substeps"), m.get("max_substeps", _DEFAULT_SUBSTEPS), minimum=1
+        (*path, "max_substeps"),
+        m.get("max_substeps", _DEFAULT_SUBSTEPS),
+        minimum=1,
+        maximum=MAX_SUBSTEPS,
     )
     return TimeGrid(
         dt=dt,

@@ -15,7 +15,10 @@ largest task gain (:math:`\\max(|k_{vo}|, k_{vg})`), so that no sub-step oversho
 (``docs/nsb.rst``). A step that needs no split is exactly ``p + v dt``, so a run that never
 splits is bit-identical to :func:`fuzzynsb.swarm.dynamics.euler`. A non-finite velocity or
 more than ``max_substeps`` sub-steps in one step stop the run with
-:class:`~fuzzynsb.errors.SimulationError`.
+:class:`~fuzzynsb.errors.SimulationError`. Every velocity evaluation (sub-steps too) counts
+``N (N - 1)`` pair interactions against :data:`~fuzzynsb.io.limits.MAX_PAIR_STEPS`, the limit a
+run without sub-steps is held to before it starts: a run whose sub-steps would pass it stops
+with :class:`~fuzzynsb.errors.LimitError` when its count does.
 
 Examples
 --------
@@ -36,7 +39,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzynsb.errors import SimulationError
+from fuzzynsb.errors import LimitError, SimulationError
+from fuzzynsb.io.limits import MAX_PAIR_STEPS
 from fuzzynsb.swarm.dynamics import AggregationRun
 
 __all__ = ["SubstepCount", "substep_euler"]
@@ -74,6 +78,7 @@ def substep_euler(
     budget_key: str = "max_substeps",
     hint: str = "",
     after_step: Callable[[int, NDArray[np.float64]], None] | None = None,
+    max_pair_steps: int = MAX_PAIR_STEPS,
 ) -> tuple[AggregationRun, SubstepCount]:
     """Explicit Euler on the ``dt`` grid with adaptive sub-steps (module docstring).
 
@@ -96,6 +101,8 @@ def substep_euler(
         Names in the error messages (the budget's key; appended to the non-finite message).
     after_step:
         Called as ``after_step(k, p)`` after step ``k``, at the grid point.
+    max_pair_steps:
+        Most pair interactions of the whole run, every evaluation counted.
 
     Returns
     -------
@@ -108,14 +115,33 @@ def substep_euler(
     ------
     SimulationError
         Non-finite velocity or positions, or more than ``max_substeps`` sub-steps in a step.
+    LimitError
+        When the evaluations so far reach more than ``max_pair_steps`` pair interactions.
     """
     p = np.array(positions, dtype=np.float64)
     if not np.all(np.isfinite(p)):
         raise SimulationError("initial positions are not finite", step=0)
     longest = math.inf if rate <= 0 else 1.0 / rate
     steps, total, most = 0, 0, 0
+    pairs = len(p) * (len(p) - 1)
+    evaluations = 0
+
+    def count_evaluation() -> None:
+        nonlocal evaluations
+        evaluations += 1
+        if evaluations * pairs > max_pair_steps:
+            raise LimitError(
+                f"the sub-steps reach {evaluations * pairs:.3g} pair interactions at step "
+                f"{steps} ({len(p)} robots, {evaluations} evaluations of the velocity), over the "
+                f"limit of {max_pair_steps:.3g}",
+                key=budget_key,
+                expected="a larger time.max_travel, a smaller time.max_substeps, or fewer robots "
+                "or steps",
+            )
+
     converged = False
     while True:
+        count_evaluation()
         v = velocity(p, steps, True)
         speed, _ = _max_speed(v, steps, hint)
         grid_speed = speed
@@ -142,6 +168,7 @@ def substep_euler(
                     "or check the rules file's forces",
                     step=steps,
                 )
+            count_evaluation()
             v = velocity(p, steps, False)
             speed, _ = _max_speed(v, steps, hint)
         total += count

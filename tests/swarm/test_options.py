@@ -310,7 +310,7 @@ def test_substep_budget_blames_its_key(tmp_path: Path) -> None:
         ("nsb: {escape: 1}\n", "nsb.escape", "true or false"),
         ("nsb: {flag: 1}\n", "nsb.flag", "unknown key"),
         ("time: {adaptive: yes please}\n", "time.adaptive", "true or false"),
-        ("time: {max_substeps: 0}\n", "time.max_substeps", ">= 1"),
+        ("time: {max_substeps: 0}\n", "time.max_substeps", "from 1 to 100,000"),
         (
             "robots: {init: {positions: [[1, 2], [3, 4], [1, 2]]}}\n",
             "robots.init.positions[2]",

@@ -107,7 +107,8 @@ CASES: list[tuple[str, str, str, str]] = [
     ("  count: 5", "  number: 5", "robots.number", "unknown key"),
     ("  dim: 2", "  dim: 4", "robots.dim", "1, 2 or 3"),
     ("  dim: 2", "  dim: 0", "robots.dim", "1, 2 or 3"),
-    ("  seed: 1", "  seed: -1", "robots.seed", "integer >= 0"),
+    ("  seed: 1", "  seed: -1", "robots.seed", "integer from 0 to 4,294,967,295"),
+    ("  seed: 1", "  seed: 4294967296", "robots.seed", "integer from 0 to 4,294,967,295"),
     (
         "  init: {box: [[0, 0], [20, 20]]}",
         "  init: {box: [[0, 0]]}",
