@@ -1,4 +1,8 @@
-"""Hostile input, resource limits, interrupts and output paths, across every command.
+"""Hostile input, resource limits, interrupts, output paths and environment, across commands.
+
+Special files and links as outputs (device nodes, FIFOs, sockets, links: refused, untouched),
+SIGINT and SIGTERM, closed or full standard output, bad environment variables, and error
+lines bounded and escaped are covered as well as malformed and oversized input.
 
 Each failure ends the same way: the documented exit code, exactly one line on stderr and no
 traceback, and nothing left behind or changed in the folder the run was given. Most cases run
@@ -30,7 +34,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fuzzynsb.cli import main
-from fuzzynsb.errors import MAX_MESSAGE, MAX_QUOTED
+from fuzzynsb.errors import MAX_MESSAGE, MAX_QUOTED, Terminated
 from fuzzynsb.io.atomic import check_output, outputs
 from fuzzynsb.io.jsontext import json_text
 
@@ -361,8 +365,17 @@ def test_a_signal_ends_promptly_with_its_code_and_no_output(
     assert _tree(work) == before
 
 
+@pytest.mark.parametrize(
+    ("signal_error", "code", "message"),
+    [(KeyboardInterrupt, 130, "fuzzynsb: interrupted"), (Terminated, 143, "fuzzynsb: terminated")],
+)
 def test_interrupt_while_writing_leaves_nothing(
-    work: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+    work: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+    signal_error: type[KeyboardInterrupt],
+    code: int,
+    message: str,
 ) -> None:
     import fuzzynsb.plotting.output as output
 
@@ -372,14 +385,14 @@ def test_interrupt_while_writing_leaves_nothing(
     def interrupted(fig: Any, path: Any, **kw: Any) -> Path:
         calls.append(path)
         if len(calls) == 2:  # the first figure is written, the second is interrupted
-            raise KeyboardInterrupt
+            raise signal_error
         return real(fig, path, **kw)
 
     monkeypatch.setattr(output, "save_figure", interrupted)
     before = _tree(work)
     argv = ["simulate", str(work / "scenario.yaml"), "--out", str(work / "deep" / "run")]
-    assert main(argv) == 130
-    assert capsys.readouterr().err.strip() == "fuzzynsb: interrupted"
+    assert main(argv) == code
+    assert capsys.readouterr().err.strip() == message
     assert len(calls) == 2 and _tree(work) == before
 
 
