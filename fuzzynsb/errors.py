@@ -15,21 +15,30 @@ to one (the command line's ``main`` uses nothing else):
   invalid input (:class:`InputError`, :class:`RuleFileError`, :class:`ScenarioError`, and
   argparse's usage errors), a simulation that cannot go on (:class:`SimulationError`) or a
   solver failure (:class:`OptimizationError`);
-* :data:`EXIT_INTERRUPTED` (130) -- interrupted with Ctrl-C;
+* :data:`EXIT_INTERRUPTED` (130) -- interrupted with Ctrl-C (SIGINT);
+* :data:`EXIT_TERMINATED` (143) -- ended by SIGTERM (``kill PID``): 128 + SIGTERM. The command
+  line turns SIGTERM into :class:`Terminated`, a :class:`KeyboardInterrupt`, so a run unwinds
+  from it exactly as from Ctrl-C;
 * :data:`EXIT_BROKEN_PIPE` (141) -- the reader of the output went away (``| head``): 128 +
   SIGPIPE, as shells report a program ended by a closed pipe. Not a negative result.
 
 An output path that cannot be written is an :class:`OutputError`, and an input over one of the
 resource limits of :mod:`fuzzynsb.io.limits` a :class:`LimitError`: both are input errors (2).
 
+An error is printed as one line through :func:`message_line`: whitespace collapsed, control
+characters escaped (no raw NUL or terminal escape reaches the screen), every quoted value or
+unbroken word longer than :data:`MAX_QUOTED` characters cut in the middle, and the line at most
+:data:`MAX_MESSAGE` characters.
+
 >>> exit_code(ScenarioError("bad")), exit_code(OptimizationError("solver failed"))
 (2, 2)
->>> exit_code(KeyboardInterrupt()), exit_code(BrokenPipeError())
-(130, 141)
+>>> exit_code(KeyboardInterrupt()), exit_code(Terminated()), exit_code(BrokenPipeError())
+(130, 143, 141)
 """
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import ClassVar, Final
 
@@ -38,6 +47,9 @@ __all__ = [
     "EXIT_ERROR",
     "EXIT_INTERRUPTED",
     "EXIT_NEGATIVE",
+    "EXIT_TERMINATED",
+    "MAX_MESSAGE",
+    "MAX_QUOTED",
     "FuzzyNSBError",
     "InputError",
     "LimitError",
@@ -46,7 +58,9 @@ __all__ = [
     "RuleFileError",
     "ScenarioError",
     "SimulationError",
+    "Terminated",
     "exit_code",
+    "message_line",
 ]
 
 #: A valid input with a negative result (returned by a command, not raised).
@@ -55,8 +69,43 @@ EXIT_NEGATIVE: Final = 1
 EXIT_ERROR: Final = 2
 #: Interrupted (Ctrl-C): 128 + SIGINT, as shells report it.
 EXIT_INTERRUPTED: Final = 130
+#: Ended by SIGTERM (``kill PID``): 128 + SIGTERM, as shells report it.
+EXIT_TERMINATED: Final = 143
 #: The output pipe was closed by its reader: 128 + SIGPIPE, as shells report it.
 EXIT_BROKEN_PIPE: Final = 141
+
+
+#: Longest quoted value or unbroken word an error line shows (longer: cut in the middle).
+MAX_QUOTED: Final = 200
+#: Longest error line printed (longer: cut in the middle).
+MAX_MESSAGE: Final = 1000
+
+# a quoted value (as repr writes it) or a word; a quote left open is taken as a word
+_TOKEN = re.compile(r"""'(?:[^'\\]|\\.)*'|"(?:[^"\\]|\\.)*"|\S+""")
+
+
+def _middle(text: str, limit: int) -> str:
+    """``text`` with its middle replaced by `` ... ``: at most ``limit`` characters."""
+    if len(text) <= limit:
+        return text
+    head = (limit - 5) // 2
+    return text[:head] + " ... " + text[len(text) - (limit - 5 - head) :]
+
+
+def message_line(text: str) -> str:
+    r"""``text`` as one printable line of bounded length (see the module).
+
+    >>> print(message_line("bad key 'a\x00b'  and\n\x1b[31m red"))
+    bad key 'a\x00b' and \x1b[31m red
+    >>> line = message_line("got '" + "9" * 5000 + "' (expected a number)")
+    >>> len(line), line[-30:]
+    (224, "999999999' (expected a number)")
+    """
+    text = _middle(text, 100 * MAX_MESSAGE)  # bounds the work below
+    text = "".join(c if c.isprintable() or c.isspace() else repr(c)[1:-1] for c in text)
+    text = " ".join(text.split())
+    text = _TOKEN.sub(lambda m: _middle(m.group(0), MAX_QUOTED), text)
+    return _middle(text, MAX_MESSAGE)
 
 
 class FuzzyNSBError(Exception):
@@ -164,6 +213,14 @@ class OptimizationError(FuzzyNSBError, RuntimeError):
     """
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM received: unwinds like Ctrl-C (a :class:`KeyboardInterrupt`), exit 143.
+
+    Deliberately not a :class:`FuzzyNSBError` (nor an :class:`Exception`): nothing that handles
+    errors may catch it, and everything that cleans up after Ctrl-C cleans up after it too.
+    """
+
+
 def exit_code(exc: BaseException) -> int:
     """The command line's exit code for ``exc``.
 
@@ -171,8 +228,9 @@ def exit_code(exc: BaseException) -> int:
     ----------
     exc:
         A :class:`FuzzyNSBError` (its :attr:`~FuzzyNSBError.exit_code`), a
-        :class:`KeyboardInterrupt` (:data:`EXIT_INTERRUPTED`) or a :class:`BrokenPipeError`
-        (the reader of the output went away: :data:`EXIT_NEGATIVE`, the output is incomplete).
+        :class:`Terminated` (:data:`EXIT_TERMINATED`), any other :class:`KeyboardInterrupt`
+        (:data:`EXIT_INTERRUPTED`) or a :class:`BrokenPipeError` (the reader of the output went
+        away: :data:`EXIT_BROKEN_PIPE`, the output is incomplete).
 
     Raises
     ------
@@ -181,6 +239,8 @@ def exit_code(exc: BaseException) -> int:
     """
     if isinstance(exc, FuzzyNSBError):
         return exc.exit_code
+    if isinstance(exc, Terminated):
+        return EXIT_TERMINATED
     if isinstance(exc, KeyboardInterrupt):
         return EXIT_INTERRUPTED
     if isinstance(exc, BrokenPipeError):

@@ -1,4 +1,8 @@
-"""Hostile input, resource limits, interrupts and output paths, across every command.
+"""Hostile input, resource limits, interrupts, output paths and environment, across commands.
+
+Special files and links as outputs (device nodes, FIFOs, sockets, links: refused, untouched),
+SIGINT and SIGTERM, closed or full standard output, bad environment variables, and error
+lines bounded and escaped are covered as well as malformed and oversized input.
 
 Each failure ends the same way: the documented exit code, exactly one line on stderr and no
 traceback, and nothing left behind or changed in the folder the run was given. Most cases run
@@ -14,6 +18,8 @@ import json
 import os
 import resource
 import signal
+import socket
+import stat
 import subprocess
 import sys
 import threading
@@ -28,6 +34,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fuzzynsb.cli import main
+from fuzzynsb.errors import MAX_MESSAGE, MAX_QUOTED, Terminated
 from fuzzynsb.io.atomic import check_output, outputs
 from fuzzynsb.io.jsontext import json_text
 
@@ -69,15 +76,16 @@ def _env() -> dict[str, str]:
 
 
 def cli(*args: str, cwd: Path, timeout: float = 60, **kw: Any) -> subprocess.CompletedProcess[str]:
-    """``python -m fuzzynsb ARGS`` under a memory cap and a timeout."""
+    """``python -m fuzzynsb ARGS`` under a memory cap and a timeout (``kw``: more of ``run``)."""
+    kw.setdefault("env", _env())
+    if "stdout" not in kw and "stderr" not in kw:
+        kw["capture_output"] = True
     return subprocess.run(
         [sys.executable, "-m", "fuzzynsb", *args],
         cwd=cwd,
-        capture_output=True,
         text=True,
         timeout=timeout,
         preexec_fn=_limit_memory,
-        env=_env(),
         check=False,
         **kw,
     )
@@ -211,12 +219,94 @@ def test_universe_points_over_the_limits(
         ["optimize", str(PAPER), "--max-force", "inf"],
         ["optimize", str(PAPER), "--max-force", "nan"],
         ["verify", str(PAPER), "--time-limit", "inf", "--robots", "2"],
+        ["optimize", str(PAPER), "--dim", "9"],
+        ["optimize", str(PAPER), "--dim", "0"],
     ],
 )
 def test_sizes_and_numbers_on_the_command_line(
     work: Path, capsys: pytest.CaptureFixture[str], argv: list[str]
 ) -> None:
     refuses(capsys, work, argv)
+
+
+@pytest.mark.parametrize(
+    ("override", "fragment"),
+    [
+        ("time.max_substeps=1e9", "time.max_substeps"),
+        ("time.max_substeps=100001", "from 1 to 100,000"),
+        ("robots.seed=4294967296", "from 0 to 4,294,967,295"),
+        ("robots.seed=1e100", "from 0 to 4,294,967,295"),
+        ("robots.seed=18446744073709551616", "from 0 to 4,294,967,295"),  # 2**64
+    ],
+)
+def test_scenario_counts_over_the_limits(
+    work: Path, capsys: pytest.CaptureFixture[str], override: str, fragment: str
+) -> None:
+    argv = ["simulate", str(work / "scenario.yaml"), "--set", "time.adaptive=true"]
+    line = refuses(capsys, work, [*argv, "--set", override, "--out", str(work / "o")])
+    assert fragment in line, line
+
+
+def test_tiny_sub_steps_end_at_their_budget(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # max_travel 1e-300: every step would need ~1e300 sub-steps; the per-step budget ends it
+    argv = ["simulate", str(work / "scenario.yaml"), "--out", str(work / "o")]
+    for o in ("time.adaptive=true", "time.max_travel=1e-300", "time.max_substeps=1000"):
+        argv += ["--set", o]
+    line = refuses(capsys, work, argv)
+    assert "needs more than time.max_substeps" in line and "= 1000 sub-steps" in line, line
+
+
+def _partition(n: int) -> str:
+    nf = (n - 1) // 2
+    u = [-10 * (nf - i) / nf for i in range(nf)] + [0.0] + [50 * (i + 1) / nf for i in range(nf)]
+    a = [-(nf - i) / nf for i in range(nf)] + [0.0] + [(i + 1) / nf for i in range(nf)]
+    return yaml.safe_dump({"distance": 10, "partition": {"u": u, "a": a}})
+
+
+def _terms(n: int) -> str:
+    doc = yaml.safe_load(_partition(n))
+    u, a = doc["partition"]["u"], doc["partition"]["a"]
+    w = 2 / (n - 1)
+    return yaml.safe_dump(
+        {
+            "distance": 10,
+            "input": {
+                "universe": [u[0], u[-1]],
+                "terms": {
+                    f"B{k}": ["trimf", u[max(k - 1, 0)], u[k], u[min(k + 1, n - 1)]]
+                    for k in range(n)
+                },
+            },
+            "output": {
+                "universe": [-1, 1],
+                "terms": {f"A{k}": ["trimf", a[k] - w, a[k], a[k] + w] for k in range(n)},
+            },
+            "rules": [[f"B{k}", f"A{k}"] for k in range(n)],
+        },
+        sort_keys=False,  # input sets in the order of their peaks
+    )
+
+
+@pytest.mark.parametrize("make", [_partition, _terms])
+@pytest.mark.parametrize("n", [203, 2001, 20001])
+def test_too_many_sets_are_refused_before_validation(
+    work: Path, capsys: pytest.CaptureFixture[str], make: Any, n: int
+) -> None:
+    (work / "many.yaml").write_text(make(n))
+    for argv in (
+        ["design", str(work / "many.yaml")],
+        ["convert", str(work / "many.yaml"), str(work / "many.fis")],
+        ["verify", str(work / "many.yaml"), "--robots", "2"],
+    ):
+        line = refuses(capsys, work, argv)
+        assert f"{n} " in line and "over the limit of 201" in line, line
+
+
+def test_the_most_sets_are_a_valid_design(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    for make in (_partition, _terms):
+        (work / "most.yaml").write_text(make(201))
+        assert main(["design", str(work / "most.yaml"), "--json"]) == 0
+        assert json.loads(capsys.readouterr().out)["nf"] == 100
 
 
 def test_overflowing_design_numbers_are_refused(
@@ -239,13 +329,22 @@ time: {{dt: 1.0e-5, steps: 1000, tol: 0}}
 
 
 @pytest.mark.parametrize(
+    ("signum", "code", "line"),
+    [
+        (signal.SIGINT, 130, "fuzzynsb: interrupted"),
+        (signal.SIGTERM, 143, "fuzzynsb: terminated"),
+    ],
+)
+@pytest.mark.parametrize(
     "argv",
     [
         ["simulate", "big.yaml", "--out", "out"],
         ["verify", str(PAPER), "--robots", "40", "--runs", "1000", "--out", "out"],
     ],
 )
-def test_ctrl_c_ends_promptly_with_130_and_no_output(work: Path, argv: list[str]) -> None:
+def test_a_signal_ends_promptly_with_its_code_and_no_output(
+    work: Path, argv: list[str], signum: int, code: int, line: str
+) -> None:
     (work / "big.yaml").write_text(BIG_SCENARIO)
     before = _tree(work)
     proc = subprocess.Popen(
@@ -258,10 +357,10 @@ def test_ctrl_c_ends_promptly_with_130_and_no_output(work: Path, argv: list[str]
         env=_env(),
     )
     busy_until(proc, cpu_seconds=3.0)  # imports done, deep in the computation
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(signum)
     _, err = proc.communicate(timeout=30)  # a hang fails here; promptness is INTERRUPT_GRACE's
-    assert proc.returncode == 130, err
-    assert err.strip().splitlines()[-1] == "fuzzynsb: interrupted" and "Traceback" not in err
+    assert proc.returncode == code, err
+    assert err.strip().splitlines() == [line], err
     assert _tree(work) == before
 
 
@@ -282,8 +381,17 @@ def busy_until(proc: subprocess.Popen[str], *, cpu_seconds: float, polls: int = 
     raise AssertionError(f"the process used less than {cpu_seconds} s of CPU")
 
 
+@pytest.mark.parametrize(
+    ("signal_error", "code", "message"),
+    [(KeyboardInterrupt, 130, "fuzzynsb: interrupted"), (Terminated, 143, "fuzzynsb: terminated")],
+)
 def test_interrupt_while_writing_leaves_nothing(
-    work: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+    work: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+    signal_error: type[KeyboardInterrupt],
+    code: int,
+    message: str,
 ) -> None:
     import fuzzynsb.plotting.output as output
 
@@ -293,14 +401,14 @@ def test_interrupt_while_writing_leaves_nothing(
     def interrupted(fig: Any, path: Any, **kw: Any) -> Path:
         calls.append(path)
         if len(calls) == 2:  # the first figure is written, the second is interrupted
-            raise KeyboardInterrupt
+            raise signal_error
         return real(fig, path, **kw)
 
     monkeypatch.setattr(output, "save_figure", interrupted)
     before = _tree(work)
     argv = ["simulate", str(work / "scenario.yaml"), "--out", str(work / "deep" / "run")]
-    assert main(argv) == 130
-    assert capsys.readouterr().err.strip() == "fuzzynsb: interrupted"
+    assert main(argv) == code
+    assert capsys.readouterr().err.strip() == message
     assert len(calls) == 2 and _tree(work) == before
 
 
@@ -466,6 +574,230 @@ def test_check_output_probe_leaves_nothing(tmp_path: Path) -> None:
     assert list(tmp_path.iterdir()) == []
 
 
+# ------------------------------------------------------ 4b. special files and links as outputs
+
+NODES = ["chardev", "fifo", "socket", "link-file", "link-folder", "link-stdout", "link-dangling"]
+
+
+def _make_node(path: Path, kind: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Create ``path`` as a special file or a link (a target beside it for the links)."""
+    if kind == "chardev":
+        if os.geteuid() != 0:
+            pytest.skip("mknod of a device node needs root")
+        os.mknod(path, 0o666 | stat.S_IFCHR, os.makedev(1, 7))  # as /dev/full
+    elif kind == "fifo":
+        os.mkfifo(path)
+    elif kind == "socket":
+        monkeypatch.chdir(path.parent)  # a relative name: socket paths are short
+        with socket.socket(socket.AF_UNIX) as sock:
+            sock.bind(path.name)
+    elif kind == "link-file":
+        (path.parent / "target.txt").write_text("the target")
+        path.symlink_to("target.txt")
+    elif kind == "link-folder":
+        (path.parent / "target").mkdir()
+        (path.parent / "target" / "inside.txt").write_text("inside")
+        path.symlink_to("target")
+    elif kind == "link-stdout":
+        path.symlink_to("/proc/self/fd/1")
+    else:
+        path.symlink_to("nowhere")
+
+
+def _node_state(folder: Path) -> dict[str, tuple[int, int, int, str, str]]:
+    """Each entry's inode, mode, device number, link target and (regular files) content."""
+    out = {}
+    for p in sorted(folder.rglob("*")):
+        st_ = p.lstat()
+        target = os.readlink(p) if p.is_symlink() else ""
+        text = p.read_text() if stat.S_ISREG(st_.st_mode) else ""
+        out[str(p.relative_to(folder))] = (st_.st_ino, st_.st_mode, st_.st_rdev, target, text)
+    return out
+
+
+#: Each output option, the name its path needs and what is written there.
+OUTPUT_OPTIONS = [
+    (["convert", str(PAPER), "{}", "--to", "fis"], "out.fis", "OUT", "file"),
+    (["design", str(PAPER), "--plot", "{}"], "plot.png", "--plot", "file"),
+    (["optimize", str(PAPER), "-o", "{}"], "new.yaml", "--output", "file"),
+    (["optimize", str(PAPER), "--plot", "{}"], "opt.png", "--plot", "file"),
+    (["simulate", "{scen}", "--animate", "{}"], "run.gif", "--animate", "file"),
+    (["simulate", "{scen}", "--out", "{}"], "run", "--out", "folder"),
+    (["verify", str(PAPER), "--robots", "2", "--out", "{}"], "ver", "--out", "folder"),
+    (["reproduce", "--quick", "--out", "{}"], "rep", "--out", "folder"),
+]
+
+
+@pytest.mark.parametrize("kind", NODES)
+@pytest.mark.parametrize(("argv", "name", "key", "what"), OUTPUT_OPTIONS)
+def test_special_files_and_links_are_refused_and_untouched(
+    work: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+    argv: list[str],
+    name: str,
+    key: str,
+    what: str,
+    kind: str,
+) -> None:
+    nodes = work / "nodes"
+    nodes.mkdir()
+    node = nodes / name
+    _make_node(node, kind, monkeypatch)
+    before = _node_state(nodes)
+    scen = str(work / "scenario.yaml")
+    args = [node.as_posix() if a == "{}" else scen if a == "{scen}" else a for a in argv]
+    line = refuses(capsys, work, args)
+    assert key in line and name in line, line
+    if kind.startswith("link"):
+        assert "symbolic link" in line and "not a link" in line, line
+        assert ("--json" in line) == (kind == "link-stdout"), line
+    else:
+        assert {"chardev": "character device", "fifo": "FIFO", "socket": "socket"}[kind] in line
+    assert f"expected a {what}" in line, line
+    assert _node_state(nodes) == before
+
+
+def test_a_device_node_is_refused_by_a_process(work: Path) -> None:
+    if os.geteuid() != 0:
+        pytest.skip("mknod of a device node needs root")
+    node = work / "full.fis"
+    os.mknod(node, 0o666 | stat.S_IFCHR, os.makedev(1, 3))  # as /dev/null
+    before = _node_state(work)
+    proc = cli("convert", str(PAPER), str(node), "--to", "fis", cwd=work)
+    assert proc.returncode == 2 and "character device" in _one_error_line(proc.stderr)
+    assert stat.S_ISCHR(node.lstat().st_mode) and _node_state(work) == before
+
+
+def test_a_link_to_stdout_is_refused_by_a_process(work: Path) -> None:
+    link = work / "stdout.png"
+    link.symlink_to("/dev/stdout")
+    proc = cli("design", str(PAPER), "--plot", str(link), cwd=work)
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert "--json" in _one_error_line(proc.stderr)
+    assert os.readlink(link) == "/dev/stdout"
+
+
+# --------------------------------------------------------------- 6b. faults of the environment
+
+
+def _env_with(**extra: str) -> dict[str, str]:
+    return {**_env(), **extra}
+
+
+def _closed_stdout() -> None:  # pragma: no cover - runs in the child
+    _limit_memory()
+    os.close(1)
+
+
+def test_a_closed_stdout_is_silence(work: Path) -> None:
+    for argv in (["design", str(PAPER)], ["design", str(PAPER), "--json", "--plot", "p.png"]):
+        proc = subprocess.run(
+            [sys.executable, "-m", "fuzzynsb", *argv],
+            cwd=work,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=60,
+            preexec_fn=_closed_stdout,
+            env=_env(),
+            check=False,
+        )
+        assert (proc.returncode, proc.stderr) == (0, ""), proc.stderr  # as if to /dev/null
+    assert (work / "p.png").stat().st_size > 10_000  # the file outputs are still written
+
+
+@pytest.mark.parametrize("argv", [["design", str(PAPER)], ["design", str(PAPER), "--json"]])
+def test_a_full_stdout_is_one_line(work: Path, argv: list[str]) -> None:
+    with open("/dev/full", "w") as full:
+        proc = cli(*argv, cwd=work, stdout=full, stderr=subprocess.PIPE)
+    assert proc.returncode == 2
+    assert "cannot write to standard output: No space left" in _one_error_line(proc.stderr)
+
+
+@pytest.mark.parametrize(
+    ("name", "value"),
+    [
+        ("NUMBA_NUM_THREADS", "0"),
+        ("NUMBA_NUM_THREADS", "-1"),
+        ("NUMBA_NUM_THREADS", "two"),
+        ("NUMBA_NUM_THREADS", "100000"),  # numba crashes starting that many threads
+        ("MPLBACKEND", "nosuch"),
+        ("MPLBACKEND", "module"),
+    ],
+)
+def test_bad_environment_variables_are_one_line(work: Path, name: str, value: str) -> None:
+    before = _tree(work)
+    for argv in (
+        ["design", str(PAPER), "--plot", "p.png"],
+        ["simulate", "scenario.yaml", "--out", "run"],
+    ):
+        proc = cli(*argv, cwd=work, env=_env_with(**{name: value}))
+        assert proc.returncode == 2 and proc.stdout == ""
+        line = _one_error_line(proc.stderr)
+        assert line.startswith(f"fuzzynsb: error: environment variable {name}:"), line
+        assert repr(value) in line
+    assert _tree(work) == before
+
+
+def test_good_environment_variables_pass(work: Path) -> None:
+    env = _env_with(NUMBA_NUM_THREADS="1", MPLBACKEND="Agg")
+    proc = cli("simulate", "scenario.yaml", "--out", "run", cwd=work, env=env)
+    assert proc.returncode == 0 and proc.stderr == ""
+    assert (work / "run" / "metrics.json").is_file()
+
+
+def test_an_ascii_terminal_gets_escapes(work: Path) -> None:
+    text = PAPER.read_text()
+    assert "\ndescription:" in "\n" + text
+    rules = work / "caf\u00e9.yaml"
+    rules.write_text(
+        "\n".join(
+            'description: "Caf\u00e9 \u2013 \u03a9 \u2713"'
+            if line.startswith("description:")
+            else line
+            for line in text.splitlines()
+        )
+    )
+    env = _env_with(PYTHONIOENCODING="ascii")
+    proc = cli("design", str(rules), cwd=work, env=env)
+    assert proc.returncode == 0 and proc.stderr == ""
+    assert "Caf\\xe9 \\u2013 \\u03a9 \\u2713" in proc.stdout and proc.stdout.isascii()
+    proc = cli("design", str(rules), "--distance", "\u03a9", cwd=work, env=env)
+    assert proc.returncode == 2 and "\\u03a9" in _one_error_line(proc.stderr)
+
+
+HUGE = "9" * 5000  # over Python's 4,300-digit limit of int("...")
+
+
+@pytest.mark.parametrize(
+    "override",
+    [
+        f"robots.init.box[{HUGE}]=1",
+        f"robots.init.box[0][{HUGE}]=1",
+        f"obstacles[{HUGE}].at=[1, 2]",
+        f"robots.count={HUGE}",
+        f"robots.seed=-{HUGE}",
+        f"time.steps=0x{'f' * 5000}",
+    ],
+)
+def test_huge_integers_in_overrides(
+    work: Path, capsys: pytest.CaptureFixture[str], override: str
+) -> None:
+    line = refuses(capsys, work, ["simulate", str(work / "scenario.yaml"), "--set", override])
+    assert ("digits" in line or "characters long" in line) and "override" in line, line
+
+
+def test_huge_integers_in_files(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    scen = work / "huge.yaml"
+    scen.write_text(SCENARIO.replace("count: 6", f"count: {HUGE}"))
+    line = refuses(capsys, work, ["simulate", str(scen)])
+    assert "huge.yaml:2:" in line and "an integer 5000 characters long" in line
+    rules = work / "huge-rules.yaml"
+    rules.write_text(PAPER.read_text().replace("distance: 10.0", f"distance: {HUGE}"))
+    line = refuses(capsys, work, ["design", str(rules)])
+    assert "huge-rules.yaml:" in line and "an integer 5000 characters long" in line
+
+
 # ------------------------------------------------------------------ 7. strict JSON output
 
 
@@ -569,6 +901,56 @@ def test_help_imports_no_numpy(tmp_path: Path) -> None:
     )
     assert proc.stdout.strip().splitlines()[-1] == "[] []"
     assert " numpy" not in proc.stderr  # -X importtime lists every module imported
+
+
+def _long_key_file(work: Path) -> Path:
+    bad = work / "longkey.yaml"
+    bad.write_text(PAPER.read_text() + '? "bad\\0key\\e[31m' + "x" * 300_000 + '"\n: 1\n')
+    return bad
+
+
+def _long_value_file(work: Path) -> Path:
+    bad = work / "longvalue.yaml"
+    value = '"\\0\\e[2J' + "y" * 300_000 + '"'
+    bad.write_text(PAPER.read_text().replace("distance: 10.0", f"distance: {value}"))
+    return bad
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda w: ["design", str(_long_key_file(w))],
+        lambda w: ["verify", str(_long_value_file(w)), "--robots", "2"],
+        lambda w: ["verify", str(PAPER), "--robots", "9" * 100_000],  # a usage error
+        lambda w: ["simulate", str(w / "scenario.yaml"), "--set", "a" * 100_000 + "=1"],
+        lambda w: ["simulate", str(w / "scenario.yaml"), "--set", "gains.k_vg=\x1b[2J\x07"],
+        lambda w: ["convert", str(PAPER), str(w / ("\x1b[31m" + "z" * 200 + ".fis")), "--to", "x"],
+    ],
+)
+def test_error_lines_are_bounded_and_escaped(
+    work: Path, capsys: pytest.CaptureFixture[str], make: Any
+) -> None:
+    argv = make(work)
+    line = refuses(capsys, work, argv)
+    assert len(line) <= MAX_MESSAGE and line.isprintable(), line[:300]
+    quoted = [w for w in line.split() if len(w) > MAX_QUOTED]
+    assert not quoted, quoted[0][:100]
+    if "\\0" in " ".join(argv) or "longkey" in argv[1] or "longvalue" in argv[1]:
+        assert "\\x00" in line and "\\x1b" in line, line[:300]
+
+
+@pytest.mark.parametrize("value", ["nan", "-1", "0", "inf", "ten"])
+def test_a_bad_distance_comment_is_named(
+    work: Path, capsys: pytest.CaptureFixture[str], value: str
+) -> None:
+    fis = work / "bad.fis"
+    text = (EXAMPLES / "paper.fis").read_text()
+    assert "% fuzzynsb: distance=10" in text
+    fis.write_text(text.replace("distance=10", f"distance={value}"))
+    line = refuses(capsys, work, ["design", str(fis)])
+    assert f"distance={value!r} is not a finite number > 0" in line, line
+    assert main(["design", str(fis), "--distance", "10"]) == 0  # --distance still decides
+    capsys.readouterr()
 
 
 # ------------------------------------------------ mutations of valid files through every command

@@ -45,6 +45,9 @@ __all__ = [
     "MAX_PAIR_STEPS",
     "MAX_SAMPLES",
     "MAX_SEED",
+    "MAX_SETS",
+    "MAX_SUBSTEPS",
+    "MAX_THREADS",
     "MAX_VERIFY_ROBOTS",
     "check_count",
     "check_document_size",
@@ -83,6 +86,15 @@ MAX_SEED: Final = 2**32 - 1
 MAX_COUNTS: Final[Mapping[str, int]] = MappingProxyType(
     {"evaluations": 10**7, "runs": 10**5, "steps": 10**8, "continued": 10**4}
 )
+#: Most fuzzy sets of one variable of a design (and rules): the exact pieces of F grow with the
+#: square of it (``Nf`` up to 100; the paper's designs have 7 sets).
+MAX_SETS: Final = 201
+#: Largest ``time.max_substeps`` (sub-steps of one ``dt`` step of an adaptive simulation; each
+#: evaluates the velocity, about 0.1 ms for a few robots). Sub-steps count against
+#: :data:`MAX_PAIR_STEPS` too, as the run goes.
+MAX_SUBSTEPS: Final = 100_000
+#: Largest ``NUMBA_NUM_THREADS`` (numba crashes starting 100,000 threads; 4,096 run).
+MAX_THREADS: Final = 1024
 
 _GIB = 2**30
 
