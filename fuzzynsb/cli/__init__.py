@@ -19,7 +19,7 @@ imports it. Exit codes are shared by every command and defined in :mod:`fuzzynsb
 * 143 -- ended by SIGTERM (``kill PID``), handled as Ctrl-C is: nothing is left behind;
 * 141 -- the reader of the output went away (``fuzzynsb ... | head``): quietly, no message.
 
-Run as the program, the environment is checked before anything is imported for a command: a
+The environment is checked when a command is loaded, before its libraries are imported: a
 ``NUMBA_NUM_THREADS`` that is not a whole number in 1 .. :data:`~fuzzynsb.io.limits.MAX_THREADS`
 or an ``MPLBACKEND`` that matplotlib does not know is one error line (exit 2). A closed standard
 output or error (``>&-``) is treated as ``/dev/null``; text the terminal's encoding cannot show
@@ -97,6 +97,7 @@ class _CommandParser(_Parser):
     def _actions(self) -> list[argparse.Action]:
         module, self._lazy_module = self._lazy_module, None
         if module is not None:
+            _check_environment()  # before the command's libraries are imported
             earlier = dict(self._defaults)  # set_defaults before the load wins over register's
             importlib.import_module(module).register(_Attach(self))
             self._defaults.update(earlier)
@@ -255,16 +256,14 @@ def _say_error(line: str) -> None:
 
 
 def _run(argv: Sequence[str] | None) -> int:
-    try:
-        _check_environment()
-    except InputError as exc:
-        _say_error(f"fuzzynsb: error: {exc}")
-        return exit_code(exc)
     parser = build_parser()
     try:
         args = parser.parse_args(None if argv is None else list(argv))
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
         return int(exc.code) if isinstance(exc.code, int) else EXIT_ERROR
+    except InputError as exc:  # the environment, checked when a command is loaded
+        _say_error(f"fuzzynsb: error: {exc}")
+        return exit_code(exc)
     try:
         code: int = args.func(args)
         sys.stdout.flush()  # a closed pipe or a full disk shows here, not at interpreter exit
