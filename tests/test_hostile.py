@@ -711,6 +711,8 @@ def test_bad_environment_variables_are_one_line(work: Path, name: str, value: st
         assert line.startswith(f"fuzzynsb: error: environment variable {name}:"), line
         assert repr(value) in line
     assert _tree(work) == before
+    top = cli("--help", cwd=work, env=_env_with(**{name: value}))  # no command: nothing to check
+    assert top.returncode == 0 and top.stderr == "" and "COMMAND" in top.stdout
 
 
 def test_good_environment_variables_pass(work: Path) -> None:
