@@ -5,8 +5,13 @@ Writes into ``DIR``: ``points/<hash>.json`` (one per point, as it finishes), the
 ``radius.png`` (bounds and measured radii against N, when ``robots`` is a grid key) and
 ``heatmap.png`` (a bound over the first two numeric grid axes with several values). With no
 ``--scheduler`` the points run in ``--workers`` local processes; with ``--scheduler
-tcp://HOST:PORT`` on that Dask cluster. Exit codes: 0 every point computed; 1 some point failed
-(its row has the error); 2 invalid input; 130 interrupted.
+tcp://HOST:PORT`` on that Dask cluster. Everything is checked before the first point runs: the
+options, ``--out`` (:func:`fuzzynsb.io.atomic.check_output`), the spec and its limits, every
+grid value's design or scenario, and the scheduler (it must answer within
+``--connect-timeout`` seconds); a stored point that is corrupt is one warning line and is
+computed again. Exit codes: 0 every point computed; 1 some point failed
+(its row has the error); 2 invalid input (or a
+scheduler that went away: the finished points stay stored, a rerun resumes); 130 interrupted.
 """
 
 from __future__ import annotations
@@ -15,9 +20,10 @@ import argparse
 import json
 import os
 import sys
+import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 from fuzzynsb.cli.commands import add_command
 
@@ -33,6 +39,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--workers", metavar="K", type=int, help=workers)
     dask = "run on this dask.distributed scheduler, e.g. tcp://10.0.0.5:8786"
     p.add_argument("--scheduler", metavar="ADDRESS", help=dask)
+    wait = "seconds the scheduler has to answer: connection and handshake (default 20)"
+    p.add_argument("--connect-timeout", metavar="SECONDS", type=float, help=wait)
     p.add_argument("--retry-failed", action="store_true", help="compute stored failed points again")
     summary = "print a JSON summary (points, computed, reused, failed, files)"
     p.add_argument("--json", action="store_true", help=summary)
@@ -70,33 +78,58 @@ def write_plots(
     return written
 
 
+#: Most local worker processes (``--workers``).
+MAX_WORKERS = 1024
+
+
+def _warn_line(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: TextIO | None = None,
+    line: str | None = None,
+) -> None:
+    """A warning as one line on stderr: ``fuzzynsb sweep: warning: ...``."""
+    text = " ".join(str(message).split())
+    print(f"fuzzynsb sweep: warning: {text}", file=sys.stderr)
+
+
 def run(args: argparse.Namespace) -> int:
     """Execute ``fuzzynsb sweep``."""
-    from fuzzynsb.errors import InputError
+    from fuzzynsb.io.atomic import check_output
     from fuzzynsb.io.progress import Progress
-    from fuzzynsb.io.validate import integer
-    from fuzzynsb.sweep.points import expand
-    from fuzzynsb.sweep.spec import load_sweep
+    from fuzzynsb.io.validate import integer, number
+    from fuzzynsb.sweep.runner import CONNECT_TIMEOUT, check_address
+    from fuzzynsb.sweep.spec import load_sweep, point_count
+    from fuzzynsb.sweep.store import CorruptPointWarning
     from fuzzynsb.sweep.study import run_sweep
 
     workers = (os.cpu_count() or 1) if args.workers is None else args.workers
-    integer(workers, key="--workers", minimum=1)
+    integer(workers, key="--workers", minimum=1, maximum=MAX_WORKERS)
+    timeout = CONNECT_TIMEOUT
+    if args.connect_timeout is not None:
+        timeout = number(args.connect_timeout, key="--connect-timeout", above=0, below=3600)
+    if args.scheduler is not None:
+        check_address(args.scheduler)
+    out = check_output(args.out, key="--out", kind="folder")
     spec = load_sweep(args.sweep)
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise InputError("exists and is not a folder", key="--out", expected="an output folder")
-    bar = Progress(len(expand(spec)), label="sweep", stream=sys.stderr)
-    try:
-        result = run_sweep(
-            spec,
-            out,
-            workers=workers,
-            scheduler=args.scheduler,
-            retry_failed=bool(args.retry_failed),
-            on_row=lambda _row, _now: bar.advance(),
-        )
-    finally:
-        bar.close()
+    bar = Progress(point_count(spec), label="sweep", stream=sys.stderr)
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", CorruptPointWarning)
+        warnings.showwarning = _warn_line
+        try:
+            result = run_sweep(
+                spec,
+                out,
+                workers=workers,
+                scheduler=args.scheduler,
+                connect_timeout=timeout,
+                retry_failed=bool(args.retry_failed),
+                on_row=lambda _row, _now: bar.advance(),
+            )
+        finally:
+            bar.close()
     files = [out / "results.csv", out / "results.jsonl"]
     files += write_plots(out, result.keys, result.head, result.rows)
     code = 0 if result.status == "ok" else 1

@@ -163,3 +163,38 @@ def check_simulation(
             key="time.save_every",
             expected="fewer saved frames (a larger time.save_every) or fewer robots",
         )
+
+
+# ----------------------------------------------------------------- sweeps
+
+__all__ += ["MAX_POINT_BYTES", "MAX_SEARCH_COUNT", "MAX_SWEEP_POINTS", "check_verify_robots"]
+
+#: Most points of one sweep: the product of its grid's axis lengths and ``repeat``, checked on
+#: the spec before any point is expanded.
+MAX_SWEEP_POINTS: Final = 100_000
+#: Largest entry of a count budget (``counts.evaluations``, ``runs``, ``steps``, ``continued``).
+MAX_SEARCH_COUNT: Final = 10**7
+#: Largest point file a sweep's store reads back (a row is a few KiB; a larger file is corrupt).
+MAX_POINT_BYTES: Final = 2**20
+
+
+def check_verify_robots(
+    robots: int, *, key: str, file: str | Path | None = None, line: int | None = None
+) -> None:
+    """Refuse a ``verify`` swarm over :data:`MAX_VERIFY_ROBOTS` (``--robots``, ``grid.robots``).
+
+    >>> check_verify_robots(10**9, key="grid.robots")
+    Traceback (most recent call last):
+    ...
+    fuzzynsb.errors.LimitError: grid.robots: 1000000000 robots is over the limit of 100000 ...
+    """
+    check_count(
+        robots,
+        limit=MAX_VERIFY_ROBOTS,
+        key=key,
+        what="robots",
+        file=file,
+        line=line,
+        hint=f"at most {MAX_VERIFY_ROBOTS} robots: the search evaluates every pair; "
+        "simulate larger swarms with fuzzynsb simulate",
+    )

@@ -20,6 +20,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import stat
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -27,11 +28,20 @@ from typing import Any
 
 from fuzzynsb import __version__
 from fuzzynsb.errors import InputError
+from fuzzynsb.io.limits import MAX_DOCUMENT_BYTES, check_document_size
 from fuzzynsb.io.yamldoc import load_yaml
 from fuzzynsb.sweep.spec import Axis, SweepSpec
 from fuzzynsb.theory.results import Counts
 
-__all__ = ["DEFAULT_ROBOTS", "PointJob", "content_hash", "design_text", "expand"]
+__all__ = [
+    "DEFAULT_ROBOTS",
+    "SIZE_KEYS",
+    "PointJob",
+    "content_hash",
+    "design_text",
+    "expand",
+    "probes",
+]
 
 #: Swarm size of ``verify``/``certify`` points when the grid has no ``robots``.
 DEFAULT_ROBOTS = 10
@@ -97,12 +107,21 @@ def content_hash(payload: Mapping[str, Any], *, version: str = __version__) -> s
 
 
 def _read(path: Path) -> str:
+    """The text of the design or scenario file ``path``: a regular file of at most
+    :data:`~fuzzynsb.io.limits.MAX_DOCUMENT_BYTES` (read no further than that)."""
+    want = "a readable UTF-8 file"
     try:
-        return path.read_text(encoding="utf-8")
+        if not stat.S_ISREG(path.stat().st_mode):  # /dev/zero, a FIFO, a folder
+            raise InputError("not a regular file", file=path, expected=want)
+        with open(path, "rb") as fh:
+            blob = fh.read(MAX_DOCUMENT_BYTES + 1)
+        if len(blob) > MAX_DOCUMENT_BYTES:
+            check_document_size(len(blob), file=path)
+        return blob.decode("utf-8")
     except (OSError, UnicodeDecodeError, ValueError) as exc:
-        raise InputError(
-            f"cannot read file: {exc}", file=path, expected="a readable file"
-        ) from None
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f"cannot read file: {exc}", file=path, expected=want) from None
 
 
 def design_text(rules: Path | None, scenario: Path | None) -> str:
@@ -128,8 +147,66 @@ def _seed_axis(spec: SweepSpec) -> tuple[Axis, ...]:
     return (*spec.axes, Axis("seed", "special", seeds, tuple(str(s) for s in seeds)))
 
 
+def _job(
+    spec: SweepSpec,
+    axes: tuple[Axis, ...],
+    pick: tuple[int, ...],
+    index: int,
+    texts: dict[tuple[str | None, str | None], str],
+) -> PointJob:
+    """The point ``pick`` (one value index per axis); ``texts`` caches the design texts."""
+    opts: dict[str, Any] = {"rules": spec.rules, "scenario": spec.scenario}
+    edits: list[tuple[str, str]] = []
+    overrides: list[str] = []
+    for axis, i in zip(axes, pick, strict=True):
+        value, text = axis.values[i], axis.texts[i]
+        if axis.kind == "special":
+            opts[axis.key] = value
+        elif axis.kind == "rules":
+            opts["rules"] = Path(value)
+        elif axis.kind == "design":
+            edits.append((axis.key, text))
+        else:
+            overrides.append(f"{axis.key}={text}")
+    rules, scenario = opts["rules"], opts["scenario"]
+    where = (None if rules is None else str(rules), None if scenario is None else str(scenario))
+    if where not in texts:
+        texts[where] = design_text(rules, scenario)
+    values = tuple((a.key, a.values[i]) for a, i in zip(axes, pick, strict=True))
+    robots = opts.get("robots", DEFAULT_ROBOTS if spec.task != "simulate" else None)
+    budget = float(opts.get("budget", spec.budget))
+    counts = spec.counts
+    payload = {
+        "task": spec.task,
+        "design": texts[where],
+        "point": [(a.key, a.texts[i]) for a, i in zip(axes, pick, strict=True)],
+        "defaults": {"robots": robots, "budget": budget if spec.task == "verify" else None},
+        "counts": None if counts is None or spec.task != "verify" else vars(counts),
+    }
+    return PointJob(
+        key=content_hash(payload),
+        index=index,
+        task=spec.task,
+        values=values,
+        rules=rules,
+        scenario=scenario,
+        design_edits=tuple(edits),
+        distance=opts.get("distance"),
+        overrides=tuple(overrides),
+        robots=robots,
+        dim=opts.get("dim", 2 if spec.task != "simulate" else None),
+        seed=opts.get("seed", 0 if spec.task != "simulate" else None),
+        budget=budget,
+        counts=counts,
+        rules_text=texts[where] if scenario is None else None,
+    )
+
+
 def expand(spec: SweepSpec) -> list[PointJob]:
     """Every point of ``spec``, in order, with its content hash.
+
+    The number of points is bounded by :data:`~fuzzynsb.io.limits.MAX_SWEEP_POINTS`, checked
+    by :func:`~fuzzynsb.sweep.spec.parse_sweep` before this runs.
 
     Raises
     ------
@@ -138,54 +215,53 @@ def expand(spec: SweepSpec) -> list[PointJob]:
     """
     axes = _seed_axis(spec)
     texts: dict[tuple[str | None, str | None], str] = {}
-    jobs: list[PointJob] = []
     choices = [range(len(a.values)) for a in axes]
-    for index, pick in enumerate(itertools.product(*choices)):
-        opts: dict[str, Any] = {"rules": spec.rules, "scenario": spec.scenario}
-        edits: list[tuple[str, str]] = []
-        overrides: list[str] = []
-        for axis, i in zip(axes, pick, strict=True):
-            value, text = axis.values[i], axis.texts[i]
-            if axis.kind == "special":
-                opts[axis.key] = value
-            elif axis.kind == "rules":
-                opts["rules"] = Path(value)
-            elif axis.kind == "design":
-                edits.append((axis.key, text))
-            else:
-                overrides.append(f"{axis.key}={text}")
-        rules, scenario = opts["rules"], opts["scenario"]
-        where = (None if rules is None else str(rules), None if scenario is None else str(scenario))
-        if where not in texts:
-            texts[where] = design_text(rules, scenario)
-        values = tuple((a.key, a.values[i]) for a, i in zip(axes, pick, strict=True))
-        robots = opts.get("robots", DEFAULT_ROBOTS if spec.task != "simulate" else None)
-        budget = float(opts.get("budget", spec.budget))
-        counts = spec.counts
-        payload = {
-            "task": spec.task,
-            "design": texts[where],
-            "point": [(a.key, a.texts[i]) for a, i in zip(axes, pick, strict=True)],
-            "defaults": {"robots": robots, "budget": budget if spec.task == "verify" else None},
-            "counts": None if counts is None or spec.task != "verify" else vars(counts),
-        }
-        jobs.append(
-            PointJob(
-                key=content_hash(payload),
-                index=index,
-                task=spec.task,
-                values=values,
-                rules=rules,
-                scenario=scenario,
-                design_edits=tuple(edits),
-                distance=opts.get("distance"),
-                overrides=tuple(overrides),
-                robots=robots,
-                dim=opts.get("dim", 2 if spec.task != "simulate" else None),
-                seed=opts.get("seed", 0 if spec.task != "simulate" else None),
-                budget=budget,
-                counts=counts,
-                rules_text=texts[where] if scenario is None else None,
-            )
-        )
-    return jobs
+    return [
+        _job(spec, axes, pick, index, texts)
+        for index, pick in enumerate(itertools.product(*choices))
+    ]
+
+
+#: First parts of the scenario keys that set a simulation's size (robots, steps, frames).
+SIZE_KEYS: tuple[str, ...] = ("robots", "dim", "time")
+
+
+def _sizes(axis: Axis) -> bool:
+    head = axis.key.split(".")[0].split("[")[0]
+    return axis.kind in ("special", "scenario") and head in SIZE_KEYS and axis.key != "seed"
+
+
+def probes(spec: SweepSpec) -> list[PointJob]:
+    """The points checked before a sweep runs: each grid value once, and every size.
+
+    The first point; each point that differs from it in one axis only (for every file of a
+    ``rules`` axis, too), so that each value of the grid is built once with the other axes at
+    their first values; and, for ``simulate``, every combination of the values of the axes
+    that set the simulation's size (``robots``, ``dim``, ``robots.*``, ``time.*``). The seeds
+    of ``repeat`` are not varied (every seed is valid). In all, about the sum of the axis
+    lengths, not their product.
+    """
+    axes = _seed_axis(spec)
+    grid = range(len(spec.axes))  # without the seeds of repeat
+    texts: dict[tuple[str | None, str | None], str] = {}
+    first = tuple(0 for _ in axes)
+
+    def vary(base: tuple[int, ...], a: int) -> list[tuple[int, ...]]:
+        return [(*base[:a], i, *base[a + 1 :]) for i in range(len(axes[a].values))]
+
+    bases = [first]
+    for a in grid:
+        if axes[a].kind == "rules":
+            bases = vary(first, a)
+    picks: dict[tuple[int, ...], None] = {}
+    for base in bases:
+        picks[base] = None
+        for a in grid:
+            picks.update(dict.fromkeys(vary(base, a)))
+    if spec.task == "simulate":
+        sizes = [first]
+        for a in grid:
+            if _sizes(axes[a]):
+                sizes = [p for b in sizes for p in vary(b, a)]
+        picks.update(dict.fromkeys(sizes))
+    return [_job(spec, axes, pick, -1, texts) for pick in picks]

@@ -22,6 +22,7 @@ import json
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from fuzzynsb.io.jsontext import json_text
 from fuzzynsb.sweep.tasks import TASK_COLUMNS
 
 __all__ = ["csv_text", "jsonl_text", "table"]
@@ -90,9 +91,10 @@ def csv_text(head: Sequence[str], rows: Sequence[Mapping[str, Any]]) -> str:
 
 
 def jsonl_text(head: Sequence[str], rows: Sequence[Mapping[str, Any]]) -> str:
-    """``results.jsonl``: one JSON object per point, keys in column order.
+    """``results.jsonl``: one strict JSON object per point, keys in column order (a
+    non-finite number is ``null``).
 
-    >>> jsonl_text(["a"], [{"a": 1.5}])
-    '{"a": 1.5}\\n'
+    >>> jsonl_text(["a", "b"], [{"a": 1.5, "b": float("nan")}])
+    '{"a": 1.5, "b": null}\\n'
     """
-    return "".join(json.dumps({c: r.get(c) for c in head}) + "\n" for r in rows)
+    return "".join(json_text({c: r.get(c) for c in head}) + "\n" for r in rows)

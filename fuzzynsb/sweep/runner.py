@@ -22,8 +22,15 @@ stored.
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
+import ctypes.util
+import gc
 import multiprocessing
+import os
 import signal
+import socket
+import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -34,13 +41,23 @@ from typing import Any, Protocol
 from fuzzynsb.errors import InputError
 from fuzzynsb.sweep.store import PointStore
 
-__all__ = ["CONNECT_TIMEOUT", "LOCAL_ATTEMPTS", "Keyed", "RunSummary", "run_jobs"]
+__all__ = [
+    "CONNECT_TIMEOUT",
+    "LOCAL_ATTEMPTS",
+    "Keyed",
+    "RunSummary",
+    "check_address",
+    "connect_scheduler",
+    "probe_scheduler",
+    "run_jobs",
+]
 
 #: Tries of one point on local processes before a dying worker counts as its failure.
 LOCAL_ATTEMPTS = 3
+_PR_SET_PDEATHSIG = 1  # prctl(2): the signal a process gets when its parent ends
 #: Modules the local worker processes import before the first point.
 PRELOAD: tuple[str, ...] = ("fuzzynsb.sweep.tasks",)
-#: Seconds to wait for a Dask scheduler to answer.
+#: Seconds a Dask scheduler has to answer: connection, handshake and first request in all.
 CONNECT_TIMEOUT = 20
 
 Row = dict[str, Any]
@@ -79,8 +96,54 @@ class RunSummary:
         return len(self.rows)
 
 
-def _ignore_sigint() -> None:  # pragma: no cover - runs in the worker processes
+def _worker_init() -> None:  # pragma: no cover - runs in the worker processes
+    """Ignore Ctrl-C (the parent stops the workers) and die with the parent process."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    libc = ctypes.util.find_library("c")
+    if sys.platform.startswith("linux") and libc is not None:
+        ctypes.CDLL(libc, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+    if os.getppid() == 1:  # the parent (the fork server) has gone already
+        os._exit(1)
+
+
+def _start_helpers(ctx: BaseContext) -> None:
+    """Start the fork server (and with it the resource tracker) with ``SIGINT`` blocked.
+
+    The helpers and the workers forked from the fork server inherit the blocked signal, so a
+    Ctrl-C at the terminal (sent to the whole process group) while they start cannot print
+    their tracebacks; the parent gets it when the mask is restored.
+    """
+    if ctx.get_start_method() != "forkserver":
+        return
+    from multiprocessing import forkserver
+
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        forkserver.ensure_running()
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def _end_helpers() -> None:
+    """Stop the fork server and the resource tracker, and remove multiprocessing's temporary
+    folder (``$TMPDIR/pymp-*``): the command line ends with :func:`os._exit`, which skips
+    multiprocessing's own clean-up at exit. The next pool starts them again."""
+    from multiprocessing import forkserver, resource_tracker, util
+
+    gc.collect()  # the pool's semaphores unregister from the tracker before it stops
+    for helper in (
+        getattr(forkserver, "_forkserver", None),
+        getattr(resource_tracker, "_resource_tracker", None),
+    ):
+        stop = getattr(helper, "_stop", None)
+        if stop is not None:
+            with contextlib.suppress(OSError):
+                stop()
+    remove = getattr(util, "_remove_temp_dir", None)
+    registry = getattr(util, "_finalizer_registry", {})
+    for finalizer in list(registry.values()):
+        if remove is not None and getattr(finalizer, "_callback", None) is remove:
+            finalizer()
 
 
 def _failed(job: Keyed, error: str) -> Row:
@@ -94,29 +157,48 @@ def _local(
     todo = dict(enumerate(jobs))
     attempts = dict.fromkeys(todo, 0)
     ctx = _context()
-    while todo:
-        pool = ProcessPoolExecutor(
-            max_workers=min(workers, len(todo)), mp_context=ctx, initializer=_ignore_sigint
-        )
-        try:
+    try:
+        _start_helpers(ctx)
+        while todo:
+            yield from _pool_run(todo, attempts, compute, workers, ctx)
+    finally:  # normal end, an error, Ctrl-C, SIGTERM (a KeyboardInterrupt), SystemExit
+        _end_helpers()
+
+
+def _pool_run(
+    todo: dict[int, Keyed],
+    attempts: dict[int, int],
+    compute: Callable[[Any], Row],
+    workers: int,
+    ctx: BaseContext,
+) -> Iterable[tuple[int, Row]]:
+    """One pool: run ``todo`` until it is done or the pool breaks (the rest stays in it)."""
+    pool = ProcessPoolExecutor(
+        max_workers=min(workers, len(todo)), mp_context=ctx, initializer=_worker_init
+    )
+    try:
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        try:  # workers and the pool's threads start with Ctrl-C blocked (see _start_helpers)
             running: dict[Future[Row], int] = {pool.submit(compute, j): i for i, j in todo.items()}
-            while running:
-                done, _ = wait(running, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    i = running.pop(fut)
-                    try:
-                        row = fut.result()
-                    except BrokenProcessPool:
-                        attempts[i] += 1
-                        if attempts[i] < LOCAL_ATTEMPTS:
-                            continue  # tried again in a new pool
-                        row = _failed(todo[i], "a worker process died on this point")
-                    del todo[i]
-                    yield i, row
-        except BaseException:
-            _terminate(pool)
-            raise
-        pool.shutdown(wait=True)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        while running:
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for fut in done:
+                i = running.pop(fut)
+                try:
+                    row = fut.result()
+                except BrokenProcessPool:
+                    attempts[i] += 1
+                    if attempts[i] < LOCAL_ATTEMPTS:
+                        continue  # tried again in a new pool
+                    row = _failed(todo[i], "a worker process died on this point")
+                del todo[i]
+                yield i, row
+    except BaseException:
+        _terminate(pool)
+        raise
+    pool.shutdown(wait=True)
 
 
 def _context() -> BaseContext:
@@ -142,16 +224,112 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
         proc.join(timeout=5)
 
 
-def _connect(client: Any, address: str) -> Any:
-    """A client of the scheduler at ``address``; an unreachable one is an input error."""
-    try:
-        return client(address, timeout=CONNECT_TIMEOUT)
-    except (OSError, TimeoutError, ValueError) as exc:
+_SCHEMES = ("tcp", "tls")
+_ADDRESS = "the address of a running dask scheduler, such as tcp://HOST:8786"
+
+
+def _parts(address: str) -> tuple[str, str, str]:
+    """``(scheme, host, port)`` of ``[scheme://]host:port`` (``[v6]`` hosts unbracketed)."""
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    host, _, port = rest.rpartition(":")
+    if host.startswith("[") and host.endswith("]"):
+        host = host[1:-1]
+    return scheme, host, port
+
+
+def check_address(address: str) -> str:
+    """``address`` if it reads as a Dask scheduler address ``tcp://HOST:PORT`` (or ``tls://``,
+    or ``HOST:PORT``), checked before anything runs.
+
+    >>> check_address("tcp://10.0.0.5:8786")
+    'tcp://10.0.0.5:8786'
+    >>> check_address("inproc://")
+    Traceback (most recent call last):
+    ...
+    fuzzynsb.errors.InputError: --scheduler: not a scheduler address: 'inproc://' (expected ...)
+    """
+    text = str(address)
+    scheme, host, port = _parts(text)
+    ok = (
+        scheme in _SCHEMES
+        and host
+        and not any(c.isspace() or c in "/?#@[]" for c in host)
+        and port.isascii()
+        and port.isdigit()
+        and 1 <= int(port) <= 65535
+    )
+    if not ok:
+        shown = text if len(text) <= 200 else text[:200] + "..."
         raise InputError(
-            f"cannot reach the Dask scheduler {address!r}: {exc}",
-            key="--scheduler",
-            expected="the address of a running dask scheduler, such as tcp://HOST:8786",
-        ) from None
+            f"not a scheduler address: {shown!r}", key="--scheduler", expected=_ADDRESS
+        )
+    return text
+
+
+def _unreachable(address: str, why: str) -> InputError:
+    return InputError(
+        f"cannot reach the Dask scheduler {address!r}: {why}", key="--scheduler", expected=_ADDRESS
+    )
+
+
+async def _handshake(address: str, timeout: float) -> Any:
+    """Connect, exchange the handshake, and ask the scheduler who it is."""
+    from distributed.comm.core import connect
+
+    comm = await connect(address, timeout=timeout)  # type: ignore[no-untyped-call]
+    try:
+        await comm.write({"op": "identity", "reply": True})
+        return await comm.read()
+    finally:
+        comm.abort()
+
+
+def probe_scheduler(address: str, *, timeout: float = CONNECT_TIMEOUT) -> None:
+    """Check that a Dask scheduler answers at ``address`` within ``timeout`` seconds in all
+    (connection, handshake and an ``identity`` request), before a client is made.
+
+    Raises
+    ------
+    InputError
+        Refused, silent past the timeout, or not speaking Dask's protocol.
+    """
+    import asyncio
+
+    _, host, port = _parts(address)
+    try:  # a refused port fails here at once (Dask would retry it until its timeout)
+        socket.create_connection((host, int(port)), timeout=timeout).close()
+    except OSError as exc:
+        raise _unreachable(address, exc.strerror or str(exc) or type(exc).__name__) from None
+    try:
+        reply = asyncio.run(asyncio.wait_for(_handshake(address, timeout), timeout))
+    except (TimeoutError, asyncio.TimeoutError):
+        raise _unreachable(address, f"no answer within {timeout:g} s") from None
+    except Exception as exc:  # garbage on the wire: any error of the decoder, MemoryError too
+        why = f"not a Dask scheduler ({type(exc).__name__}: {str(exc)[:200]})"
+        raise _unreachable(address, " ".join(why.split())) from None
+    if not isinstance(reply, dict) or reply.get("type") != "Scheduler":
+        raise _unreachable(address, "the server that answered is not a Dask scheduler")
+
+
+def connect_scheduler(address: str, *, timeout: float = CONNECT_TIMEOUT) -> Any:
+    """A ``distributed.Client`` of the scheduler at ``address`` (checked by
+    :func:`check_address` and :func:`probe_scheduler` first).
+
+    Raises
+    ------
+    InputError
+        A bad address, or a scheduler that cannot be reached or does not answer.
+    """
+    from distributed import Client
+
+    check_address(address)
+    probe_scheduler(address, timeout=timeout)
+    try:
+        return Client(address, timeout=timeout)  # type: ignore[no-untyped-call]
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise _unreachable(address, " ".join(str(exc).split())[:200]) from None
 
 
 def _dask(
@@ -160,7 +338,7 @@ def _dask(
     """``(position, row)`` as each point finishes on the Dask cluster at ``scheduler``."""
     from distributed import Client, as_completed
 
-    client = scheduler if isinstance(scheduler, Client) else _connect(Client, str(scheduler))
+    client = scheduler if isinstance(scheduler, Client) else connect_scheduler(str(scheduler))
     try:
         futures = {
             client.submit(compute, job, key=f"fuzzynsb-point-{job.key}", pure=False): i

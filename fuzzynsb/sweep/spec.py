@@ -34,15 +34,26 @@ fuzzynsb.errors.InputError: s.yaml:3: grid.speed: unknown grid key 'speed' (expe
 from __future__ import annotations
 
 import json
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal, cast
 
 from fuzzynsb.errors import InputError, ScenarioError
 from fuzzynsb.fuzzy.rules import TOP_KEYS as RULES_KEYS
+from fuzzynsb.io.limits import (
+    MAX_MAGNITUDE,
+    MAX_SEARCH_COUNT,
+    MAX_SEED,
+    MAX_SWEEP_POINTS,
+    check_count,
+    check_verify_robots,
+)
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath, YamlDocument, load_yaml
 from fuzzynsb.swarm.overrides import apply_overrides, parse_override
+from fuzzynsb.swarm.scenario import MAX_ROBOTS
 from fuzzynsb.theory.results import Counts
 
 __all__ = [
@@ -53,6 +64,7 @@ __all__ = [
     "SweepSpec",
     "load_sweep",
     "parse_sweep",
+    "point_count",
 ]
 
 Task = Literal["verify", "certify", "simulate"]
@@ -166,26 +178,41 @@ def _text(doc: YamlDocument | None, path: KeyPath, value: object) -> str:
     return json.dumps(value)
 
 
-def _special(reader: Reader, path: KeyPath, key: str, value: object) -> Any:
+def _special(reader: Reader, path: KeyPath, key: str, value: object, task: str) -> Any:
     if key == "robots":
-        return reader.integer(path, value, minimum=2)
+        if task == "simulate":  # the scenario's own limit (robots.count)
+            return reader.integer(path, value, minimum=2, maximum=MAX_ROBOTS)
+        n = reader.integer(
+            path, value, minimum=2, maximum=None if task == "verify" else MAX_MAGNITUDE
+        )
+        if task == "verify":  # the limit of verify --robots
+            check_verify_robots(n, key="grid.robots", file=reader.source, line=reader.line(path))
+        return n
     if key == "dim":
         return reader.integer(path, value, minimum=1, maximum=3)
-    if key == "seed":
-        return reader.integer(path, value, minimum=0)
+    if key == "seed":  # the range of verify --seed and of a scenario's robots.seed
+        return reader.integer(path, value, minimum=0, maximum=MAX_SEED)
     return float(reader.number(path, value, above=0))
 
 
-def _axis(reader: Reader, doc: YamlDocument | None, key: str, raw: object, kind: AxisKind) -> Axis:
+def _values(reader: Reader, key: str, raw: object) -> Sequence[Any]:
     where: KeyPath = ("grid", key)
     seq = reader.sequence(where, raw, expected="a non-empty list of values")
     if not seq:
         raise reader.fail(where, "got an empty list", "a non-empty list of values")
+    return seq
+
+
+def _axis(
+    reader: Reader, doc: YamlDocument | None, key: str, raw: object, kind: AxisKind, task: str
+) -> Axis:
+    where: KeyPath = ("grid", key)
+    seq = _values(reader, key, raw)
     values: list[Any] = []
     for i, v in enumerate(seq):
         p = (*where, i)
         if kind == "special":
-            values.append(_special(reader, p, key, v))
+            values.append(_special(reader, p, key, v, task))
         elif kind == "rules":
             name = reader.string(p, v, nonempty=True, expected="a path to a rules file")
             target = Path(name)
@@ -225,7 +252,10 @@ def _check_paths(reader: Reader, axes: tuple[Axis, ...], target: Path, base: str
 
 def _counts(reader: Reader, raw: object) -> Counts:
     m = reader.mapping(("counts",), raw, keys=_COUNT_KEYS)
-    got = {k: reader.integer(("counts", k), v, minimum=1) for k, v in m.items()}
+    got = {
+        k: reader.integer(("counts", k), v, minimum=1, maximum=MAX_SEARCH_COUNT)
+        for k, v in m.items()
+    }
     return Counts(**got)
 
 
@@ -247,16 +277,28 @@ def parse_sweep(doc: YamlDocument) -> SweepSpec:
     grid = reader.mapping(("grid",), top["grid"], expected="a mapping of keys to value lists")
     if not grid:
         raise reader.fail(("grid",), "got an empty grid", "at least one key with its values")
+    repeat = None
+    if "repeat" in top:
+        repeat = reader.integer(("repeat",), top["repeat"], minimum=1, maximum=MAX_SWEEP_POINTS)
+        if "seed" in grid:
+            raise reader.fail(("repeat",), "given with grid.seed", "either repeat or grid.seed")
+    # the number of points, from the axis lengths alone: before any value is read or expanded
+    total = math.prod(len(_values(reader, str(k), v)) for k, v in grid.items()) * (repeat or 1)
+    check_count(
+        total,
+        limit=MAX_SWEEP_POINTS,
+        key="grid",
+        what="points",
+        file=doc.path,
+        line=reader.line(("grid",)),
+        hint=f"at most {MAX_SWEEP_POINTS} points (the product of the grid's value counts and "
+        "repeat): split the study into several sweeps",
+    )
     axes = tuple(
-        _axis(reader, doc, str(k), v, _kind(reader, ("grid", str(k)), str(k), task, base))
+        _axis(reader, doc, str(k), v, _kind(reader, ("grid", str(k)), str(k), task, base), task)
         for k, v in grid.items()
     )
     _check_paths(reader, axes, target, base)
-    repeat = None
-    if "repeat" in top:
-        repeat = reader.integer(("repeat",), top["repeat"], minimum=1)
-        if "seed" in grid:
-            raise reader.fail(("repeat",), "given with grid.seed", "either repeat or grid.seed")
     budget = 5.0
     if "budget" in top:
         budget = float(reader.number(("budget",), top["budget"], above=0))
@@ -275,6 +317,11 @@ def parse_sweep(doc: YamlDocument) -> SweepSpec:
         counts=counts,
         description=description,
     )
+
+
+def point_count(spec: SweepSpec) -> int:
+    """The number of points of ``spec``: the product of its axis lengths and ``repeat``."""
+    return math.prod(len(a.values) for a in spec.axes) * (spec.repeat or 1)
 
 
 def load_sweep(path: str | Path) -> SweepSpec:

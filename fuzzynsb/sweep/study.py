@@ -1,7 +1,8 @@
 """A whole sweep: expand the grid, run what is missing, write the tables.
 
 :func:`run_sweep` is what ``fuzzynsb sweep`` does before its plots: the points of the spec
-(:func:`fuzzynsb.sweep.points.expand`), those not yet stored under ``out/points`` computed by
+(:func:`fuzzynsb.sweep.points.expand`, once :func:`check_sweep` has built every grid value's
+design or scenario), those not yet stored under ``out/points`` computed by
 :func:`fuzzynsb.sweep.runner.run_jobs`, then ``out/results.csv`` and ``out/results.jsonl``
 written atomically -- also when the run is interrupted, with the points that finished (and
 ``status: missing`` for the others), before the interrupt is raised again.
@@ -9,19 +10,20 @@ written atomically -- also when the run is interrupted, with the points that fin
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from fuzzynsb.io.atomic import write_text
-from fuzzynsb.sweep.points import PointJob, expand
+from fuzzynsb.io.atomic import check_output, write_text
+from fuzzynsb.sweep.points import PointJob, expand, probes
 from fuzzynsb.sweep.results import csv_text, jsonl_text, table
-from fuzzynsb.sweep.runner import RunSummary, run_jobs
+from fuzzynsb.sweep.runner import CONNECT_TIMEOUT, RunSummary, connect_scheduler, run_jobs
 from fuzzynsb.sweep.spec import SweepSpec
 from fuzzynsb.sweep.store import PointStore
-from fuzzynsb.sweep.tasks import run_point
+from fuzzynsb.sweep.tasks import check_point, run_point
 
-__all__ = ["SweepResult", "run_sweep", "write_tables"]
+__all__ = ["SweepResult", "check_sweep", "run_sweep", "write_tables"]
 
 
 @dataclass(frozen=True)
@@ -74,12 +76,42 @@ def write_tables(
     return head, rows
 
 
+def check_sweep(spec: SweepSpec) -> None:
+    """Build, without computing, every point of :func:`~fuzzynsb.sweep.points.probes`: the
+    base design or scenario with every grid value (``simulate``: every size, against the
+    limits of ``fuzzynsb simulate``).
+
+    Raises
+    ------
+    InputError
+        The first problem, naming its point, file, line and key.
+    """
+    seen: set[tuple[Any, ...]] = set()
+    for job in probes(spec):
+        sig: tuple[Any, ...] = (job.rules, job.design_edits, job.distance)
+        if spec.task == "simulate":
+            sig += (job.overrides, job.robots, job.dim)
+        if sig not in seen:
+            seen.add(sig)
+            check_point(job)
+
+
 def run_sweep(
     spec: SweepSpec,
     out: str | Path,
-    **options: Any,
+    *,
+    workers: int = 1,
+    scheduler: Any = None,
+    connect_timeout: float = CONNECT_TIMEOUT,
+    retry_failed: bool = False,
+    on_row: Callable[[Mapping[str, Any], bool], None] | None = None,
 ) -> SweepResult:
     """Run ``spec`` into the folder ``out`` (see the module docstring).
+
+    Before any point runs: ``out`` is checked (:func:`fuzzynsb.io.atomic.check_output`), the
+    spec's designs and scenarios are built for every grid value (:func:`check_sweep`) and the
+    scheduler, if any, is reached (:func:`fuzzynsb.sweep.runner.connect_scheduler`); a problem
+    there raises before anything is written.
 
     Parameters
     ----------
@@ -87,23 +119,44 @@ def run_sweep(
         The sweep (:func:`fuzzynsb.sweep.spec.load_sweep`).
     out:
         The output folder (created if needed; its ``points/`` are reused).
-    options:
-        ``workers``, ``scheduler``, ``retry_failed``, ``on_row``: keyword arguments of
-        :func:`fuzzynsb.sweep.runner.run_jobs`.
+    workers, scheduler, retry_failed, on_row:
+        As for :func:`fuzzynsb.sweep.runner.run_jobs`.
+    connect_timeout:
+        Seconds the scheduler has to answer (connection and handshake).
 
     Raises
     ------
+    InputError
+        An output folder that cannot be written, an invalid point, an unreachable scheduler.
     KeyboardInterrupt
         After the tables of what finished are written.
     """
     folder = Path(out)
+    check_output(folder, key="--out", kind="folder")
+    check_output(folder / "points", key="--out", kind="folder")
+    check_sweep(spec)
     jobs = expand(spec)
-    store = PointStore(folder)
-    summary: RunSummary | None = None
+    client = scheduler
+    if isinstance(scheduler, str):
+        client = connect_scheduler(scheduler, timeout=connect_timeout)
     try:
-        summary = run_jobs(jobs, run_point, store=store, **options)
+        store = PointStore(folder)
+        summary: RunSummary | None = None
+        try:
+            summary = run_jobs(
+                jobs,
+                run_point,
+                store=store,
+                workers=workers,
+                scheduler=client,
+                retry_failed=retry_failed,
+                on_row=on_row,
+            )
+        finally:
+            head, rows = write_tables(folder, spec, jobs, store)
     finally:
-        head, rows = write_tables(folder, spec, jobs, store)
+        if client is not scheduler:
+            client.close()
     return SweepResult(
         status="failed" if summary.failed else "ok",
         keys=_keys(jobs, spec),

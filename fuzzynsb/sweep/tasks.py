@@ -29,19 +29,20 @@ from fuzzynsb.bounds.check import check_certificate
 from fuzzynsb.bounds.eventual_search import certify_eventual
 from fuzzynsb.bounds.farthest import certify_radius
 from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
-from fuzzynsb.errors import FuzzyNSBError, RuleFileError
+from fuzzynsb.errors import FuzzyNSBError, InputError, RuleFileError
 from fuzzynsb.fuzzy.design import Design, build_design
 from fuzzynsb.fuzzy.rules import parse_rules
 from fuzzynsb.fuzzy.transforms import scale_design
+from fuzzynsb.io.limits import check_simulation
 from fuzzynsb.io.yamldoc import YamlDocument, load_yaml, parse_yaml_text
 from fuzzynsb.swarm.overrides import apply_overrides
-from fuzzynsb.swarm.scenario import load_scenario
+from fuzzynsb.swarm.scenario import Scenario, load_scenario
 from fuzzynsb.swarm.simulate import simulate
 from fuzzynsb.sweep.points import PointJob
 from fuzzynsb.theory.paper import READINGS, paper_bound, reading_values
 from fuzzynsb.theory.verify import verify_design
 
-__all__ = ["TASK_COLUMNS", "point_design", "run_point"]
+__all__ = ["TASK_COLUMNS", "check_point", "point_design", "point_scenario", "run_point"]
 
 #: The result columns of each task, in order.
 TASK_COLUMNS: dict[str, tuple[str, ...]] = {
@@ -170,7 +171,10 @@ def _verify(job: PointJob) -> dict[str, Any]:
     return out
 
 
-def _simulate(job: PointJob) -> dict[str, Any]:
+def point_scenario(job: PointJob) -> Scenario:
+    """The scenario of a ``simulate`` point: its overrides applied, its design, its size
+    checked against the limits of ``fuzzynsb simulate``
+    (:func:`~fuzzynsb.io.limits.check_simulation`)."""
     overrides = list(job.overrides)
     if job.rules is not None:
         overrides.append(f"rules={job.rules}")
@@ -180,8 +184,46 @@ def _simulate(job: PointJob) -> dict[str, Any]:
     if job.scenario is None:
         raise RuleFileError("the point names no scenario file", expected="a scenario file")
     sc = load_scenario(job.scenario, overrides=overrides)
+    grid = sc.time
+    check_simulation(
+        robots=sc.robots.count,
+        dim=sc.robots.dim,
+        steps=grid.steps,
+        frames=grid.steps // grid.save_every + 2,
+        file=job.scenario,
+    )
     if job.design_edits or job.distance is not None:
         sc = dataclasses.replace(sc, design=point_design(job, sc.design))
+    return sc
+
+
+def check_point(job: PointJob) -> None:
+    """Build the point's design (``simulate``: its scenario, with its size checked), compute
+    nothing: what :func:`~fuzzynsb.sweep.study.run_sweep` does for
+    :func:`~fuzzynsb.sweep.points.probes` before any point runs.
+
+    Raises
+    ------
+    InputError
+        The error of the design or scenario file, its message prefixed by the point.
+    """
+    try:
+        if job.task == "simulate":
+            point_scenario(job)
+        else:
+            point_design(job)
+    except InputError as exc:
+        raise type(exc)(
+            f"the point {job.label}: {exc.message}",
+            file=exc.file,
+            line=exc.line,
+            key=exc.key,
+            expected=exc.expected,
+        ) from None
+
+
+def _simulate(job: PointJob) -> dict[str, Any]:
+    sc = point_scenario(job)
     result = simulate(sc)
     m = result.metrics()
     out = {k: m[k] for k in TASK_COLUMNS["simulate"] if k in m}

@@ -7,10 +7,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import pytest
+
 from fuzzynsb.sweep.points import PointJob, expand
 from fuzzynsb.sweep.runner import run_jobs
 from fuzzynsb.sweep.spec import load_sweep
-from fuzzynsb.sweep.store import PointStore
+from fuzzynsb.sweep.store import CorruptPointWarning, PointStore
 from fuzzynsb.sweep.study import run_sweep
 from fuzzynsb.sweep.tasks import run_point
 from tests.sweep.conftest import write
@@ -25,7 +27,7 @@ def _grid(tmp_path: Path, box_scenario: Path) -> Path:
     return write(
         tmp_path / "s.yaml",
         f"task: simulate\nscenario: {box_scenario}\nrepeat: 2\ngrid:\n  robots: [3, 5]\n"
-        "  gains.k_vg: [0.0, 0.02]\n  dim: [2, 3]\n",
+        "  gains.k_vg: [0.0, 0.02]\n  time.max_travel: [100, 1.0e-6]\n",
     )
 
 
@@ -34,7 +36,8 @@ def test_local_processes_equal_in_process(tmp_path: Path, box_scenario: Path) ->
     one = run_sweep(spec, tmp_path / "one", workers=1)
     two = run_sweep(spec, tmp_path / "two", workers=2)
     assert one.total == two.total == 16
-    # dim 3 does not fit the scenario's 2-D box: recorded as failed, the others computed
+    # a robot moves farther than max_travel 1e-6 in the first step: that point fails while it
+    # runs (it is valid to build), and is recorded as failed; the others are computed
     assert one.failed == two.failed == 8
     assert one.status == "failed"
     assert timeless(one.rows) == timeless(two.rows)
@@ -54,7 +57,8 @@ def test_rerun_reuses_and_retries(tmp_path: Path, box_scenario: Path) -> None:
     victim = next(r["key"] for r in first.rows if r["status"] == "ok")
     path = PointStore(tmp_path / "out").path(victim)
     path.write_text(path.read_text()[:20])
-    repaired = run_sweep(spec, tmp_path / "out")
+    with pytest.warns(CorruptPointWarning, match="computed again"):
+        repaired = run_sweep(spec, tmp_path / "out")
     assert (repaired.computed, repaired.reused) == (1, 15)
     assert timeless(repaired.rows) == timeless(first.rows)
 
