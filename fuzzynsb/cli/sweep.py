@@ -107,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
 
     workers = (os.cpu_count() or 1) if args.workers is None else args.workers
     integer(workers, key="--workers", minimum=1, maximum=MAX_WORKERS)
-    timeout = CONNECT_TIMEOUT
+    timeout: float = CONNECT_TIMEOUT
     if args.connect_timeout is not None:
         timeout = number(args.connect_timeout, key="--connect-timeout", above=0, below=3600)
     if args.scheduler is not None:

@@ -26,13 +26,14 @@ import contextlib
 import ctypes
 import ctypes.util
 import gc
+import logging
 import multiprocessing
 import os
 import signal
 import socket
 import sys
-from collections.abc import Callable, Iterable, Mapping, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from concurrent.futures import FIRST_COMPLETED, CancelledError, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from multiprocessing.context import BaseContext
@@ -50,6 +51,7 @@ __all__ = [
     "connect_scheduler",
     "probe_scheduler",
     "run_jobs",
+    "scheduler_session",
 ]
 
 #: Tries of one point on local processes before a dying worker counts as its failure.
@@ -58,7 +60,7 @@ _PR_SET_PDEATHSIG = 1  # prctl(2): the signal a process gets when its parent end
 #: Modules the local worker processes import before the first point.
 PRELOAD: tuple[str, ...] = ("fuzzynsb.sweep.tasks",)
 #: Seconds a Dask scheduler has to answer: connection, handshake and first request in all.
-CONNECT_TIMEOUT = 20
+CONNECT_TIMEOUT = 20.0
 
 Row = dict[str, Any]
 
@@ -332,33 +334,81 @@ def connect_scheduler(address: str, *, timeout: float = CONNECT_TIMEOUT) -> Any:
         raise _unreachable(address, " ".join(str(exc).split())[:200]) from None
 
 
+@contextlib.contextmanager
+def scheduler_session(address: str, *, timeout: float = CONNECT_TIMEOUT) -> Iterator[Any]:
+    """A client of the scheduler at ``address`` (:func:`connect_scheduler`), closed at the end.
+
+    While it is open, ``distributed``'s log messages are silenced (a lost scheduler is reported
+    once, by :func:`run_jobs`, not by the client's reconnection attempts); closing waits at
+    most ``timeout`` seconds.
+    """
+    import distributed  # its import sets up its loggers' handlers
+
+    # the handlers of "distributed", where its child loggers write (they keep their levels)
+    handlers = list(logging.getLogger(distributed.__name__).handlers)
+    levels = [h.level for h in handlers]
+    for h in handlers:
+        h.setLevel(logging.CRITICAL + 1)
+    try:
+        client = connect_scheduler(address, timeout=timeout)
+        try:
+            yield client
+        finally:
+            # a scheduler that went away cannot acknowledge the close: do not wait for it
+            with contextlib.suppress(OSError, TimeoutError):
+                client.close(timeout=timeout)
+    finally:
+        for h, level in zip(handlers, levels, strict=True):
+            h.setLevel(level)
+
+
+def _lost(client: Any, done: int, total: int, why: str) -> InputError:
+    address = getattr(getattr(client, "scheduler", None), "address", None) or "?"
+    return InputError(
+        f"the Dask scheduler {address!r} went away after {done} of {total} points ({why}): "
+        "the finished points are stored, run the sweep again to compute the rest",
+        key="--scheduler",
+        expected="a scheduler that stays up for the whole sweep",
+    )
+
+
 def _dask(
     jobs: Sequence[Keyed], compute: Callable[[Any], Row], scheduler: Any
 ) -> Iterable[tuple[int, Row]]:
     """``(position, row)`` as each point finishes on the Dask cluster at ``scheduler``."""
     from distributed import Client, as_completed
 
-    client = scheduler if isinstance(scheduler, Client) else connect_scheduler(str(scheduler))
+    if not isinstance(scheduler, Client):
+        with scheduler_session(str(scheduler)) as client:
+            yield from _dask(jobs, compute, client)
+        return
+    client = scheduler
+    futures = {
+        client.submit(compute, job, key=f"fuzzynsb-point-{job.key}", pure=False): i
+        for i, job in enumerate(jobs)
+    }
+    done, lost = 0, None
     try:
-        futures = {
-            client.submit(compute, job, key=f"fuzzynsb-point-{job.key}", pure=False): i
-            for i, job in enumerate(jobs)
-        }
-        try:
-            for fut in as_completed(futures):  # type: ignore[no-untyped-call]
-                i = futures[fut]
-                if fut.status == "error":
-                    exc = fut.exception()
-                    yield i, _failed(jobs[i], f"{type(exc).__name__}: {exc}")
-                else:
-                    yield i, fut.result()
-                fut.release()
-        except BaseException:
-            client.cancel(list(futures))
-            raise
-    finally:
-        if client is not scheduler:
-            client.close()
+        for fut in as_completed(futures):  # type: ignore[no-untyped-call]
+            i = futures[fut]
+            if fut.status == "cancelled":  # the client lost its scheduler
+                lost = "the connection was lost"
+                break
+            if fut.status == "error":
+                exc = fut.exception()
+                row = _failed(jobs[i], f"{type(exc).__name__}: {exc}")
+            else:
+                row = fut.result()
+            fut.release()
+            done += 1
+            yield i, row
+    except (CancelledError, OSError, TimeoutError) as exc:  # the scheduler or the link died
+        lost = " ".join(f"{type(exc).__name__}: {exc}".split())[:200]
+    except BaseException:
+        client.cancel(list(futures))  # type: ignore[no-untyped-call]
+        raise
+    if lost is not None:
+        raise _lost(client, done, len(futures), lost)
 
 
 def run_jobs(

@@ -10,6 +10,7 @@ written atomically -- also when the run is interrupted, with the points that fin
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,7 +19,7 @@ from typing import Any, Literal
 from fuzzynsb.io.atomic import check_output, write_text
 from fuzzynsb.sweep.points import PointJob, expand, probes
 from fuzzynsb.sweep.results import csv_text, jsonl_text, table
-from fuzzynsb.sweep.runner import CONNECT_TIMEOUT, RunSummary, connect_scheduler, run_jobs
+from fuzzynsb.sweep.runner import CONNECT_TIMEOUT, RunSummary, run_jobs, scheduler_session
 from fuzzynsb.sweep.spec import SweepSpec
 from fuzzynsb.sweep.store import PointStore
 from fuzzynsb.sweep.tasks import check_point, run_point
@@ -110,7 +111,7 @@ def run_sweep(
 
     Before any point runs: ``out`` is checked (:func:`fuzzynsb.io.atomic.check_output`), the
     spec's designs and scenarios are built for every grid value (:func:`check_sweep`) and the
-    scheduler, if any, is reached (:func:`fuzzynsb.sweep.runner.connect_scheduler`); a problem
+    scheduler, if any, is reached (:func:`fuzzynsb.sweep.runner.scheduler_session`); a problem
     there raises before anything is written.
 
     Parameters
@@ -136,10 +137,10 @@ def run_sweep(
     check_output(folder / "points", key="--out", kind="folder")
     check_sweep(spec)
     jobs = expand(spec)
-    client = scheduler
-    if isinstance(scheduler, str):
-        client = connect_scheduler(scheduler, timeout=connect_timeout)
-    try:
+    with contextlib.ExitStack() as stack:
+        client = scheduler
+        if isinstance(scheduler, str):
+            client = stack.enter_context(scheduler_session(scheduler, timeout=connect_timeout))
         store = PointStore(folder)
         summary: RunSummary | None = None
         try:
@@ -154,9 +155,6 @@ def run_sweep(
             )
         finally:
             head, rows = write_tables(folder, spec, jobs, store)
-    finally:
-        if client is not scheduler:
-            client.close()
     return SweepResult(
         status="failed" if summary.failed else "ok",
         keys=_keys(jobs, spec),
