@@ -23,15 +23,16 @@ stored.
 from __future__ import annotations
 
 import contextlib
-import ctypes
-import ctypes.util
 import gc
 import logging
 import multiprocessing
 import os
+import select
 import signal
 import socket
-import sys
+import threading
+import time
+import traceback
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, CancelledError, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -56,7 +57,6 @@ __all__ = [
 
 #: Tries of one point on local processes before a dying worker counts as its failure.
 LOCAL_ATTEMPTS = 3
-_PR_SET_PDEATHSIG = 1  # prctl(2): the signal a process gets when its parent ends
 #: Modules the local worker processes import before the first point.
 PRELOAD: tuple[str, ...] = ("fuzzynsb.sweep.tasks",)
 #: Seconds a Dask scheduler has to answer: connection, handshake and first request in all.
@@ -98,32 +98,51 @@ class RunSummary:
         return len(self.rows)
 
 
-def _worker_init() -> None:  # pragma: no cover - runs in the worker processes
-    """Ignore Ctrl-C (the parent stops the workers) and die with the parent process."""
+def _watch(parent: int) -> None:  # pragma: no cover - runs in the worker processes
+    """End this worker as soon as the process ``parent`` has ended."""
+    try:
+        fd = os.pidfd_open(parent)
+    except (AttributeError, OSError):  # no pidfd (not Linux >= 5.3): poll every half second
+        while True:
+            time.sleep(0.5)
+            try:
+                os.kill(parent, 0)
+            except ProcessLookupError:
+                os._exit(1)
+            except PermissionError:  # a process of another user took the id: ours has gone
+                os._exit(1)
+    select.select([fd], [], [])  # readable when the process ends
+    os._exit(1)
+
+
+def _worker_init(parent: int) -> None:  # pragma: no cover - runs in the worker processes
+    """Ignore Ctrl-C (the parent stops the workers) and end with the sweep's process.
+
+    A worker's parent is the fork server, and the worker holds the fork server's and the
+    resource tracker's pipes open: if the sweep's process dies without stopping them (killed,
+    or a signal it does not handle), the worker ends itself, and then the helpers end too.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    libc = ctypes.util.find_library("c")
-    if sys.platform.startswith("linux") and libc is not None:
-        ctypes.CDLL(libc, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
-    if os.getppid() == 1:  # the parent (the fork server) has gone already
-        os._exit(1)
+    threading.Thread(target=_watch, args=(parent,), daemon=True, name="fuzzynsb-watch").start()
 
 
 def _start_helpers(ctx: BaseContext) -> None:
-    """Start the fork server (and with it the resource tracker) with ``SIGINT`` blocked.
+    """Start the fork server (and with it the resource tracker) ignoring ``SIGINT``.
 
-    The helpers and the workers forked from the fork server inherit the blocked signal, so a
-    Ctrl-C at the terminal (sent to the whole process group) while they start cannot print
-    their tracebacks; the parent gets it when the mask is restored.
+    An ignored signal stays ignored across ``exec``: a Ctrl-C at the terminal (sent to the
+    whole process group) while the fork server imports the toolkit cannot print its
+    traceback, and the workers it forks inherit the ignored signal. This process ignores
+    Ctrl-C for the few milliseconds the start takes.
     """
     if ctx.get_start_method() != "forkserver":
         return
     from multiprocessing import forkserver
 
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         forkserver.ensure_running()
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        signal.signal(signal.SIGINT, previous)
 
 
 def _end_helpers() -> None:
@@ -133,6 +152,11 @@ def _end_helpers() -> None:
     from multiprocessing import forkserver, resource_tracker, util
 
     gc.collect()  # the pool's semaphores unregister from the tracker before it stops
+    server = getattr(forkserver, "_forkserver", None)
+    pid = getattr(server, "_forkserver_pid", None)
+    if pid is not None:  # it may still be importing the toolkit: end it now, not after that
+        with contextlib.suppress(OSError):
+            os.kill(pid, signal.SIGTERM)
     for helper in (
         getattr(forkserver, "_forkserver", None),
         getattr(resource_tracker, "_resource_tracker", None),
@@ -175,15 +199,20 @@ def _pool_run(
     ctx: BaseContext,
 ) -> Iterable[tuple[int, Row]]:
     """One pool: run ``todo`` until it is done or the pool breaks (the rest stays in it)."""
-    pool = ProcessPoolExecutor(
-        max_workers=min(workers, len(todo)), mp_context=ctx, initializer=_worker_init
-    )
+    # Ctrl-C waits (blocked, not lost) while the pool is made: an interrupt inside the
+    # executor's constructor would leave its queues half made
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
-        old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-        try:  # workers and the pool's threads start with Ctrl-C blocked (see _start_helpers)
-            running: dict[Future[Row], int] = {pool.submit(compute, j): i for i, j in todo.items()}
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        pool = ProcessPoolExecutor(
+            max_workers=min(workers, len(todo)),
+            mp_context=ctx,
+            initializer=_worker_init,
+            initargs=(os.getpid(),),
+        )
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+    try:
+        running: dict[Future[Row], int] = {pool.submit(compute, j): i for i, j in todo.items()}
         while running:
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             for fut in done:
@@ -197,8 +226,12 @@ def _pool_run(
                     row = _failed(todo[i], "a worker process died on this point")
                 del todo[i]
                 yield i, row
-    except BaseException:
+    except BaseException as exc:
         _terminate(pool)
+        # the pool's queues (their semaphores) must be freed before the resource tracker
+        # stops (_end_helpers): drop every reference to it, also in the frames of the error
+        del pool
+        traceback.clear_frames(exc.__traceback__)
         raise
     pool.shutdown(wait=True)
 
@@ -224,6 +257,9 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
         proc.terminate()
     for proc in procs.values():
         proc.join(timeout=5)
+    manager = getattr(pool, "_executor_manager_thread", None)  # it holds the pool's queues
+    if manager is not None:
+        manager.join(timeout=5)
 
 
 _SCHEMES = ("tcp", "tls")
