@@ -241,11 +241,16 @@ def test_bad_scheduler_address(tmp_path: Path, address: str) -> None:
     assert not (tmp_path / "out").exists()  # no table of "missing" rows
 
 
+#: dashboard_address=None turns the dashboard off, but the scheduler's HTTP server (health,
+#: metrics) still binds 8787 unless the scheduler is given an address of its own.
 CLUSTER = """
-import sys, time
+import time
 from distributed import LocalCluster
-cluster = LocalCluster(n_workers=1, threads_per_worker=1, processes=False, host="127.0.0.1",
-                       scheduler_port=0, dashboard_address=None)
+cluster = LocalCluster(
+    n_workers=1, threads_per_worker=1, processes=False, protocol="tcp://", host="127.0.0.1",
+    scheduler_port=0, dashboard_address=None,
+    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+)
 print(cluster.scheduler_address, flush=True)
 time.sleep(600)
 """
@@ -255,10 +260,12 @@ time.sleep(600)
 def cluster(tmp_path: Path) -> Iterator[tuple[str, Any]]:
     """A real ``distributed.LocalCluster`` (port 0, no dashboard) in its own process."""
     pytest.importorskip("distributed")
+    scratch = tmp_path / "cluster"  # the cluster's worker space, not the sweep's TMPDIR
+    scratch.mkdir()
     proc = subprocess.Popen(
         [sys.executable, "-c", CLUSTER],
         cwd=ROOT,
-        env=_env(tmp_path),
+        env={**_env(tmp_path), "TMPDIR": str(scratch)},
         stdout=subprocess.PIPE,
         stderr=subprocess.DEVNULL,
         text=True,
@@ -273,6 +280,8 @@ def cluster(tmp_path: Path) -> Iterator[tuple[str, Any]]:
     finally:
         proc.kill()
         proc.wait(timeout=30)
+        if proc.stdout is not None:
+            proc.stdout.close()
 
 
 def _simulate_sweep(tmp: Path, steps: int = 3000, repeat: int = 4) -> Path:
