@@ -212,9 +212,11 @@ def check_point(job: PointJob) -> None:
             point_scenario(job)
         else:
             point_design(job)
-    except InputError as exc:
+    except InputError as exc:  # the grid's values reach the files as overrides: say so
+        message = exc.message.replace("(from --set)", "(a grid value)")
+        message = message.replace("(after --set ", "(after the grid values ")
         raise type(exc)(
-            f"the point {job.label}: {exc.message}",
+            f"the point {job.label}: {message}",
             file=exc.file,
             line=exc.line,
             key=exc.key,
