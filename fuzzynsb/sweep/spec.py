@@ -274,6 +274,8 @@ def parse_sweep(doc: YamlDocument) -> SweepSpec:
         raise reader.fail(("scenario",), f"task {task} needs a design", "a 'rules:' file")
     name = reader.string((base,), top[base], nonempty=True, expected="a path to a file")
     target = Path(name) if Path(name).is_absolute() else _dir(reader) / name
+    if target.exists() and not target.is_file():  # a FIFO would block, /dev/zero never end
+        raise reader.fail((base,), f"{target} is not a regular file", "a design or scenario file")
     grid = reader.mapping(("grid",), top["grid"], expected="a mapping of keys to value lists")
     if not grid:
         raise reader.fail(("grid",), "got an empty grid", "at least one key with its values")

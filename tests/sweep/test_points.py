@@ -5,9 +5,9 @@ from __future__ import annotations
 import itertools
 from pathlib import Path
 
-from fuzzynsb.sweep.points import expand
+from fuzzynsb.sweep.points import PointJob, expand, probes
 from fuzzynsb.sweep.spec import load_sweep
-from tests.sweep.conftest import EXAMPLES, write
+from tests.sweep.conftest import EXAMPLES, aggregation, write
 
 
 def _sweep(tmp_path: Path, grid: str, rules: Path | None = None, extra: str = "") -> Path:
@@ -45,3 +45,36 @@ def test_values_as_written_are_hashed(tmp_path: Path) -> None:
     assert a.design_edits == (("partition.a[4]", "0.4"),)
     assert b.design_edits == (("partition.a[4]", '"2/5"'),)
     assert a.key != b.key
+
+
+def _values(jobs: list[PointJob]) -> set[tuple[tuple[str, object], ...]]:
+    return {j.values for j in jobs}
+
+
+def test_probes_see_every_value_once(tmp_path: Path) -> None:
+    spec = load_sweep(
+        _sweep(tmp_path, "  robots: [3, 4, 5]\n  distance: [10, 20]\n", extra="repeat: 50\n")
+    )
+    probed = _values(probes(spec))
+    first = (("robots", 3), ("distance", 10.0), ("seed", 0))
+    # the first point and each value of one axis with the others at their first values; the
+    # 50 seeds of repeat are not varied
+    want = {first}
+    want |= {(("robots", n), ("distance", 10.0), ("seed", 0)) for n in (3, 4, 5)}
+    want |= {(("robots", 3), ("distance", d), ("seed", 0)) for d in (10.0, 20.0)}
+    assert probed == want
+    every = _values(expand(spec))
+    assert probed <= every and len(every) == 300
+
+
+def test_probes_cover_every_size_combination_of_simulate(tmp_path: Path) -> None:
+    scenario = aggregation(tmp_path / "sc.yaml", "{box: [[0, 0], [30, 30]]}", 50)
+    f = write(
+        tmp_path / "s.yaml",
+        f"task: simulate\nscenario: {scenario}\ngrid:\n  robots: [3, 4]\n"
+        "  gains.k_vg: [0.0, 0.1, 0.2]\n  time.steps: [10, 20]\n",
+    )
+    probed = {tuple(v for _, v in j.values) for j in probes(load_sweep(f))}
+    sizes = set(itertools.product([3, 4], [0.0], [10, 20]))  # robots x time.steps, all
+    gains = {(3, g, 10) for g in (0.0, 0.1, 0.2)}  # the other axis, once each
+    assert probed == sizes | gains

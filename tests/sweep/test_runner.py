@@ -9,8 +9,9 @@ from typing import Any
 
 import pytest
 
+from fuzzynsb.errors import InputError
 from fuzzynsb.sweep.points import PointJob, expand
-from fuzzynsb.sweep.runner import run_jobs
+from fuzzynsb.sweep.runner import check_address, run_jobs
 from fuzzynsb.sweep.spec import load_sweep
 from fuzzynsb.sweep.store import CorruptPointWarning, PointStore
 from fuzzynsb.sweep.study import run_sweep
@@ -96,3 +97,34 @@ def test_dead_local_worker_is_replaced(tmp_path: Path, box_scenario: Path) -> No
     assert summary.computed == 4 and summary.failed == 0
     reference = [run_point(j) for j in jobs]
     assert [r and r["result"] for r in summary.rows] == [r["result"] for r in reference]
+
+
+@pytest.mark.parametrize(
+    "address",
+    ["tcp://10.0.0.5:8786", "tls://host.example:1", "127.0.0.1:65535", "tcp://[::1]:8786"],
+)
+def test_scheduler_address_accepted(address: str) -> None:
+    assert check_address(address) == address
+
+
+@pytest.mark.parametrize(
+    "address",
+    [
+        "",
+        "foo",
+        "udp://",
+        "inproc://",
+        "udp://h:1",
+        "tcp://h:0",
+        "tcp://h:65536",
+        "tcp://:1",
+        "tcp://h:x",
+        "tcp://a b:1",
+        "tcp://h/p:1",
+        "ws://h:1",
+    ],
+)
+def test_scheduler_address_refused(address: str) -> None:
+    with pytest.raises(InputError, match="not a scheduler address") as info:
+        check_address(address)
+    assert info.value.key == "--scheduler"

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
 
 from fuzzynsb.cli import main
-from fuzzynsb.errors import InputError
-from fuzzynsb.sweep.spec import load_sweep
+from fuzzynsb.errors import InputError, LimitError
+from fuzzynsb.io.limits import MAX_MAGNITUDE, MAX_SEED, MAX_SWEEP_POINTS, MAX_VERIFY_ROBOTS
+from fuzzynsb.sweep.spec import load_sweep, point_count
 from tests.sweep.conftest import EXAMPLES, write
 
 STRONG = EXAMPLES / "strong.yaml"
@@ -85,3 +87,46 @@ def test_cli_bad_file_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     assert len(err) == 1
     assert f"{f}:4: grid.speed: unknown grid key 'speed'" in err[0]
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    ("task", "grid", "key"),
+    [
+        ("verify", f"{{robots: [{MAX_VERIFY_ROBOTS + 1}]}}", "grid.robots"),
+        ("certify", f"{{robots: [{MAX_MAGNITUDE + 1}]}}", "grid.robots[0]"),
+        ("certify", f"{{seed: [{MAX_SEED + 1}]}}", "grid.seed[0]"),
+        ("certify", "{seed: [1e100]}", "grid.seed[0]"),
+    ],
+)
+def test_values_over_the_command_line_limits(
+    tmp_path: Path, task: str, grid: str, key: str
+) -> None:
+    f = write(tmp_path / "s.yaml", f"task: {task}\nrules: {STRONG}\ngrid: {grid}\n")
+    with pytest.raises(InputError) as info:
+        load_sweep(f)
+    assert (info.value.file, info.value.line, info.value.key) == (str(f), 3, key)
+
+
+def test_point_count_checked_before_the_values(tmp_path: Path) -> None:
+    # 400 x 300 values (one of them invalid) times repeat 1: refused for its size first
+    a = ", ".join(["x", *(str(i) for i in range(399))])
+    d = ", ".join(str(10 + i) for i in range(300))
+    f = write(
+        tmp_path / "s.yaml",
+        f"task: certify\nrules: {STRONG}\ngrid:\n  partition.a[4]: [{a}]\n  distance: [{d}]\n",
+    )
+    with pytest.raises(LimitError, match=f"120000 points is over the limit of {MAX_SWEEP_POINTS}"):
+        load_sweep(f)
+    ok = write(
+        tmp_path / "ok.yaml",
+        f"task: certify\nrules: {STRONG}\nrepeat: 5\ngrid: {{robots: [3, 4]}}\n",
+    )
+    assert point_count(load_sweep(ok)) == 10
+
+
+def test_base_must_be_a_regular_file(tmp_path: Path) -> None:
+    os.mkfifo(tmp_path / "fifo.yaml")
+    f = write(tmp_path / "s.yaml", "task: certify\nrules: fifo.yaml\ngrid: {robots: [3]}\n")
+    with pytest.raises(InputError, match="not a regular file") as info:
+        load_sweep(f)  # returns at once: the FIFO is not opened
+    assert (info.value.line, info.value.key) == (2, "rules")
