@@ -8,10 +8,11 @@ Writes into ``DIR``: ``points/<hash>.json`` (one per point, as it finishes), the
 tcp://HOST:PORT`` on that Dask cluster. Everything is checked before the first point runs: the
 options, ``--out`` (:func:`fuzzynsb.io.atomic.check_output`), the spec and its limits, every
 grid value's design or scenario, and the scheduler (it must answer within
-``--connect-timeout`` seconds); a stored point that is corrupt is one warning line and is
-computed again. Exit codes: 0 every point computed; 1 some point failed
-(its row has the error); 2 invalid input (or a
-scheduler that went away: the finished points stay stored, a rerun resumes); 130 interrupted.
+``--connect-timeout`` seconds); when no point could run nothing is written. A stored point
+that is corrupt is one warning line (``fuzzynsb sweep: warning: ...``) and is computed again.
+Exit codes: 0 every point computed; 1 some point failed (its row has the error); 2 invalid
+input, or a scheduler that went away (the finished points stay stored: a rerun resumes); 130
+interrupted.
 """
 
 from __future__ import annotations

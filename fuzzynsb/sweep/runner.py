@@ -18,6 +18,16 @@ Every path runs the same ``compute`` on the same points, so the rows are the sam
 timings differ. Ctrl-C (:class:`KeyboardInterrupt`) cancels what is running (local workers are
 terminated, Dask futures cancelled) and is raised again after the rows that finished are
 stored.
+
+Local runs leave nothing behind: the fork server starts with ``SIGINT`` ignored, and however
+the run ends (normally, an error, any :class:`BaseException`) its workers are terminated, the
+fork server and multiprocessing's resource tracker are ended and multiprocessing's temporary
+folder is removed (the process's fork server is shared: a program that uses one of its own at
+the same time should not run a local sweep beside it). Each worker ends itself when the sweep's
+process has gone, however it went. A scheduler address is checked by :func:`check_address`,
+and :func:`probe_scheduler` bounds the connection, handshake and first answer together by one
+timeout; a scheduler lost mid-run is an :class:`~fuzzynsb.errors.InputError` naming how many
+points finished (they are stored).
 """
 
 from __future__ import annotations
