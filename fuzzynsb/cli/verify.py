@@ -42,8 +42,7 @@ from fuzzynsb.io.limits import (
     MAX_BAND_NODES,
     MAX_COUNTS,
     MAX_SEED,
-    MAX_VERIFY_ROBOTS,
-    check_count,
+    check_verify_robots,
 )
 from fuzzynsb.io.validate import dimension, integer, number, positive_number, robot_count
 from fuzzynsb.theory.counts import DEFAULT_COUNTS, DEFAULT_COUNTS_UP_TO
@@ -478,14 +477,7 @@ def run(args: argparse.Namespace) -> int:
     sizes = tuple(args.robots) if args.robots else DEFAULT_ROBOTS
     for n in sizes:
         robot_count(n, key="--robots")
-        check_count(
-            n,
-            limit=MAX_VERIFY_ROBOTS,
-            key="--robots",
-            what="robots",
-            hint=f"at most {MAX_VERIFY_ROBOTS} robots: the search evaluates every pair; "
-            "simulate larger swarms with fuzzynsb simulate",
-        )
+        check_verify_robots(n, key="--robots")
     design = load_rules_design(args)
     table = not args.robots
     reports = []

@@ -43,15 +43,18 @@ __all__ = [
     "MAX_MEMORY_BYTES",
     "MAX_OUTPUT_POINTS",
     "MAX_PAIR_STEPS",
+    "MAX_POINT_BYTES",
     "MAX_SAMPLES",
     "MAX_SEED",
     "MAX_SETS",
     "MAX_SUBSTEPS",
+    "MAX_SWEEP_POINTS",
     "MAX_THREADS",
     "MAX_VERIFY_ROBOTS",
     "check_count",
     "check_document_size",
     "check_simulation",
+    "check_verify_robots",
     "simulation_bytes",
 ]
 
@@ -184,3 +187,34 @@ def check_simulation(
             key="time.save_every",
             expected="fewer saved frames (a larger time.save_every) or fewer robots",
         )
+
+
+# ----------------------------------------------------------------- sweeps
+
+#: Most points of one sweep: the product of its grid's axis lengths and ``repeat``, checked on
+#: the spec before any point is expanded.
+MAX_SWEEP_POINTS: Final = 100_000
+#: Largest point file a sweep's store reads back (a row is a few KiB; a larger file is corrupt).
+MAX_POINT_BYTES: Final = 2**20
+
+
+def check_verify_robots(
+    robots: int, *, key: str, file: str | Path | None = None, line: int | None = None
+) -> None:
+    """Refuse a ``verify`` swarm over :data:`MAX_VERIFY_ROBOTS` (``--robots``, ``grid.robots``).
+
+    >>> check_verify_robots(10**9, key="grid.robots")
+    Traceback (most recent call last):
+    ...
+    fuzzynsb.errors.LimitError: grid.robots: 1000000000 robots is over the limit of 100000 ...
+    """
+    check_count(
+        robots,
+        limit=MAX_VERIFY_ROBOTS,
+        key=key,
+        what="robots",
+        file=file,
+        line=line,
+        hint=f"at most {MAX_VERIFY_ROBOTS} robots: the search evaluates every pair; "
+        "simulate larger swarms with fuzzynsb simulate",
+    )
