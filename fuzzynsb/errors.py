@@ -38,6 +38,7 @@ __all__ = [
     "EXIT_ERROR",
     "EXIT_INTERRUPTED",
     "EXIT_NEGATIVE",
+    "CertificateFileError",
     "FuzzyNSBError",
     "InputError",
     "LimitError",
@@ -124,6 +125,11 @@ class RuleFileError(InputError):
 
 class ScenarioError(InputError):
     """An invalid ``scenario.yaml`` file or ``--set`` override."""
+
+
+class CertificateFileError(InputError):
+    """A certificate file (``certificate.json``) that cannot be read, is malformed, or is not
+    about the design it is checked against (exit 2)."""
 
 
 class OutputError(InputError):

@@ -32,6 +32,10 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Literal, Protocol
 
+from fuzzynsb.io.rational import read_q, read_q_or_none
+from fuzzynsb.io.validate import Reader
+from fuzzynsb.io.yamldoc import KeyPath
+
 __all__ = [
     "THEOREM",
     "CertCell",
@@ -109,6 +113,38 @@ class CertCell:
             "margin_float": float(self.margin),
         }
 
+    @classmethod
+    def from_dict(
+        cls, data: object, *, reader: Reader | None = None, path: KeyPath = ()
+    ) -> CertCell:
+        """The cell :meth:`to_dict` wrote (errors name ``path`` through ``reader``)."""
+        rd = reader or Reader()
+        m = rd.mapping(path, data, keys=_CELL_KEYS, required=_CELL_KEYS[:-1])
+        return cls(
+            r_lo=read_q(rd, (*path, "r_lo"), m["r_lo"]),
+            r_hi=read_q_or_none(rd, (*path, "r_hi"), m["r_hi"]),
+            alpha=read_q(rd, (*path, "alpha"), m["alpha"]),
+            kappa=read_q(rd, (*path, "kappa"), m["kappa"]),
+            margin=read_q(rd, (*path, "margin"), m["margin"]),
+        )
+
+
+_CELL_KEYS = ("r_lo", "r_hi", "alpha", "kappa", "margin", "margin_float")
+_CERT_KEYS = (
+    "status",
+    "bound",
+    "bound_exact",
+    "theorem",
+    "reason",
+    "robots",
+    "dim",
+    "cells",
+    "tail_from",
+    "checked",
+    "inward_speed",
+    "notes_tail",
+)
+
 
 @dataclass(frozen=True)
 class RadiusCertificate:
@@ -159,7 +195,8 @@ class RadiusCertificate:
     extra: dict[str, float] = field(default_factory=dict, compare=False)
 
     def to_dict(self) -> dict[str, object]:
-        """JSON-ready summary (exact values as strings like ``"123/4"``)."""
+        """JSON-ready and lossless (exact values as strings like ``"123/4"``; :meth:`from_dict`
+        reads it back; the float keys of ``extra`` are measurements, outside equality)."""
 
         def q(x: Fraction | None) -> str | None:
             return None if x is None else str(x)
@@ -179,6 +216,52 @@ class RadiusCertificate:
             "notes_tail": q(self.closed_form_tail),
             **{k: v for k, v in self.extra.items()},
         }
+
+    @classmethod
+    def from_dict(
+        cls, data: object, *, reader: Reader | None = None, path: KeyPath = ()
+    ) -> RadiusCertificate:
+        """The certificate :meth:`to_dict` wrote; a malformed one raises ``reader.error``
+        naming the key path (a plain :class:`~fuzzynsb.errors.InputError` without a reader).
+
+        Examples
+        --------
+        >>> cell = CertCell(Fraction(30), None, Fraction(-11, 10), Fraction(1), Fraction(1, 10))
+        >>> cert = RadiusCertificate("proved", 30.0, Fraction(30), "T", "", 10, 2, (cell,),
+        ...                          Fraction(30))
+        >>> RadiusCertificate.from_dict(cert.to_dict()) == cert
+        True
+        """
+        rd = reader or Reader()
+        m = rd.mapping(path, data, required=_CERT_KEYS)
+        extra: dict[str, float] = {}
+        for k, v in m.items():
+            if k not in _CERT_KEYS:
+                extra[str(k)] = float(rd.number((*path, str(k)), v))
+        bound = m["bound"]
+        status = rd.choice((*path, "status"), m["status"], ("proved", "not-proved"))
+        checked = m["checked"]
+        if not isinstance(checked, bool):
+            raise rd.fail((*path, "checked"), f"got {checked!r}", "true or false")
+        cells = rd.sequence((*path, "cells"), m["cells"], expected="a list of cells")
+        return cls(
+            status="proved" if status == "proved" else "not-proved",
+            bound=None if bound is None else float(rd.number((*path, "bound"), bound)),
+            bound_exact=read_q_or_none(rd, (*path, "bound_exact"), m["bound_exact"]),
+            theorem=rd.string((*path, "theorem"), m["theorem"]),
+            reason=rd.string((*path, "reason"), m["reason"]),
+            robots=rd.integer((*path, "robots"), m["robots"], minimum=2),
+            dim=rd.integer((*path, "dim"), m["dim"], minimum=1, maximum=3),
+            cells=tuple(
+                CertCell.from_dict(c, reader=rd, path=(*path, "cells", i))
+                for i, c in enumerate(cells)
+            ),
+            tail_from=read_q_or_none(rd, (*path, "tail_from"), m["tail_from"]),
+            checked=checked,
+            inward_speed=read_q_or_none(rd, (*path, "inward_speed"), m["inward_speed"]),
+            closed_form_tail=read_q_or_none(rd, (*path, "notes_tail"), m["notes_tail"]),
+            extra=extra,
+        )
 
 
 def piece_value(pc: PieceLike, u: Fraction) -> Fraction:

@@ -46,7 +46,7 @@ from fuzzynsb.bounds.certificate import (
 )
 from fuzzynsb.bounds.polynomial import Poly, poly_mul, poly_sub, poly_trim, sturm_positive
 
-__all__ = ["check_certificate"]
+__all__ = ["check_certificate", "explain_certificate"]
 
 #: One piece of :math:`F` in the variable ``u``: ``(lo, hi, num, den)``, ``hi`` ``None`` for
 #: the constant extension beyond the universe.
@@ -171,31 +171,77 @@ def _upieces(pieces: Sequence[PieceLike], d: Fraction) -> tuple[list[_UPiece], F
     return out, f_hi
 
 
-def _cell_holds(
+def _cell_failure(
     cell: CertCell, upieces: Sequence[_UPiece], f_hi: Fraction, d: Fraction, robots: int, dim: int
-) -> bool:
-    """Every condition on one cell's line, piece by piece."""
-    if not (_line_signs(cell) and _margin_stated(cell, robots) and _ineq_iv(cell, robots)):
-        return False
+) -> str | None:
+    """The first condition on one cell's line that fails, piece by piece (``None``: none)."""
+    if not _line_signs(cell):
+        return "line signs: alpha < 0 <= kappa"
+    if not _margin_stated(cell, robots):
+        return "margin: the stated margin is not (N-1) alpha + N kappa"
+    if not _ineq_iv(cell, robots):
+        return "(iv): (N-1) alpha + N kappa > 0"
     top_i = 2 * cell.r_lo - d  # (i), (ii) for u in [-d, 2 R_a - d]
     for lo, hi, num, den in upieces:
         top = top_i if hi is None else min(hi, top_i)
+        where = f"u in [{lo}, {top}]"
         if lo <= top:
             if not _ineq_i(num, den, lo, top, cell, d):
-                return False
+                return f"(i): F - alpha - kappa s / R_a > 0 for {where}"
             if dim >= 2 and not _ineq_ii(num, den, lo, top, cell, d):
-                return False
+                return f"(ii): s F - 2 R_a alpha - kappa s^2 / R_a > 0 for {where}"
         lo3 = max(lo, top_i)
         if cell.r_hi is not None:
             hi3 = 2 * cell.r_hi - d if hi is None else min(hi, 2 * cell.r_hi - d)
             if lo3 <= hi3 and not _ineq_iii_cell(num, den, lo3, hi3, cell):
-                return False
+                return f"(iii): F - alpha - 2 kappa > 0 for u in [{lo3}, {hi3}]"
         elif hi is None:
             if not _ineq_saturated(f_hi, cell):
-                return False
+                return "(iii): F - alpha - 2 kappa > 0 beyond saturation"
         elif lo3 <= hi and not _ineq_iii_tail(num, den, lo3, hi, cell):
-            return False
-    return True
+            return f"(iii): F - alpha - 2 kappa > 0 for u in [{lo3}, {hi}]"
+    return None
+
+
+def explain_certificate(cert: RadiusCertificate, force: ExactForce) -> tuple[str, ...]:
+    """The conditions ``cert`` fails, in the order of the theorem (empty: it proves its bound).
+
+    The same conditions as :func:`check_certificate` (which is ``not explain_certificate``):
+    the status, the force (:func:`~fuzzynsb.bounds.certificate.usable_pieces`), the cover, and
+    per cell the first failed inequality, named with its cell and range of ``u``.
+    """
+    if cert.status != "proved":
+        return ("status: not proved",)
+    if not cert.cells or cert.bound_exact is None:
+        return ("cover: no cells or no bound",)
+    n, dim = cert.robots, cert.dim
+    if n < 2 or dim < 1:
+        return ("size: N >= 2 and dim >= 1",)
+    usable = usable_pieces(force)
+    if isinstance(usable, str):
+        return (f"force: {usable}",)
+    pieces, d = usable
+    cells = cert.cells
+    cover = (
+        ("cover: the first cell starts at bound_exact > 0", lambda: _starts_at_bound(cert)),
+        ("cover: bound >= bound_exact", lambda: _bound_rounds_up(cert)),
+        ("cover: every bounded cell has r_lo < r_hi", lambda: _cells_nonempty(cells)),
+        ("cover: each cell ends where the next starts", lambda: _contiguous(cells)),
+        ("cover: the last cell is unbounded", lambda: _last_unbounded(cells)),
+        ("cover: tail_from is where the last cell starts", lambda: _tail_from_matches(cert)),
+        ("cover: inward_speed is the least margin", lambda: _speed_matches(cert)),
+    )
+    bad = tuple(name for name, ok in cover if not ok())
+    if bad:
+        return bad
+    upieces, f_hi = _upieces(pieces, d)
+    out = []
+    for k, c in enumerate(cells):
+        failed = _cell_failure(c, upieces, f_hi, d, n, dim)
+        if failed is not None:
+            hi = "inf" if c.r_hi is None else str(c.r_hi)
+            out.append(f"cell {k} [{c.r_lo}, {hi}]: {failed}")
+    return tuple(out)
 
 
 def check_certificate(cert: RadiusCertificate, force: ExactForce) -> bool:
@@ -228,26 +274,4 @@ def check_certificate(cert: RadiusCertificate, force: ExactForce) -> bool:
     >>> check_certificate(cert, Lin())
     True
     """
-    if cert.status != "proved" or not cert.cells or cert.bound_exact is None:
-        return False
-    n, dim = cert.robots, cert.dim
-    if n < 2 or dim < 1:
-        return False
-    usable = usable_pieces(force)
-    if isinstance(usable, str):
-        return False
-    pieces, d = usable
-    cells = cert.cells
-    cover = (
-        _starts_at_bound(cert)
-        and _bound_rounds_up(cert)
-        and _cells_nonempty(cells)
-        and _contiguous(cells)
-        and _last_unbounded(cells)
-        and _tail_from_matches(cert)
-        and _speed_matches(cert)
-    )
-    if not cover:
-        return False
-    upieces, f_hi = _upieces(pieces, d)
-    return all(_cell_holds(c, upieces, f_hi, d, n, dim) for c in cells)
+    return not explain_certificate(cert, force)

@@ -57,7 +57,11 @@ from fuzzynsb.bounds.cutmodel import (
     model_rows,
 )
 from fuzzynsb.bounds.eventual import EventualCertificate, Start, check_eventual
-from fuzzynsb.bounds.exhaustion import enumerate_banded, enumerate_cell
+from fuzzynsb.bounds.exhaustion import MAX_ENUMERATED_WINDOWS, enumerate_banded, enumerate_cell
+from fuzzynsb.io.limits import MAX_BAND_NODES
+from fuzzynsb.io.rational import q_list, q_or_none, q_text, read_q, read_q_list, read_q_or_none
+from fuzzynsb.io.validate import Reader
+from fuzzynsb.io.yamldoc import KeyPath
 
 __all__ = [
     "THEOREM",
@@ -212,7 +216,65 @@ class CutBalanceCertificate:
     assumptions: tuple[str, ...] = ASSUMPTIONS
 
     def to_dict(self) -> dict[str, object]:
-        """JSON-ready summary (numbers as floats, exact values as strings)."""
+        """JSON-ready and lossless: every cell with its multipliers or its exhaustion record,
+        exact, as strings (:meth:`from_dict` reads it back; :meth:`summary` is the short form
+        of reports)."""
+        return {
+            "status": self.status,
+            "robots": self.robots,
+            "bound": q_or_none(self.bound),
+            "top": q_text(self.top),
+            "line": self.line,
+            "cells": [_cell_dict(c) for c in self.cells],
+            "reason": self.reason,
+            "theorem": self.theorem,
+            "statement": LINE_STATEMENT if self.line else STATEMENT,
+            "assumptions": list(self.assumptions),
+        }
+
+    @classmethod
+    def from_dict(
+        cls, data: object, *, reader: Reader | None = None, path: KeyPath = ()
+    ) -> CutBalanceCertificate:
+        """The certificate :meth:`to_dict` wrote; a malformed one raises ``reader.error``
+        naming the key path (a plain :class:`~fuzzynsb.errors.InputError` without a reader)."""
+        rd = reader or Reader()
+        keys = (
+            "status",
+            "robots",
+            "bound",
+            "top",
+            "line",
+            "cells",
+            "reason",
+            "theorem",
+            "statement",
+            "assumptions",
+        )
+        m = rd.mapping(path, data, keys=keys, required=keys)
+        status = rd.choice((*path, "status"), m["status"], ("proved", "not-proved"))
+        line = m["line"]
+        if not isinstance(line, bool):
+            raise rd.fail((*path, "line"), f"got {line!r}", "true or false")
+        cells = rd.sequence((*path, "cells"), m["cells"], expected="a list of cells")
+        notes = rd.sequence((*path, "assumptions"), m["assumptions"], expected="a list of strings")
+        rd.string((*path, "statement"), m["statement"])
+        return cls(
+            robots=rd.integer((*path, "robots"), m["robots"], minimum=2),
+            status="proved" if status == "proved" else "not-proved",
+            bound=read_q_or_none(rd, (*path, "bound"), m["bound"]),
+            top=read_q(rd, (*path, "top"), m["top"]),
+            cells=tuple(_read_cell(rd, (*path, "cells", i), c) for i, c in enumerate(cells)),
+            reason=rd.string((*path, "reason"), m["reason"]),
+            line=line,
+            theorem=rd.string((*path, "theorem"), m["theorem"]),
+            assumptions=tuple(
+                rd.string((*path, "assumptions", i), a) for i, a in enumerate(notes)
+            ),
+        )
+
+    def summary(self) -> dict[str, object]:
+        """JSON-ready summary for reports (numbers as floats, exact values as strings)."""
         return {
             "bound": None if self.bound is None else float(self.bound),
             "status": self.status,
@@ -236,6 +298,74 @@ class CutBalanceCertificate:
                 ],
             },
         }
+
+
+def _cell_dict(c: Cell) -> dict[str, object]:
+    out: dict[str, object] = {
+        "method": _METHODS[type(c)],
+        "r_lo": q_text(c.r_lo),
+        "r_hi": q_text(c.r_hi),
+        "width": q_text(c.width),
+    }
+    if isinstance(c, CellCertificate):
+        out["lam"] = q_list(c.lam)
+        out["tau"] = q_list(c.tau)
+        out["kappa"] = q_list(c.kappa)
+        out["margin"] = q_text(c.margin)
+        out["gram"] = [q_list(row) for row in c.gram]
+    else:
+        if isinstance(c, BandedCell):
+            out["band"] = q_text(c.band)
+        out["nodes"] = c.nodes
+    return out
+
+
+#: The keys of each kind of cell in :meth:`CutBalanceCertificate.to_dict`.
+_CELL_KEYS: dict[str, tuple[str, ...]] = {
+    "multipliers": ("lam", "tau", "kappa", "margin", "gram"),
+    "enumeration": ("nodes",),
+    "bands": ("band", "nodes"),
+}
+
+
+def _read_cell(rd: Reader, path: KeyPath, value: object) -> Cell:
+    """One cell of :func:`_cell_dict`, its window count within what the checker takes."""
+    head = rd.mapping(path, value, required=("method",))
+    method = rd.choice((*path, "method"), head["method"], tuple(_CELL_KEYS))
+    keys = ("method", "r_lo", "r_hi", "width", *_CELL_KEYS[method])
+    m = rd.mapping(path, value, keys=keys, required=keys)
+    r_lo = read_q(rd, (*path, "r_lo"), m["r_lo"])
+    r_hi = read_q(rd, (*path, "r_hi"), m["r_hi"])
+    width = read_q(rd, (*path, "width"), m["width"])
+    if not (0 < r_lo <= r_hi and width > 0):
+        raise rd.fail(path, "not a cell", "0 < r_lo <= r_hi and width > 0")
+    shape = CellShape(r_lo, r_hi, width)
+    if shape.windows > MAX_ENUMERATED_WINDOWS:
+        raise rd.fail(
+            (*path, "width"),
+            f"{shape.windows} windows",
+            f"at most {MAX_ENUMERATED_WINDOWS} windows (2 r_hi / width)",
+        )
+    if method != "multipliers":
+        nodes = rd.integer((*path, "nodes"), m["nodes"], minimum=1, maximum=MAX_BAND_NODES)
+        if method == "enumeration":
+            return EnumeratedCell(r_lo, r_hi, width, nodes)
+        return BandedCell(r_lo, r_hi, width, read_q(rd, (*path, "band"), m["band"]), nodes)
+    k = shape.windows
+    gram_rows = rd.sequence((*path, "gram"), m["gram"], expected="a list of rows")
+    return CellCertificate(
+        r_lo,
+        r_hi,
+        width,
+        lam=read_q_list(rd, (*path, "lam"), m["lam"], length=k),
+        tau=read_q_list(rd, (*path, "tau"), m["tau"], length=k + 1),
+        kappa=read_q_list(rd, (*path, "kappa"), m["kappa"], length=k + 1),
+        margin=read_q(rd, (*path, "margin"), m["margin"]),
+        gram=tuple(
+            read_q_list(rd, (*path, "gram", i), row)
+            for i, row in enumerate(gram_rows)
+        ),
+    )
 
 
 def cell_failures(cell: Cell, force: ExactForce, robots: int, *, line: bool = False) -> set[str]:

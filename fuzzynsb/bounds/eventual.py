@@ -40,7 +40,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Literal
+from typing import Literal, cast
 
 from fuzzynsb.bounds.certificate import ExactForce, PieceLike, RadiusCertificate
 from fuzzynsb.bounds.polynomial import (
@@ -53,6 +53,9 @@ from fuzzynsb.bounds.polynomial import (
     sturm_positive,
 )
 from fuzzynsb.bounds.vbound import VdotBound
+from fuzzynsb.io.rational import q_list, q_or_none, q_text, read_q, read_q_or_none
+from fuzzynsb.io.validate import Reader
+from fuzzynsb.io.yamldoc import KeyPath
 
 __all__ = [
     "ASSUMPTIONS",
@@ -180,7 +183,48 @@ class EventualCertificate:
     assumptions: tuple[str, ...] = field(default=ASSUMPTIONS)
 
     def to_dict(self) -> dict[str, object]:
-        """JSON-ready summary (numbers as floats, exact values as strings)."""
+        """JSON-ready and lossless: every number of every stage, exact, as a string
+        (:meth:`from_dict` reads it back; :meth:`summary` is the short form of reports)."""
+        return {
+            "status": self.status,
+            "robots": self.robots,
+            "start": q_or_none(self.start),
+            "bound": q_or_none(self.bound),
+            "stages": [_stage_dict(st) for st in self.stages],
+            "reason": self.reason,
+            "theorem": self.theorem,
+            "assumptions": list(self.assumptions),
+        }
+
+    @classmethod
+    def from_dict(
+        cls, data: object, *, reader: Reader | None = None, path: KeyPath = ()
+    ) -> EventualCertificate:
+        """The certificate :meth:`to_dict` wrote; a malformed one raises ``reader.error``
+        naming the key path (a plain :class:`~fuzzynsb.errors.InputError` without a reader)."""
+        rd = reader or Reader()
+        keys = ("status", "robots", "start", "bound", "stages", "reason", "theorem", "assumptions")
+        m = rd.mapping(path, data, keys=keys, required=keys)
+        status = rd.choice((*path, "status"), m["status"], ("proved", "not-proved"))
+        stages = rd.sequence((*path, "stages"), m["stages"], expected="a list of stages")
+        notes = rd.sequence((*path, "assumptions"), m["assumptions"], expected="a list of strings")
+        return cls(
+            status="proved" if status == "proved" else "not-proved",
+            robots=rd.integer((*path, "robots"), m["robots"], minimum=2),
+            start=read_q_or_none(rd, (*path, "start"), m["start"]),
+            bound=read_q_or_none(rd, (*path, "bound"), m["bound"]),
+            stages=tuple(
+                _read_stage(rd, (*path, "stages", i), st) for i, st in enumerate(stages)
+            ),
+            reason=rd.string((*path, "reason"), m["reason"]),
+            theorem=rd.string((*path, "theorem"), m["theorem"]),
+            assumptions=tuple(
+                rd.string((*path, "assumptions", i), a) for i, a in enumerate(notes)
+            ),
+        )
+
+    def summary(self) -> dict[str, object]:
+        """JSON-ready summary for reports (numbers as floats, exact values as strings)."""
         return {
             "bound": None if self.bound is None else float(self.bound),
             "status": self.status,
@@ -203,6 +247,61 @@ class EventualCertificate:
                 ],
             },
         }
+
+
+def _stage_dict(st: Stage) -> dict[str, object]:
+    w = st.w
+    return {
+        "r_from": q_text(st.r_from),
+        "w": q_list((w.span, w.a, w.b, w.w_bound)),
+        "cells": [
+            {
+                "line": q_list((c.r_lo, c.r_hi, c.alpha, c.kappa, c.lam, c.c)),
+                "parts": [[q_text(p.lo), q_text(p.hi), p.kind] for p in c.parts],
+            }
+            for c in st.cells
+        ],
+        "r_to": q_text(st.r_to),
+    }
+
+
+_KINDS: tuple[Kind, ...] = ("left", "right", "vertex")
+
+
+def _read_stage(rd: Reader, path: KeyPath, value: object) -> Stage:
+    """One stage of :func:`_stage_dict`: ``w`` is ``[span, a, b, w_bound]``, a cell's ``line``
+    is ``[r_lo, r_hi, alpha, kappa, lam, c]``, a part is ``[lo, hi, kind]``."""
+    keys = ("r_from", "w", "cells", "r_to")
+    m = rd.mapping(path, value, keys=keys, required=keys)
+    span, a, b, wb = _read_row(rd, (*path, "w"), m["w"], 4)
+    cells = []
+    for i, cv in enumerate(rd.sequence((*path, "cells"), m["cells"])):
+        cp = (*path, "cells", i)
+        cm = rd.mapping(cp, cv, keys=("line", "parts"), required=("line", "parts"))
+        r_lo, r_hi, al, ka, lam, c = _read_row(rd, (*cp, "line"), cm["line"], 6)
+        parts = []
+        for j, pv in enumerate(rd.sequence((*cp, "parts"), cm["parts"])):
+            pp = (*cp, "parts", j)
+            row = rd.sequence(pp, pv, expected="[lo, hi, kind]")
+            if len(row) != 3:
+                raise rd.fail(pp, f"got {len(row)} items", "[lo, hi, kind]")
+            kind = rd.choice((*pp, 2), row[2], _KINDS)
+            lo, hi = read_q(rd, (*pp, 0), row[0]), read_q(rd, (*pp, 1), row[1])
+            parts.append(SPart(lo, hi, cast(Kind, kind)))
+        cells.append(RCell(r_lo, r_hi, al, ka, lam, c, tuple(parts)))
+    return Stage(
+        r_from=read_q(rd, (*path, "r_from"), m["r_from"]),
+        w=WStep(span, a, b, wb),
+        cells=tuple(cells),
+        r_to=read_q(rd, (*path, "r_to"), m["r_to"]),
+    )
+
+
+def _read_row(rd: Reader, path: KeyPath, value: object, length: int) -> tuple[Fraction, ...]:
+    row = rd.sequence(path, value, expected=f"a list of {length} rationals")
+    if len(row) != length:
+        raise rd.fail(path, f"got {len(row)} numbers", f"a list of {length} rationals")
+    return tuple(read_q(rd, (*path, i), v) for i, v in enumerate(row))
 
 
 # --------------------------------------------------------------------------- F in s

@@ -15,6 +15,9 @@ from typing import Literal
 import sympy as sp  # type: ignore[import-untyped]
 
 from fuzzynsb.bounds.certificate import ExactForce
+from fuzzynsb.io.rational import q_or_none, read_q_or_none
+from fuzzynsb.io.validate import Reader
+from fuzzynsb.io.yamldoc import KeyPath
 
 __all__ = ["VdotBound", "vdot_sum_sq_bound"]
 
@@ -71,6 +74,37 @@ class VdotBound:
             return None
         b = self.bound_sum_sq
         return float(sp.sqrt(sp.Rational(b.numerator, b.denominator) / self.robots).evalf(17))
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready and lossless (exact values as strings; :meth:`from_dict` reads it)."""
+        return {
+            "status": self.status,
+            "robots": self.robots,
+            "bound_sum_sq": q_or_none(self.bound_sum_sq),
+            "c": q_or_none(self.c),
+            "k1": q_or_none(self.k1),
+            "reason": self.reason,
+            "latex": self.latex,
+        }
+
+    @classmethod
+    def from_dict(
+        cls, data: object, *, reader: Reader | None = None, path: KeyPath = ()
+    ) -> VdotBound:
+        """The statement :meth:`to_dict` wrote (errors name ``path`` through ``reader``)."""
+        rd = reader or Reader()
+        keys = ("status", "robots", "bound_sum_sq", "c", "k1", "reason", "latex")
+        m = rd.mapping(path, data, keys=keys, required=keys)
+        status = rd.choice((*path, "status"), m["status"], ("proved", "not-proved"))
+        return cls(
+            status="proved" if status == "proved" else "not-proved",
+            robots=rd.integer((*path, "robots"), m["robots"], minimum=2),
+            bound_sum_sq=read_q_or_none(rd, (*path, "bound_sum_sq"), m["bound_sum_sq"]),
+            c=read_q_or_none(rd, (*path, "c"), m["c"]),
+            k1=read_q_or_none(rd, (*path, "k1"), m["k1"]),
+            reason=rd.string((*path, "reason"), m["reason"]),
+            latex=rd.string((*path, "latex"), m["latex"]),
+        )
 
 
 def _quad_min(c2: Fraction, c1: Fraction, c0: Fraction, lo: Fraction, hi: Fraction) -> Fraction:

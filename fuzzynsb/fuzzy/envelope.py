@@ -68,6 +68,9 @@ from numpy.typing import NDArray
 
 from fuzzynsb.fuzzy.centroid import CentroidSystem
 from fuzzynsb.fuzzy.design import Design, Piece, centroid_system
+from fuzzynsb.io.rational import read_q, read_q_list
+from fuzzynsb.io.validate import Reader
+from fuzzynsb.io.yamldoc import KeyPath
 
 __all__ = [
     "CELLS_PER_INTERVAL",
@@ -154,14 +157,23 @@ class LowerEnvelope:
         }
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> LowerEnvelope:
-        """The envelope :meth:`to_dict` wrote (check it with :func:`envelope_failures`)."""
+    def from_dict(
+        cls, data: Any, *, reader: Reader | None = None, path: KeyPath = ()
+    ) -> LowerEnvelope:
+        """The envelope :meth:`to_dict` wrote (check it with :func:`envelope_failures`); a
+        malformed one raises ``reader.error`` naming the key path."""
+        rd = reader or Reader()
+        keys = ("nodes", "floors", "knots", "values", "distance_exact")
+        m = rd.mapping(path, data, keys=keys, required=keys)
+        knots = rd.sequence((*path, "knots"), m["knots"], expected="a list of integers")
         return cls(
-            nodes=tuple(_Q(x) for x in data["nodes"]),
-            floors=tuple(_Q(x) for x in data["floors"]),
-            knots=tuple(int(k) for k in data["knots"]),
-            values=tuple(_Q(x) for x in data["values"]),
-            distance_exact=_Q(data["distance_exact"]),
+            nodes=read_q_list(rd, (*path, "nodes"), m["nodes"]),
+            floors=read_q_list(rd, (*path, "floors"), m["floors"]),
+            knots=tuple(
+                rd.integer((*path, "knots", i), k, minimum=0) for i, k in enumerate(knots)
+            ),
+            values=read_q_list(rd, (*path, "values"), m["values"]),
+            distance_exact=read_q(rd, (*path, "distance_exact"), m["distance_exact"]),
         )
 
     def gap(self, design: Design, *, samples: int = 20_001) -> float:

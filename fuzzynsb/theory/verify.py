@@ -239,7 +239,7 @@ class VerifyReport:
                     None if vb.bound_sum_sq is None else str(vb.bound_sum_sq)
                 ),
             },
-            "eventual": self.eventual.to_dict(),
+            "eventual": self.eventual.summary(),
             "force": _force_dict(self.envelope),
             "equilibria": (
                 self.equilibria.as_dict()
@@ -253,7 +253,7 @@ class VerifyReport:
                 }
             ),
             "bracket": self.bracket,
-            "equilibrium_bound": (None if self.cut_balance is None else self.cut_balance.to_dict()),
+            "equilibrium_bound": (None if self.cut_balance is None else self.cut_balance.summary()),
             "bracket_equilibria": self.bracket_equilibria,
             "observed": {k: _finite(v) for k, v in fal.observed.items()},
             "tightness": self.tightness,

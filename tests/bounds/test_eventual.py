@@ -59,7 +59,7 @@ def test_paper_is_proved_below_the_all_time_bound(
     assert cert.bound < start.bound_exact
     assert check_eventual(cert, paper, start)
     assert explain_eventual(cert, paper, start) == ()
-    d = cert.to_dict()
+    d = cert.summary()
     assert d["status"] == "proved" and d["bound"] == float(cert.bound)
     assert d["assumptions"] and isinstance(d["theorem"], str)
 
