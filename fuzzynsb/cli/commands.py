@@ -67,6 +67,18 @@ COMMAND_TEXT: dict[str, CommandText] = {
             "every N; 1: not proved for some N; 2: bad input."
         ),
     ),
+    "check": CommandText(
+        help="re-check a certificate file (verify --out) in exact arithmetic, no search",
+        description=(
+            "Read a certificate.json written by `fuzzynsb verify --out`, take the design "
+            "embedded in it (or RULES, which must have the same SHA-256 digest) and re-check "
+            "every proved statement (the radius R*, its entry time, the V-based bound, the "
+            "eventual bootstrap, the bound over equilibria, the lower envelope) in exact "
+            "rational arithmetic, running no search. Exit 0: every claimed statement holds; "
+            "1: one does not (the first failed condition is named); 2: the file is unreadable, "
+            "malformed or not about RULES."
+        ),
+    ),
     "reproduce": CommandText(
         help="re-run the paper's Table 1 and Figures 5-7 with the bundled design",
         description=(

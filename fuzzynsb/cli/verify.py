@@ -266,6 +266,8 @@ def _write_folder(
     """Write one size's files into ``folder`` (the staging folder of ``final``)."""
     import yaml
 
+    from fuzzynsb.bounds.certfile import CertificateFile
+    from fuzzynsb.fuzzy.spec import spec_to_yaml
     from fuzzynsb.io.atomic import write_json, write_text
     from fuzzynsb.theory.results import counterexample_scenario, replay_scenario
     from fuzzynsb.theory.simulation import simulation_dt
@@ -291,14 +293,22 @@ def _write_folder(
         path = folder / f"counterexample_{name}.yaml"
         write_text(path, header + yaml.safe_dump(scen, sort_keys=False))
         written.append(path)
-    cert = dict(report.certificate.to_dict())
-    cert["check_certificate"] = report.certificate_checked
-    cert["sympy_recheck"] = {
+    recheck = {  # the sympy re-check of R*, with its inequalities in LaTeX
         "status": report.recheck.status,
         "inequalities": report.recheck.inequalities,
         "failures": list(report.recheck.failures),
         "latex": list(report.recheck.latex),
     }
+    cert = CertificateFile.of(
+        spec_to_yaml(design.spec),
+        dim=report.dim,
+        radius=report.certificate,
+        entry=report.entry,
+        vbound=report.vbound,
+        eventual=report.eventual,
+        equilibria=report.cut_balance,
+        envelope=report.envelope,
+    )
     eq = report.equilibria
     if eq is not None and eq.status == "found":
         scen = replay_scenario(
@@ -313,7 +323,8 @@ def _write_folder(
         path = folder / "worst_equilibrium.yaml"
         write_text(path, header + yaml.safe_dump(scen, sort_keys=False))
         written.append(path)
-    written.append(write_json(folder / "certificate.json", cert))
+    written.append(write_json(folder / "certificate.json", cert.to_dict()))
+    written.append(write_json(folder / "recheck.json", recheck))
     if report.envelope is not None:  # what the certificates were built on, to re-check them
         written.append(write_json(folder / "envelope.json", report.envelope.to_dict()))
     written.append(write_json(folder / "report.json", report.to_dict()))

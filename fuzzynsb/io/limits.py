@@ -32,6 +32,7 @@ from fuzzynsb.errors import LimitError
 
 __all__ = [
     "MAX_BAND_NODES",
+    "MAX_CERTIFICATE_BYTES",
     "MAX_DOCUMENT_BYTES",
     "MAX_DOCUMENT_DEPTH",
     "MAX_DOCUMENT_NODES",
@@ -51,6 +52,9 @@ __all__ = [
 
 #: Largest YAML document read, in bytes (a scenario with 100,000 explicit 3-D positions is ~7 MB).
 MAX_DOCUMENT_BYTES: Final = 16 * 2**20
+#: Largest certificate file read (``fuzzynsb check``): the bound over equilibria of a large swarm
+#: keeps a matrix of up to 401 x 401 rationals per cell.
+MAX_CERTIFICATE_BYTES: Final = 512 * 2**20
 #: Largest number of nodes of a YAML document, counting every alias at its expanded size.
 MAX_DOCUMENT_NODES: Final = 1_000_000
 #: Deepest nesting of a YAML document.
