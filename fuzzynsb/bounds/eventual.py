@@ -42,7 +42,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Literal, cast
 
-from fuzzynsb.bounds.certificate import ExactForce, PieceLike, RadiusCertificate
+from fuzzynsb.bounds.certificate import ExactForce, PieceLike, RadiusCertificate, usable_pieces
 from fuzzynsb.bounds.polynomial import (
     Poly,
     bernstein_positive,
@@ -453,6 +453,7 @@ def _start_ok(cert: EventualCertificate, start: Start) -> bool:
 
 #: Every condition :func:`explain_eventual` checks, by the name it reports.
 CONDITIONS: tuple[str, ...] = (
+    "force",
     "start",
     "stage-chain",
     "w-span",
@@ -496,14 +497,22 @@ def check_eventual(cert: EventualCertificate, force: ExactForce, start: Start) -
 
 
 def explain_eventual(cert: EventualCertificate, force: ExactForce, start: Start) -> tuple[str, ...]:
-    """The names (from :data:`CONDITIONS`) of the conditions ``cert`` fails; empty if none."""
-    pieces = force.pieces
-    if pieces is None or cert.start is None or cert.bound is None or not cert.stages:
+    """The names (from :data:`CONDITIONS`) of the conditions ``cert`` fails; empty if none.
+
+    ``force`` first: the pieces must be usable
+    (:func:`~fuzzynsb.bounds.certificate.usable_pieces`: contiguous, continuous, positive
+    denominators), since every inequality below is multiplied through by a denominator.
+    """
+    usable = usable_pieces(force)
+    if isinstance(usable, str):
+        return ("force",)
+    pieces, d = usable
+    if cert.start is None or cert.bound is None or not cert.stages:
         return ("start",)
     fails: set[str] = set()
     if not _start_ok(cert, start):
         fails.add("start")
-    segs = segments_in_s(pieces, _Q(force.distance_exact))
+    segs = segments_in_s(pieces, d)
     n = cert.robots
     r_prev = cert.start
     for st in cert.stages:

@@ -249,3 +249,48 @@ def test_discontinuous_force_is_not_certified(paper30: RadiusCertificate) -> Non
     assert rc.status == "fails" and "continuous" in " ".join(rc.failures)
     # the same pieces without the jump are fine
     assert usable_pieces(_with_jump(PAPER, 5, Q(0))) == (PAPER.pieces, Q(10))
+
+
+class _Constant:
+    """F = 1 on [-10, 50] (attraction at every distance), d = 10."""
+
+    distance_exact = Q(10)
+    pieces = (Piece(Q(-10), Q(50), Q(0), Q(1), Q(0), Q(1)),)
+
+
+def test_a_line_with_alpha_zero_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The theorem needs alpha < 0 strictly. On a line, with F = 1, the line alpha = 0,
+    kappa = 1/4 meets (i), (iii) and (iv); only the sign condition refuses it, so the mutation
+    ``<`` to ``<=`` in ``_line_signs`` is caught here (the mutant accepts the forgery)."""
+    kappa = Q(1, 4)
+    cell = CertCell(Q(30), None, Q(0), kappa, 2 * kappa)  # margin (N-1) 0 + N kappa, N = 2
+    cert = RadiusCertificate("proved", 30.0, Q(30), "", "", 2, 1, (cell,), Q(30))
+    assert not check_certificate(cert, _Constant())
+    assert check_module.explain_certificate(cert, _Constant()) == (
+        "cell 0 [30, inf]: line signs: alpha < 0 <= kappa",
+    )
+    ok = replace(cell, alpha=Q(-1, 10**6), margin=Q(-1, 10**6) + 2 * kappa)
+    assert check_certificate(replace(cert, cells=(ok,)), _Constant())  # alpha < 0: accepted
+    monkeypatch.setattr(check_module, "_line_signs", lambda c: c.alpha <= 0 <= c.kappa)
+    assert check_certificate(cert, _Constant())  # the mutant lets the forgery through
+
+
+def test_negated_pieces_are_refused_by_every_checker() -> None:
+    """The same F with negated numerators and denominators: every checker refuses the force."""
+    from fuzzynsb.bounds.eventual import explain_eventual
+    from fuzzynsb.bounds.eventual_search import certify_eventual
+
+    good = _Constant()
+    cell = CertCell(Q(30), None, Q(-1, 10**6), Q(1, 4), Q(-1, 10**6) + Q(1, 2))
+    cert = RadiusCertificate("proved", 30.0, Q(30), "", "", 2, 1, (cell,), Q(30))
+    assert check_certificate(cert, good)
+
+    class Negated:
+        distance_exact = Q(10)
+        pieces = (Piece(Q(-10), Q(50), Q(0), Q(-1), Q(0), Q(-1)),)
+
+    assert isinstance(usable_pieces(Negated()), str)
+    assert check_module.explain_certificate(cert, Negated())[0].startswith("force:")
+    ev = certify_eventual(good, cert)
+    if ev.status == "proved":
+        assert explain_eventual(ev, Negated(), cert) == ("force",)

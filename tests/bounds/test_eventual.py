@@ -242,7 +242,7 @@ def forgeries(
     return _forgeries(cert, start, nf2)
 
 
-@pytest.mark.parametrize("condition", CONDITIONS)
+@pytest.mark.parametrize("condition", [c for c in CONDITIONS if c != "force"])
 def test_each_condition_rejects_a_forgery(
     forgeries: dict[str, tuple[EventualCertificate, RadiusCertificate, bool]],
     nf2: Design,
@@ -319,3 +319,45 @@ def test_cover_ends_and_empty_parts_are_rejected(
     empty = SPart(parts[1].lo, parts[1].lo, parts[1].kind)
     with_empty = _replace_cell(cert, 0, j, parts=(parts[0], empty, *parts[1:]))
     assert explain_eventual(with_empty, nf2, start) == ("part-cover",)
+
+
+class _Negated:
+    """The same F with every numerator and denominator negated: denominators negative."""
+
+    def __init__(self, design: Design) -> None:
+        assert design.pieces is not None
+        self.distance_exact = design.distance_exact
+        self.pieces = tuple(
+            dataclasses.replace(pc, p=-pc.p, q=-pc.q, r=-pc.r, s=-pc.s) for pc in design.pieces
+        )
+
+
+def test_the_force_is_validated_before_any_inequality(
+    paper10: tuple[RadiusCertificate, EventualCertificate], paper: Design
+) -> None:
+    """Negated pieces describe the same F but flip every inequality multiplied through by a
+    denominator: the checker refuses the force itself, for the genuine certificate too."""
+    from fuzzynsb.bounds.certificate import piece_value
+
+    start, cert = paper10
+    neg = _Negated(paper)
+    assert paper.pieces is not None
+    for a, b in zip(paper.pieces, neg.pieces, strict=True):  # the same function
+        assert piece_value(a, (a.lo + a.hi) / 2) == piece_value(b, (b.lo + b.hi) / 2)
+    assert explain_eventual(cert, neg, start) == ("force",)
+    assert not check_eventual(cert, neg, start)
+
+
+def test_a_start_with_square_equal_to_b_is_refused(paper: Design) -> None:
+    """The V-based start needs R0^2 > B strictly: a forgery with R0^2 = B is rejected (the
+    mutation ``>`` to ``>=`` in ``_start_ok`` would accept it), R0^2 just above B is not."""
+    from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
+
+    vb = vdot_sum_sq_bound(paper, 5)
+    cert = certify_eventual(paper, vb)
+    assert cert.status == "proved" and cert.start is not None
+    assert explain_eventual(cert, paper, vb) == ()
+    exact = dataclasses.replace(vb, bound_sum_sq=cert.start**2)
+    assert explain_eventual(cert, paper, exact) == ("start",)
+    below = dataclasses.replace(vb, bound_sum_sq=cert.start**2 - Fraction(1, 10**30))
+    assert explain_eventual(cert, paper, below) == ()
