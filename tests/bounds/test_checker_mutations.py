@@ -292,5 +292,5 @@ def test_negated_pieces_are_refused_by_every_checker() -> None:
     assert isinstance(usable_pieces(Negated()), str)
     assert check_module.explain_certificate(cert, Negated())[0].startswith("force:")
     ev = certify_eventual(good, cert)
-    if ev.status == "proved":
-        assert explain_eventual(ev, Negated(), cert) == ("force",)
+    assert ev.status == "proved" and explain_eventual(ev, good, cert) == ()
+    assert explain_eventual(ev, Negated(), cert) == ("force",)
