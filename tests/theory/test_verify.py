@@ -74,7 +74,7 @@ def test_cli_json_and_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     obj = json.loads(capsys.readouterr().out.strip())
     assert set(obj) >= KEYS
     assert obj["paper"]["readings"]["max_radius"]["status"] == "falsified"
-    assert (out / "N30" / "certificate.json").exists()
+    assert main(["check", str(out / "N30" / "certificate.json"), str(rules)]) == 0  # lossless
     scen = yaml.safe_load((out / "N30" / "counterexample_max_radius.yaml").read_text())
     assert (out / "N30" / scen["rules"]).resolve() == rules.resolve()
     assert main(["simulate", str(out / "N30" / "counterexample_max_radius.yaml")]) == 0
