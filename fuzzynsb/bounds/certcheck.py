@@ -122,6 +122,10 @@ def check_file(cf: CertificateFile, design: Design) -> FileCheck:
     usable = usable_pieces(force)
     if isinstance(usable, str):
         verdicts.append(Verdict("force", "invalid", (usable,)))
+    else:
+        stored = tuple((p.lo, p.hi, p.p, p.q, p.r, p.s) for p in usable[0])
+        if stored != cf.pieces or usable[1] != cf.distance:
+            verdicts.append(Verdict("force", "invalid", ("the stored pieces are not F's",)))
     if any(v.status == "invalid" for v in verdicts):
         return FileCheck("invalid", tuple(verdicts))
 
@@ -161,9 +165,7 @@ def check_file(cf: CertificateFile, design: Design) -> FileCheck:
         verdicts.append(_verdict("equilibria", True, eq_fail))
     else:
         verdicts.append(Verdict("equilibria", "not-claimed"))
-    ok = all(v.status != "invalid" for v in verdicts) and any(
-        v.status == "valid" for v in verdicts
-    )
+    ok = all(v.status != "invalid" for v in verdicts) and any(v.status == "valid" for v in verdicts)
     return FileCheck("valid" if ok else "invalid", tuple(verdicts))
 
 

@@ -20,14 +20,16 @@ from __future__ import annotations
 import hashlib
 from collections.abc import Mapping
 from dataclasses import dataclass
+from fractions import Fraction
 from typing import Any, Literal
 
-from fuzzynsb.bounds.certificate import RadiusCertificate
+from fuzzynsb.bounds.certificate import ExactForce, RadiusCertificate
 from fuzzynsb.bounds.cutbalance import CutBalanceCertificate
 from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.vbound import VdotBound
 from fuzzynsb.errors import CertificateFileError
 from fuzzynsb.fuzzy.envelope import LowerEnvelope
+from fuzzynsb.io.rational import q_list, q_text, read_q, read_q_list
 from fuzzynsb.io.validate import Reader
 
 __all__ = [
@@ -97,6 +99,14 @@ class CertificateFile:
         The eventual bootstrap.
     eventual_start:
         What the bootstrap starts from: ``"radius"`` (:attr:`radius`) or ``"vbound"``.
+    pieces:
+        The exact pieces every certificate was built on, ``(lo, hi, p, q, r, s)`` with
+        :math:`F(u) = (pu + q)/(ru + s)` on :math:`[lo, hi]`: the design's own, or its lower
+        envelope's (for a checker that does not read designs, such as
+        ``proofs/independent_check.py``; :func:`~fuzzynsb.bounds.certcheck.check_file` checks
+        that they are the design's).
+    distance:
+        :math:`d`.
     equilibria:
         The bound over equilibria, or ``None`` when it was not asked for.
     envelope:
@@ -113,6 +123,8 @@ class CertificateFile:
     vbound: VdotBound
     eventual: EventualCertificate
     eventual_start: Literal["radius", "vbound"]
+    pieces: tuple[tuple[Fraction, Fraction, Fraction, Fraction, Fraction, Fraction], ...]
+    distance: Fraction
     equilibria: CutBalanceCertificate | None = None
     envelope: LowerEnvelope | None = None
 
@@ -121,6 +133,7 @@ class CertificateFile:
         cls,
         design: str,
         *,
+        force: ExactForce,
         dim: int,
         radius: RadiusCertificate,
         entry: RadiusCertificate | None,
@@ -129,7 +142,8 @@ class CertificateFile:
         equilibria: CutBalanceCertificate | None = None,
         envelope: LowerEnvelope | None = None,
     ) -> CertificateFile:
-        """The file of these certificates (the eventual start is read off ``eventual``)."""
+        """The file of these certificates, built on ``force`` (the design, or ``envelope``);
+        the eventual start is read off ``eventual``."""
         from_radius = (
             radius.status == "proved"
             and eventual.start is not None
@@ -149,6 +163,8 @@ class CertificateFile:
             vbound=vbound,
             eventual=eventual,
             eventual_start="radius" if from_radius else "vbound",
+            pieces=tuple((p.lo, p.hi, p.p, p.q, p.r, p.s) for p in force.pieces or ()),
+            distance=Fraction(force.distance_exact),
             equilibria=equilibria,
             envelope=envelope,
         )
@@ -172,15 +188,16 @@ class CertificateFile:
             "design": {"rules_yaml": self.design, "sha256": self.digest},
             "robots": self.robots,
             "dim": self.dim,
-            "force": (
-                {"kind": "exact"}
-                if self.envelope is None
-                else {
-                    "kind": "lower-envelope",
-                    "theorem": ENVELOPE_THEOREM,
-                    "envelope": self.envelope.to_dict(),
-                }
-            ),
+            "force": {
+                "kind": "exact" if self.envelope is None else "lower-envelope",
+                "distance": q_text(self.distance),
+                "pieces": [q_list(pc) for pc in self.pieces],
+                **(
+                    {}
+                    if self.envelope is None
+                    else {"theorem": ENVELOPE_THEOREM, "envelope": self.envelope.to_dict()}
+                ),
+            },
             "statements": {
                 "radius": stmt(self.radius.theorem, RADIUS_ASSUMPTIONS, self.radius.to_dict()),
                 "entry": None
@@ -226,8 +243,14 @@ class CertificateFile:
                 "the digest is not that of design.rules_yaml",
                 "the SHA-256 of the embedded design",
             )
-        force = rd.mapping(("force",), top["force"], keys=("kind", "theorem", "envelope"))
+        fkeys = ("kind", "distance", "pieces", "theorem", "envelope")
+        force = rd.mapping(("force",), top["force"], keys=fkeys, required=fkeys[:3])
         kind = rd.choice(("force", "kind"), force.get("kind"), ("exact", "lower-envelope"))
+        rows = rd.sequence(("force", "pieces"), force["pieces"], expected="a list of pieces")
+        pieces = []
+        for i, row in enumerate(rows):
+            lo, hi, p, q, r, s = read_q_list(rd, ("force", "pieces", i), row, length=6)
+            pieces.append((lo, hi, p, q, r, s))
         envelope = None
         if kind == "lower-envelope":
             envelope = LowerEnvelope.from_dict(
@@ -272,6 +295,8 @@ class CertificateFile:
                 ev["certificate"], reader=rd, path=path("eventual")
             ),
             eventual_start="radius" if start == "radius" else "vbound",
+            pieces=tuple(pieces),
+            distance=read_q(rd, ("force", "distance"), force["distance"]),
             equilibria=None
             if eq is None
             else CutBalanceCertificate.from_dict(
@@ -279,4 +304,3 @@ class CertificateFile:
             ),
             envelope=envelope,
         )
-

@@ -223,15 +223,15 @@ def explain_certificate(cert: RadiusCertificate, force: ExactForce) -> tuple[str
     pieces, d = usable
     cells = cert.cells
     cover = (
-        ("cover: the first cell starts at bound_exact > 0", lambda: _starts_at_bound(cert)),
-        ("cover: bound >= bound_exact", lambda: _bound_rounds_up(cert)),
-        ("cover: every bounded cell has r_lo < r_hi", lambda: _cells_nonempty(cells)),
-        ("cover: each cell ends where the next starts", lambda: _contiguous(cells)),
-        ("cover: the last cell is unbounded", lambda: _last_unbounded(cells)),
-        ("cover: tail_from is where the last cell starts", lambda: _tail_from_matches(cert)),
-        ("cover: inward_speed is the least margin", lambda: _speed_matches(cert)),
+        ("cover: the first cell starts at bound_exact > 0", _starts_at_bound(cert)),
+        ("cover: bound >= bound_exact", _bound_rounds_up(cert)),
+        ("cover: every bounded cell has r_lo < r_hi", _cells_nonempty(cells)),
+        ("cover: each cell ends where the next starts", _contiguous(cells)),
+        ("cover: the last cell is unbounded", _last_unbounded(cells)),
+        ("cover: tail_from is where the last cell starts", _tail_from_matches(cert)),
+        ("cover: inward_speed is the least margin", _speed_matches(cert)),
     )
-    bad = tuple(name for name, ok in cover if not ok())
+    bad = tuple(name for name, ok in cover if not ok)
     if bad:
         return bad
     upieces, f_hi = _upieces(pieces, d)

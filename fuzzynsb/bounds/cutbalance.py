@@ -268,9 +268,7 @@ class CutBalanceCertificate:
             reason=rd.string((*path, "reason"), m["reason"]),
             line=line,
             theorem=rd.string((*path, "theorem"), m["theorem"]),
-            assumptions=tuple(
-                rd.string((*path, "assumptions", i), a) for i, a in enumerate(notes)
-            ),
+            assumptions=tuple(rd.string((*path, "assumptions", i), a) for i, a in enumerate(notes)),
         )
 
     def summary(self) -> dict[str, object]:
@@ -361,10 +359,7 @@ def _read_cell(rd: Reader, path: KeyPath, value: object) -> Cell:
         tau=read_q_list(rd, (*path, "tau"), m["tau"], length=k + 1),
         kappa=read_q_list(rd, (*path, "kappa"), m["kappa"], length=k + 1),
         margin=read_q(rd, (*path, "margin"), m["margin"]),
-        gram=tuple(
-            read_q_list(rd, (*path, "gram", i), row)
-            for i, row in enumerate(gram_rows)
-        ),
+        gram=tuple(read_q_list(rd, (*path, "gram", i), row) for i, row in enumerate(gram_rows)),
     )
 
 

@@ -213,14 +213,10 @@ class EventualCertificate:
             robots=rd.integer((*path, "robots"), m["robots"], minimum=2),
             start=read_q_or_none(rd, (*path, "start"), m["start"]),
             bound=read_q_or_none(rd, (*path, "bound"), m["bound"]),
-            stages=tuple(
-                _read_stage(rd, (*path, "stages", i), st) for i, st in enumerate(stages)
-            ),
+            stages=tuple(_read_stage(rd, (*path, "stages", i), st) for i, st in enumerate(stages)),
             reason=rd.string((*path, "reason"), m["reason"]),
             theorem=rd.string((*path, "theorem"), m["theorem"]),
-            assumptions=tuple(
-                rd.string((*path, "assumptions", i), a) for i, a in enumerate(notes)
-            ),
+            assumptions=tuple(rd.string((*path, "assumptions", i), a) for i, a in enumerate(notes)),
         )
 
     def summary(self) -> dict[str, object]:

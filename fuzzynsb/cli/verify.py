@@ -301,6 +301,7 @@ def _write_folder(
     }
     cert = CertificateFile.of(
         spec_to_yaml(design.spec),
+        force=design if report.envelope is None else report.envelope,
         dim=report.dim,
         radius=report.certificate,
         entry=report.entry,

@@ -169,9 +169,7 @@ class LowerEnvelope:
         return cls(
             nodes=read_q_list(rd, (*path, "nodes"), m["nodes"]),
             floors=read_q_list(rd, (*path, "floors"), m["floors"]),
-            knots=tuple(
-                rd.integer((*path, "knots", i), k, minimum=0) for i, k in enumerate(knots)
-            ),
+            knots=tuple(rd.integer((*path, "knots", i), k, minimum=0) for i, k in enumerate(knots)),
             values=read_q_list(rd, (*path, "values"), m["values"]),
             distance_exact=read_q(rd, (*path, "distance_exact"), m["distance_exact"]),
         )

@@ -42,6 +42,7 @@ def make_file(design: Design, robots: int, dim: int, *, equilibria: bool) -> Cer
     cb = certify_cut_balance(force, ev, line=dim == 1) if equilibria else None
     return CertificateFile.of(
         spec_to_yaml(design.spec),
+        force=force,
         dim=dim,
         radius=rad,
         entry=None,
@@ -66,7 +67,9 @@ def paper5(paper: Design) -> CertificateFile:
 @pytest.fixture(scope="module")
 def centroid3() -> CertificateFile:
     """A centroid design, N = 3: every certificate is built on its lower envelope."""
-    spec = partition_spec([-10, -5, 0, 10, 40], [-1, -0.5, 0, 0.5, 1], distance=10, defuzzify="centroid")
+    spec = partition_spec(
+        [-10, -5, 0, 10, 40], [-1, -0.5, 0, 0.5, 1], distance=10, defuzzify="centroid"
+    )
     return make_file(build_design(spec), 3, 2, equilibria=False)
 
 
@@ -147,17 +150,37 @@ def _bump(x: str, by: Fraction) -> str:
 @pytest.mark.parametrize(
     ("where", "edit"),
     [
-        ("radius", lambda d: d["statements"]["radius"]["certificate"].update(
-            bound_exact=_bump(d["statements"]["radius"]["certificate"]["bound_exact"], -1))),
-        ("radius", lambda d: d["statements"]["radius"]["certificate"]["cells"][0].update(
-            alpha=_bump(d["statements"]["radius"]["certificate"]["cells"][0]["alpha"], 1))),
-        ("vbound", lambda d: d["statements"]["vbound"]["certificate"].update(
-            bound_sum_sq=_bump(d["statements"]["vbound"]["certificate"]["bound_sum_sq"], -1))),
-        ("eventual", lambda d: d["statements"]["eventual"]["certificate"]["stages"][0].update(
-            r_to=_bump(d["statements"]["eventual"]["certificate"]["stages"][0]["r_to"], -1))),
+        (
+            "radius",
+            lambda d: d["statements"]["radius"]["certificate"].update(
+                bound_exact=_bump(d["statements"]["radius"]["certificate"]["bound_exact"], -1)
+            ),
+        ),
+        (
+            "radius",
+            lambda d: d["statements"]["radius"]["certificate"]["cells"][0].update(
+                alpha=_bump(d["statements"]["radius"]["certificate"]["cells"][0]["alpha"], 1)
+            ),
+        ),
+        (
+            "vbound",
+            lambda d: d["statements"]["vbound"]["certificate"].update(
+                bound_sum_sq=_bump(d["statements"]["vbound"]["certificate"]["bound_sum_sq"], -1)
+            ),
+        ),
+        (
+            "eventual",
+            lambda d: d["statements"]["eventual"]["certificate"]["stages"][0].update(
+                r_to=_bump(d["statements"]["eventual"]["certificate"]["stages"][0]["r_to"], -1)
+            ),
+        ),
         ("equilibria", lambda d: _eq(d).update(bound=_bump(_eq(d)["bound"], Fraction(-1, 10)))),
-        ("equilibria", lambda d: _eq(d)["cells"][-1].update(
-            r_hi=_bump(_eq(d)["cells"][-1]["r_hi"], Fraction(-1, 1000)))),
+        (
+            "equilibria",
+            lambda d: _eq(d)["cells"][-1].update(
+                r_hi=_bump(_eq(d)["cells"][-1]["r_hi"], Fraction(-1, 1000))
+            ),
+        ),
     ],
 )
 def test_one_changed_number_is_caught(paper5: CertificateFile, where: str, edit) -> None:  # type: ignore[no-untyped-def]

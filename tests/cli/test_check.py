@@ -29,7 +29,13 @@ def cert_dict() -> dict[str, object]:
     vb = vdot_sum_sq_bound(design, 3)
     ev = certify_eventual(design, rad)
     cf = CertificateFile.of(
-        spec_to_yaml(design.spec), dim=2, radius=rad, entry=None, vbound=vb, eventual=ev
+        spec_to_yaml(design.spec),
+        force=design,
+        dim=2,
+        radius=rad,
+        entry=None,
+        vbound=vb,
+        eventual=ev,
     )
     return cf.to_dict()
 
