@@ -231,3 +231,18 @@ def test_a_not_proved_statement_is_not_claimed(paper5: CertificateFile) -> None:
     verdict = {v.statement: v.status for v in got.verdicts}
     assert verdict["radius"] == "not-claimed"
     assert verdict["eventual"] == "invalid"  # it starts from the radius, which is not proved
+
+
+def test_files_follow_the_json_schema(paper5: CertificateFile, centroid3: CertificateFile) -> None:
+    """docs/_static/certificate.schema.json describes what to_dict writes (needs jsonschema)."""
+    jsonschema = pytest.importorskip("jsonschema")
+    schema = json.loads(
+        (EXAMPLES.parent / "docs" / "_static" / "certificate.schema.json").read_text()
+    )
+    jsonschema.Draft202012Validator.check_schema(schema)
+    for cf in (paper5, centroid3):
+        jsonschema.validate(_json(cf), schema, cls=jsonschema.Draft202012Validator)
+    broken = _json(paper5)
+    broken["statements"]["radius"]["certificate"]["bound_exact"] = 1.5  # type: ignore[index]
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(broken, schema, cls=jsonschema.Draft202012Validator)
