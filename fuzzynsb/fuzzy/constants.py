@@ -41,7 +41,15 @@ import numpy as np
 
 from fuzzynsb.fuzzy.design import Design, membership, membership_exact
 
-__all__ = ["Conditions", "DesignConstants", "ExactConstants", "derive_constants", "fraction_str"]
+__all__ = [
+    "Conditions",
+    "DesignConstants",
+    "ExactConstants",
+    "derive_constants",
+    "fraction_str",
+    "paper_alpha",
+    "paper_beta",
+]
 
 
 def fraction_str(x: Fraction) -> str:
@@ -199,9 +207,27 @@ def _paper_constants(
         "G_amax": max(att),
         "G_rmin": min(rep),
         "G_rmax": max(rep),
-        "alpha": min(min(att), abs(a_min)),
-        "beta": abs(a_min) * distance,
+        "alpha": paper_alpha(min(att), a_min),
+        "beta": paper_beta(a_min, distance),
     }
+
+
+def paper_alpha(g_amin: Fraction, a_min: Fraction) -> Fraction:
+    r"""The paper's :math:`\alpha = \min(G_{a\min}, |A_{\min}|)` (eq. 7): its one definition.
+
+    >>> paper_alpha(Fraction(1, 50), Fraction(-1))
+    Fraction(1, 50)
+    """
+    return min(g_amin, abs(a_min))
+
+
+def paper_beta(a_min: Fraction, distance: Fraction) -> Fraction:
+    r"""The paper's :math:`\beta = |A_{\min}|\, d` (eq. 7): its one definition.
+
+    >>> paper_beta(Fraction(-1), Fraction(10))
+    Fraction(10, 1)
+    """
+    return abs(a_min) * distance
 
 
 def _exact(design: Design) -> tuple[ExactConstants, Conditions]:

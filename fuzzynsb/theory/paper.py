@@ -32,7 +32,7 @@ from typing import Literal, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fuzzynsb.fuzzy.constants import derive_constants
+from fuzzynsb.fuzzy.constants import derive_constants, paper_alpha, paper_beta
 from fuzzynsb.fuzzy.design import Design
 from fuzzynsb.swarm.kernel import pair_energy, pair_extremes
 
@@ -146,8 +146,8 @@ def paper_constants(design: DesignLike) -> PaperConstants:
     slopes = [(qa[k + 1] - qa[k]) / (qu[k + 1] - qu[k]) for k in range(nf, 2 * nf)]
     g_amin = min(slopes)
     a_min, a_max = qa[0], qa[-1]
-    alpha = min(g_amin, abs(a_min))
-    beta = abs(a_min) * qd
+    alpha = paper_alpha(g_amin, a_min)
+    beta = paper_beta(a_min, qd)
     exact = {
         "A_min": a_min,
         "A_max": a_max,
@@ -185,16 +185,16 @@ def _derive_from_lead(design: DesignLike) -> PaperConstants | None:
             "A_min": ex.A_min,
             "A_max": ex.A_max,
             "G_amin": ex.G_amin,
-            "alpha": min(ex.G_amin, abs(ex.A_min)),
-            "beta": abs(ex.A_min) * qd,
+            "alpha": ex.alpha,
+            "beta": ex.beta,
             "distance": qd,
         }
     return PaperConstants(
         A_min=a_min,
         A_max=float(c.A_max),
         G_amin=g_amin,
-        alpha=min(g_amin, abs(a_min)),
-        beta=abs(a_min) * d,
+        alpha=float(c.alpha),
+        beta=float(c.beta),
         distance=d,
         exact=exact,
     )

@@ -115,3 +115,30 @@ def test_vdot_double_sum_reference(paper) -> None:  # type: ignore[no-untyped-de
                 s = math.dist(p[i], p[j])
                 ref += -0.5 * float(np.interp(s - 10, paper.peaks, paper.centers)) * s
     assert vdot(p, paper.force, paper.distance) == pytest.approx(ref)
+
+
+def test_alpha_and_beta_have_one_owner(monkeypatch: pytest.MonkeyPatch) -> None:
+    """theory.paper takes alpha and beta from fuzzy.constants: a changed definition there
+    reaches the paper's sigma (for a Design and for a duck-typed stand-in alike)."""
+    from types import SimpleNamespace
+
+    from fuzzynsb.fuzzy import constants
+    from fuzzynsb.theory import paper as paper_module
+
+    design = build_design(partition_spec([-10, -5, 0, 10, 50], [-1, -0.5, 0, 0.2, 1], distance=10))
+    stand_in = SimpleNamespace(
+        distance=10.0, peaks=(-10, -5, 0, 10, 50), centers=(-1, -0.5, 0, 0.2, 1)
+    )
+    exact = constants.derive_constants(design).exact
+    assert exact is not None
+    # eq. (7) by hand: G_amin = min(0.2/10, 0.8/40) = 1/50, A_min = -1, d = 10
+    assert exact.alpha == Fraction(1, 50) and exact.beta == 10
+    for des in (design, stand_in):
+        c = paper_constants(des)
+        assert c.exact is not None
+        assert (c.exact["alpha"], c.exact["beta"]) == (exact.alpha, exact.beta)
+    monkeypatch.setattr(constants, "paper_alpha", lambda g, a: g / 2)
+    monkeypatch.setattr(paper_module, "paper_alpha", lambda g, a: g / 2)
+    for des in (design, stand_in):
+        c = paper_constants(des)
+        assert c.exact is not None and c.exact["alpha"] == Fraction(1, 100)
