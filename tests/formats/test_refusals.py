@@ -29,6 +29,8 @@ paper_matlab.fis | DefuzzMethod='wtaver' | DefuzzMethod='wtsum' | wtsum | wtaver
 gaussian_mamdani.fis | DefuzzMethod='centroid' | DefuzzMethod='bisector' | bisector
 gaussian_mamdani.fis | AggMethod='max' | AggMethod='sum' | AggMethod
 paper_matlab.fis | 7, 7 (1) : 1 | 6, 7 (1) : 1 | already has a rule
+paper_matlab.fis | 7, 7 (1) : 1 | 0, 7 (1) : 1 | term index 0 | from 1 to 7
+paper_matlab.fis | 7, 7 (1) : 1 | 7, 0 (1) : 1 | term index 0 | from 1 to 7
 paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS PB OR u IS PM THEN f IS PB; | OR
 paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS NOT PB THEN f IS PB; | NOT
 paper_points.fcl | RULE 7 : IF u IS PB THEN f IS PB; | RULE 7 : IF u IS very PB THEN f IS PB; | hedge

@@ -203,3 +203,13 @@ def test_overridden_values_have_no_line_and_say_so() -> None:
     assert err.message == "got 0 (from --set)"
     err = reader.fail(("t",), "bad")
     assert err.line == 2 and err.message == "bad (after --set t.dt)"
+
+
+def test_integer_refuses_booleans() -> None:
+    """``True`` is an ``int`` to Python but not a count: refused, as 1 is accepted."""
+    from fuzzynsb.io.validate import integer
+
+    assert integer(1, key="--robots", minimum=1) == 1
+    for value in (True, False):
+        with pytest.raises(InputError, match="robots must be"):
+            integer(value, key="--robots", minimum=0)
