@@ -361,3 +361,57 @@ def test_a_start_with_square_equal_to_b_is_refused(paper: Design) -> None:
     assert explain_eventual(cert, paper, exact) == ("start",)
     below = dataclasses.replace(vb, bound_sum_sq=cert.start**2 - Fraction(1, 10**30))
     assert explain_eventual(cert, paper, below) == ()
+
+
+def _interior_forgery(cert: EventualCertificate, design: Design) -> EventualCertificate | None:
+    """Stage 0's W step with b lowered so that its polynomial dips below zero strictly inside
+    one segment while staying positive at every segment end (``None`` if no such dip)."""
+    from fuzzynsb.bounds.eventual import clip_segments, segments_in_s, w_poly
+    from fuzzynsb.bounds.polynomial import poly_eval
+
+    assert design.pieces is not None
+    st = cert.stages[0]
+    w = st.w
+    parts = clip_segments(segments_in_s(design.pieces, design.distance_exact), w.span)
+    inner, ends = None, []
+    for lo, hi, sg in parts:
+        if sg.den != (Fraction(1),):
+            return None
+        p = w_poly(sg, w.a, w.b)
+        ends += [poly_eval(p, lo), poly_eval(p, hi)]
+        if len(p) == 3 and p[2] > 0:  # convex quadratic: its vertex
+            s = -p[1] / (2 * p[2])
+            if lo < s < hi and (inner is None or poly_eval(p, s) < inner):
+                inner = poly_eval(p, s)
+    if inner is None or not inner < min(ends):
+        return None
+    b = w.b - inner - (min(ends) - inner) / 2  # the vertex now at -(gap/2), every end at >= gap/2
+    if b <= 0:
+        return None
+    n = cert.robots
+    forged_w = dataclasses.replace(w, b=b, w_bound=b * (n - 1) / (2 * w.a))
+    return dataclasses.replace(cert, stages=(dataclasses.replace(st, w=forged_w), *cert.stages[1:]))
+
+
+def test_the_w_step_needs_sturm_not_only_the_ends(
+    paper10: tuple[RadiusCertificate, EventualCertificate],
+    paper: Design,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A W step whose inequality fails strictly inside a segment, positive at every end: the
+    checker rejects it (``w-poly``); a checker testing only the ends would accept it."""
+    from fuzzynsb.bounds import eventual as eventual_module
+    from fuzzynsb.bounds.polynomial import poly_eval
+
+    start, cert = paper10
+    forged = _interior_forgery(cert, paper)
+    assert forged is not None
+    assert explain_eventual(forged, paper, start) == ("w-poly",)
+
+    class EndsOnly:
+        @staticmethod
+        def positive(p: tuple[Fraction, ...], lo: Fraction, hi: Fraction) -> bool:
+            return poly_eval(p, lo) > 0 and poly_eval(p, hi) > 0
+
+    monkeypatch.setattr(eventual_module, "SturmDecider", EndsOnly)
+    assert explain_eventual(forged, paper, start) == ()  # the weakened checker is fooled
