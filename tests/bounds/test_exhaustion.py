@@ -216,3 +216,32 @@ def test_band_options_are_validated(wiggly: Design, kwargs: dict[str, float]) ->
     ):
         with pytest.raises(ValueError, match="band"):
             certify_cut_balance(wiggly, ev, **kwargs)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("line", [True, False])
+def test_a_known_equilibrium_is_never_excluded(line: bool) -> None:
+    """weak.yaml, N = 3: robots at -R, 0, R with R = 205/21 (about 9.7619) are an equilibrium
+    (every robot's field vanishes, checked here with the float force). Its farthest robot has a
+    robot at depth 2R, in the deepest window, so every cell around R must read "point": an
+    enumerator that never fills the deepest window would call it empty."""
+    from pathlib import Path
+
+    from fuzzynsb.bounds.cutmodel import CellShape
+    from fuzzynsb.fuzzy.design import load_design
+
+    weak = load_design(Path(__file__).resolve().parents[2] / "examples" / "weak.yaml")
+    r = Q(205, 21)
+    x = np.array([-float(r), 0.0, float(r)])
+    for i in range(3):
+        pull = sum(
+            float(weak.force(np.array([abs(x[j] - x[i]) - float(weak.distance)]))[0])
+            * np.sign(x[j] - x[i])
+            for j in range(3)
+            if j != i
+        )
+        assert abs(pull) < 1e-12
+    for width in (Q(2), Q(1, 2), Q(1, 10)):
+        cell = CellShape(Q(97, 10), Q(98, 10), width)
+        assert cell.r_lo <= r <= cell.r_hi
+        got = enumerate_cell(weak, 3, cell, line=line, max_nodes=10**6)
+        assert got.status == "point", (width, got)
