@@ -29,7 +29,7 @@ from fuzzynsb.bounds.eventual import EventualCertificate
 from fuzzynsb.bounds.vbound import VdotBound
 from fuzzynsb.errors import CertificateFileError
 from fuzzynsb.fuzzy.envelope import LowerEnvelope
-from fuzzynsb.io.rational import q_list, q_text, read_q, read_q_list
+from fuzzynsb.io.rational import q_list, q_text, read_list, read_q, read_q_list
 from fuzzynsb.io.validate import Reader
 
 __all__ = [
@@ -246,7 +246,7 @@ class CertificateFile:
         fkeys = ("kind", "distance", "pieces", "theorem", "envelope")
         force = rd.mapping(("force",), top["force"], keys=fkeys, required=fkeys[:3])
         kind = rd.choice(("force", "kind"), force.get("kind"), ("exact", "lower-envelope"))
-        rows = rd.sequence(("force", "pieces"), force["pieces"], expected="a list of pieces")
+        rows = read_list(rd, ("force", "pieces"), force["pieces"], expected="a list of pieces")
         pieces = []
         for i, row in enumerate(rows):
             lo, hi, p, q, r, s = read_q_list(rd, ("force", "pieces", i), row, length=6)
@@ -264,7 +264,7 @@ class CertificateFile:
             want = ("theorem", "assumptions", "certificate", *extra)
             m = rd.mapping(("statements", name), value, keys=want, required=want)
             rd.string(("statements", name, "theorem"), m["theorem"])
-            rd.sequence(("statements", name, "assumptions"), m["assumptions"])
+            read_list(rd, ("statements", name, "assumptions"), m["assumptions"])
             return m
 
         def optional(name: str) -> Mapping[str, Any] | None:

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Literal, Protocol
 
-from fuzzynsb.io.rational import read_q, read_q_or_none
+from fuzzynsb.io.rational import read_list, read_q, read_q_or_none
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath
 
@@ -243,7 +243,7 @@ class RadiusCertificate:
         checked = m["checked"]
         if not isinstance(checked, bool):
             raise rd.fail((*path, "checked"), f"got {checked!r}", "true or false")
-        cells = rd.sequence((*path, "cells"), m["cells"], expected="a list of cells")
+        cells = read_list(rd, (*path, "cells"), m["cells"], expected="a list of cells")
         return cls(
             status="proved" if status == "proved" else "not-proved",
             bound=None if bound is None else float(rd.number((*path, "bound"), bound)),

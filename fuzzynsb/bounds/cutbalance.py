@@ -59,7 +59,15 @@ from fuzzynsb.bounds.cutmodel import (
 from fuzzynsb.bounds.eventual import EventualCertificate, Start, check_eventual
 from fuzzynsb.bounds.exhaustion import MAX_ENUMERATED_WINDOWS, enumerate_banded, enumerate_cell
 from fuzzynsb.io.limits import MAX_BAND_NODES
-from fuzzynsb.io.rational import q_list, q_or_none, q_text, read_q, read_q_list, read_q_or_none
+from fuzzynsb.io.rational import (
+    q_list,
+    q_or_none,
+    q_text,
+    read_list,
+    read_q,
+    read_q_list,
+    read_q_or_none,
+)
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath
 
@@ -256,8 +264,8 @@ class CutBalanceCertificate:
         line = m["line"]
         if not isinstance(line, bool):
             raise rd.fail((*path, "line"), f"got {line!r}", "true or false")
-        cells = rd.sequence((*path, "cells"), m["cells"], expected="a list of cells")
-        notes = rd.sequence((*path, "assumptions"), m["assumptions"], expected="a list of strings")
+        cells = read_list(rd, (*path, "cells"), m["cells"], expected="a list of cells")
+        notes = read_list(rd, (*path, "assumptions"), m["assumptions"], expected="strings")
         rd.string((*path, "statement"), m["statement"])
         return cls(
             robots=rd.integer((*path, "robots"), m["robots"], minimum=2),
@@ -350,7 +358,7 @@ def _read_cell(rd: Reader, path: KeyPath, value: object) -> Cell:
             return EnumeratedCell(r_lo, r_hi, width, nodes)
         return BandedCell(r_lo, r_hi, width, read_q(rd, (*path, "band"), m["band"]), nodes)
     k = shape.windows
-    gram_rows = rd.sequence((*path, "gram"), m["gram"], expected="a list of rows")
+    gram_rows = read_list(rd, (*path, "gram"), m["gram"], expected="a list of rows")
     return CellCertificate(
         r_lo,
         r_hi,

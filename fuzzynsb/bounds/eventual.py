@@ -53,7 +53,7 @@ from fuzzynsb.bounds.polynomial import (
     sturm_positive,
 )
 from fuzzynsb.bounds.vbound import VdotBound
-from fuzzynsb.io.rational import q_list, q_or_none, q_text, read_q, read_q_or_none
+from fuzzynsb.io.rational import q_list, q_or_none, q_text, read_list, read_q, read_q_or_none
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath
 
@@ -206,8 +206,8 @@ class EventualCertificate:
         keys = ("status", "robots", "start", "bound", "stages", "reason", "theorem", "assumptions")
         m = rd.mapping(path, data, keys=keys, required=keys)
         status = rd.choice((*path, "status"), m["status"], ("proved", "not-proved"))
-        stages = rd.sequence((*path, "stages"), m["stages"], expected="a list of stages")
-        notes = rd.sequence((*path, "assumptions"), m["assumptions"], expected="a list of strings")
+        stages = read_list(rd, (*path, "stages"), m["stages"], expected="a list of stages")
+        notes = read_list(rd, (*path, "assumptions"), m["assumptions"], expected="strings")
         return cls(
             status="proved" if status == "proved" else "not-proved",
             robots=rd.integer((*path, "robots"), m["robots"], minimum=2),
@@ -271,14 +271,14 @@ def _read_stage(rd: Reader, path: KeyPath, value: object) -> Stage:
     m = rd.mapping(path, value, keys=keys, required=keys)
     span, a, b, wb = _read_row(rd, (*path, "w"), m["w"], 4)
     cells = []
-    for i, cv in enumerate(rd.sequence((*path, "cells"), m["cells"])):
+    for i, cv in enumerate(read_list(rd, (*path, "cells"), m["cells"])):
         cp = (*path, "cells", i)
         cm = rd.mapping(cp, cv, keys=("line", "parts"), required=("line", "parts"))
         r_lo, r_hi, al, ka, lam, c = _read_row(rd, (*cp, "line"), cm["line"], 6)
         parts = []
-        for j, pv in enumerate(rd.sequence((*cp, "parts"), cm["parts"])):
+        for j, pv in enumerate(read_list(rd, (*cp, "parts"), cm["parts"])):
             pp = (*cp, "parts", j)
-            row = rd.sequence(pp, pv, expected="[lo, hi, kind]")
+            row = read_list(rd, pp, pv, expected="[lo, hi, kind]")
             if len(row) != 3:
                 raise rd.fail(pp, f"got {len(row)} items", "[lo, hi, kind]")
             kind = rd.choice((*pp, 2), row[2], _KINDS)
@@ -294,7 +294,7 @@ def _read_stage(rd: Reader, path: KeyPath, value: object) -> Stage:
 
 
 def _read_row(rd: Reader, path: KeyPath, value: object, length: int) -> tuple[Fraction, ...]:
-    row = rd.sequence(path, value, expected=f"a list of {length} rationals")
+    row = read_list(rd, path, value, expected=f"a list of {length} rationals")
     if len(row) != length:
         raise rd.fail(path, f"got {len(row)} numbers", f"a list of {length} rationals")
     return tuple(read_q(rd, (*path, i), v) for i, v in enumerate(row))

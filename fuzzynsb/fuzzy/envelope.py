@@ -68,7 +68,7 @@ from numpy.typing import NDArray
 
 from fuzzynsb.fuzzy.centroid import CentroidSystem
 from fuzzynsb.fuzzy.design import Design, Piece, centroid_system
-from fuzzynsb.io.rational import read_q, read_q_list
+from fuzzynsb.io.rational import read_list, read_q, read_q_list
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath
 
@@ -165,7 +165,7 @@ class LowerEnvelope:
         rd = reader or Reader()
         keys = ("nodes", "floors", "knots", "values", "distance_exact")
         m = rd.mapping(path, data, keys=keys, required=keys)
-        knots = rd.sequence((*path, "knots"), m["knots"], expected="a list of integers")
+        knots = read_list(rd, (*path, "knots"), m["knots"], expected="a list of integers")
         return cls(
             nodes=read_q_list(rd, (*path, "nodes"), m["nodes"]),
             floors=read_q_list(rd, (*path, "floors"), m["floors"]),

@@ -33,6 +33,7 @@ from fuzzynsb.errors import LimitError
 __all__ = [
     "MAX_BAND_NODES",
     "MAX_CERTIFICATE_BYTES",
+    "MAX_CERTIFICATE_ITEMS",
     "MAX_DOCUMENT_BYTES",
     "MAX_DOCUMENT_DEPTH",
     "MAX_DOCUMENT_NODES",
@@ -55,6 +56,9 @@ MAX_DOCUMENT_BYTES: Final = 16 * 2**20
 #: Largest certificate file read (``fuzzynsb check``): the bound over equilibria of a large swarm
 #: keeps a matrix of up to 401 x 401 rationals per cell.
 MAX_CERTIFICATE_BYTES: Final = 512 * 2**20
+#: Longest list of a certificate file (cells, stages, parts, pieces, multipliers, envelope nodes):
+#: what is checked stays bounded (the searches make at most a few hundred of each).
+MAX_CERTIFICATE_ITEMS: Final = 100_000
 #: Largest number of nodes of a YAML document, counting every alias at its expanded size.
 MAX_DOCUMENT_NODES: Final = 1_000_000
 #: Deepest nesting of a YAML document.

@@ -21,6 +21,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
+from fuzzynsb.io.limits import MAX_CERTIFICATE_ITEMS
 from fuzzynsb.io.validate import Reader
 from fuzzynsb.io.yamldoc import KeyPath
 
@@ -29,6 +30,7 @@ __all__ = [
     "q_list",
     "q_or_none",
     "q_text",
+    "read_list",
     "read_q",
     "read_q_list",
     "read_q_or_none",
@@ -68,10 +70,22 @@ def read_q_list(
     reader: Reader, path: KeyPath, value: object, *, length: int | None = None
 ) -> tuple[Fraction, ...]:
     """A list of exact rationals (of ``length`` items if given)."""
-    seq = reader.sequence(path, value, expected="a list of rationals")
+    seq = read_list(reader, path, value, expected="a list of rationals")
     if length is not None and len(seq) != length:
         raise reader.fail(path, f"got {len(seq)} numbers", f"a list of {length} rationals")
     return tuple(read_q(reader, (*path, i), v) for i, v in enumerate(seq))
+
+
+def read_list(
+    reader: Reader, path: KeyPath, value: object, *, expected: str = "a list"
+) -> Sequence[Any]:
+    """A list of at most :data:`~fuzzynsb.io.limits.MAX_CERTIFICATE_ITEMS` items."""
+    seq = reader.sequence(path, value, expected=expected)
+    if len(seq) > MAX_CERTIFICATE_ITEMS:
+        raise reader.fail(
+            path, f"{len(seq):,} items", f"{expected} of at most {MAX_CERTIFICATE_ITEMS:,} items"
+        )
+    return seq
 
 
 def read_section(

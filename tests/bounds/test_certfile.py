@@ -215,6 +215,7 @@ def test_a_changed_multiplier_is_caught(paper5: CertificateFile) -> None:
         (lambda d: d["statements"]["radius"]["certificate"].update(bound_exact="x"), "bound_exact"),
         (lambda d: d["statements"].pop("eventual"), "statements"),
         (lambda d: _eq(d)["cells"][0].update(width="1/10000000"), "width"),
+        (lambda d: d["statements"]["radius"]["certificate"].update(cells=[0] * 100_001), "items"),
     ],
 )
 def test_malformed_files_are_named(paper5: CertificateFile, edit, key: str) -> None:  # type: ignore[no-untyped-def]
