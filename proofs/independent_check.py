@@ -1,4 +1,4 @@
-"""An independent checker of the R* and eventual statements of a fuzzynsb certificate file.
+"""An independent checker of the statements of a fuzzynsb certificate file.
 
 Usage: ``python proofs/independent_check.py CERT.json`` (``--json`` for the verdicts). Exit 0
 every claimed statement it checks holds, 1 one does not, 2 the file cannot be read.
@@ -6,16 +6,20 @@ every claimed statement it checks holds, 1 one does not, 2 the file cannot be re
 It imports nothing from fuzzynsb: only the standard library (exact ``fractions``). It reads the
 exact pieces ``force.pieces`` stored in the file, ``F(u) = (p u + q)/(r u + s)`` on
 ``[lo, hi]`` and constant beyond, and re-checks the conditions of ``docs/certificate.rst``
-(statements ``radius`` and ``entry``) and ``docs/eventual.rst`` (``eventual``) with its own
-polynomial arithmetic and Sturm sequences. What it takes on trust, and ``fuzzynsb check``
-checks: that the pieces are the design's (or a lower envelope of it, Lemma E), and the V-based
-bound B where the bootstrap starts from it. The bound over equilibria is not checked here.
+(statements ``radius`` and ``entry``) and ``docs/eventual.rst`` (``eventual``, and
+``equilibria``: multiplier cells by diagonal dominance, exhaustion cells by brute force over
+every count vector) with its own polynomial arithmetic and Sturm sequences. What it takes on
+trust, and ``fuzzynsb check`` checks: that the pieces are the design's (or a lower envelope of
+it, Lemma E), and the V-based bound B where the bootstrap starts from it. Cells proved in the
+banded model are reported ``not-checked``.
 """
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import json
+import math
 import sys
 from fractions import Fraction as Q
 
@@ -285,11 +289,146 @@ def cell_failure(line, parts, segs, n, wb):
     return None
 
 
+# ------------------------------------------------------------------ equilibria (docs/eventual.rst)
+# The window model of a cell, as "A bound over equilibria" defines it: the same sub-interval grid
+# (width w/2) and the same outward rounding of the lateral room, since the multipliers were
+# fitted to exactly these numbers. Exhaustion cells are re-decided by brute force over every
+# count vector (the node budget of the search is not used).
+
+
+def force_min(pieces, d, s1, s2):
+    """Exact min of F(s - d) over [s1, s2]: at an end or a breakpoint (pieces are monotone)."""
+    us = {s1 - d, s2 - d} | {b for pc in pieces for b in pc[:2] if s1 - d < b < s2 - d}
+    return min(force_at(pieces, u) for u in us)
+
+
+def force_at(pieces, u):
+    lo, hi = pieces[0][0], pieces[-1][1]
+    u = min(max(u, lo), hi)
+    pc = next(pc for pc in pieces if u <= pc[1])
+    return value_f(pc[2], pc[3], u)
+
+
+def sqrt_up(x):
+    r = Q(math.sqrt(float(x)) * (1 + 1e-12)).limit_denominator(10**12)
+    while r * r <= x:
+        r = r * (1 + Q(1, 10**9))
+    return r
+
+
+def pair_bounds(pieces, d, r_hi, w, line):
+    """C[b, c]: a lower bound of the cut term of a pair in windows b < c (Lemma T)."""
+    top = 2 * r_hi
+    k_max = math.ceil(top / w)
+    lo = [Q(0)] + [(c - 1) * w for c in range(1, k_max + 1)]
+    hi = [Q(0)] + [min(c * w, top) for c in range(1, k_max + 1)]
+    room = []
+    for a, b in zip(lo, hi, strict=True):
+        x = min(max(r_hi, a), b)
+        room.append(sqrt_up(x * (top - x)) if x * (top - x) > 0 else Q(0))
+    grid = sorted({min(w / 2 * k, top) for k in range(2 * k_max + 1)})
+    squares = [x * x for x in grid]
+    subs = list(itertools.pairwise(grid))
+    f_low = [force_min(pieces, d, a, b) for a, b in subs]
+    g_low = [
+        f / b if f >= 0 else f / a if a > 0 else f for (a, b), f in zip(subs, f_low, strict=True)
+    ]
+    out = {}
+    for b in range(k_max + 1):
+        for c in range(b + 1, k_max + 1):
+            p, q = max(lo[c] - hi[b], Q(0)), min(hi[c] - lo[b], top)
+            if line:
+                out[b, c] = force_min(pieces, d, p, q)
+                continue
+            k = min(bisect.bisect_right(squares, p * p) - 1, len(f_low) - 1)
+            end = bisect.bisect_left(squares, q * q + (room[b] + room[c]) ** 2)
+            last = min(max(end, k + 1), len(f_low))
+            fm, gm = min(f_low[k:last]), min(g_low[k:last])
+            out[b, c] = max(min(Q(0), fm), min(p * gm, q * gm)) if p > 0 else min(Q(0), fm)
+    return out, k_max
+
+
+def multipliers_failure(cell, C, k_max, n, r_lo, r_hi, w):
+    lam, tau, kap = ([Q(x) for x in cell[key]] for key in ("lam", "tau", "kappa"))
+    gram = [[Q(x) for x in row] for row in cell["gram"]]
+    m = k_max + 1
+    if len(lam) != k_max or len(tau) != m or len(kap) != m or len(gram) != m:
+        return "sizes"
+    if any(len(row) != len(gram[0]) for row in gram):
+        return "sizes"
+    if any(x < 0 for x in lam) or any(x < 0 for x in tau) or not Q(cell["margin"]) > 0:
+        return "signs"
+    prefix = [Q(0), *itertools.accumulate(lam)]
+    l_row = [-r_lo, *(min(c * w, 2 * r_hi) for c in range(1, m))]
+    h_row = [Q(-(n - 1), n), *([Q(1)] * (m - 1))]
+    W = [[Q(0)] * m for _ in range(m)]
+    for i in range(m):
+        for j in range(i, m):
+            x = Q(0)
+            if i < j:
+                x = C[i, j] / (2 * n if i == 0 else 2) * (prefix[j] - prefix[i])
+            x -= (tau[i] * l_row[j] + l_row[i] * tau[j]) / 2
+            x -= (kap[i] * h_row[j] + h_row[i] * kap[j]) / 2
+            x -= sum((a * b for a, b in zip(gram[i], gram[j], strict=True)), Q(0))
+            W[i][j] = W[j][i] = x
+    W[0][0] -= Q(cell["margin"])
+    for i in range(m):
+        if W[i][i] < sum(-W[i][j] for j in range(m) if j != i and W[i][j] < 0):
+            return f"dominance, row {i}"
+    return None
+
+
+def enumeration_failure(C, k_max, n, r_lo, r_hi, w):
+    """A count vector (windows of the n - 1 other robots) that satisfies the model, or None."""
+    depth = [Q(0), *(min(c * w, 2 * r_hi) for c in range(1, k_max + 1))]
+    for combo in itertools.combinations_with_replacement(range(1, k_max + 1), n - 1):
+        if sum(depth[c] for c in combo) < n * r_lo:
+            continue
+        counts = {0: 1}
+        for c in combo:
+            counts[c] = counts.get(c, 0) + 1
+        occ = sorted(counts)
+        if all(
+            sum(C[b, c] * counts[b] * counts[c] for b in occ[: i + 1] for c in occ[i + 1 :]) <= 0
+            for i in range(len(occ) - 1)
+        ):
+            return f"the counts {combo} satisfy the model"
+    return None
+
+
+def equilibria_failure(e, doc, ev_bound, pieces, d):
+    n = doc["robots"]
+    if e["bound"] is None or e["robots"] != n or e["line"] != (doc["dim"] == 1):
+        return "status, size"
+    if ev_bound is None or Q(e["top"]) < ev_bound:
+        return "start: the eventual statement is not valid or above top"
+    cells = e["cells"]
+    ends = [(Q(c["r_lo"]), Q(c["r_hi"])) for c in cells]
+    if not cells or ends[0][0] != Q(e["bound"]) or ends[-1][1] < Q(e["top"]):
+        return "cell cover"
+    if any(x[1] != y[0] for x, y in itertools.pairwise(ends)):
+        return "cell cover"
+    for k, (cell, (r_lo, r_hi)) in enumerate(zip(cells, ends, strict=True)):
+        w = Q(cell["width"])
+        if not (0 < r_lo <= r_hi and w > 0):
+            return f"cell {k}: shape"
+        if cell["method"] == "bands":
+            return "unchecked: a banded cell"
+        C, k_max = pair_bounds(pieces, d, r_hi, w, e["line"])
+        if cell["method"] == "multipliers":
+            bad = multipliers_failure(cell, C, k_max, n, r_lo, r_hi, w)
+        else:
+            bad = enumeration_failure(C, k_max, n, r_lo, r_hi, w)
+        if bad:
+            return f"cell {k}: {bad}"
+    return None
+
+
 # ------------------------------------------------------------------ the file
 
 
 def check(doc):
-    """{statement: (status, first failure or None)} for radius, entry and eventual."""
+    """{statement: (status, first failure or None)} for radius, entry, eventual, equilibria."""
     pieces, d = force_of(doc)
     st = doc["statements"]
     out = {}
@@ -308,22 +447,24 @@ def check(doc):
     ev = st["eventual"]["certificate"]
     if ev["status"] != "proved":
         out["eventual"] = ("not-claimed", None)
-        return out
-    start_r = vb = None
-    if st["eventual"]["start"] == "radius":
-        if out["radius"][0] != "valid":
-            out["eventual"] = ("invalid", "start: the radius statement is not valid")
-            return out
-        start_r = Q(rad["bound_exact"])
+    elif st["eventual"]["start"] == "radius" and out["radius"][0] != "valid":
+        out["eventual"] = ("invalid", "start: the radius statement is not valid")
     else:
         v = st["vbound"]["certificate"]
-        vb = (
-            Q(v["bound_sum_sq"])
-            if v["status"] == "proved" and v["robots"] == doc["robots"]
-            else None
-        )
-    bad = eventual_failure(ev, start_r, vb, pieces, d, doc["robots"])
-    out["eventual"] = ("invalid", bad) if bad else ("valid", None)
+        start_r = Q(rad["bound_exact"]) if st["eventual"]["start"] == "radius" else None
+        vb = None
+        if start_r is None and v["status"] == "proved" and v["robots"] == doc["robots"]:
+            vb = Q(v["bound_sum_sq"])
+        bad = eventual_failure(ev, start_r, vb, pieces, d, doc["robots"])
+        out["eventual"] = ("invalid", bad) if bad else ("valid", None)
+    eq = st["equilibria"]
+    if eq is not None and eq["certificate"]["status"] == "proved":
+        ev_bound = Q(ev["bound"]) if out["eventual"][0] == "valid" else None
+        bad = equilibria_failure(eq["certificate"], doc, ev_bound, pieces, d)
+        status = "not-checked" if bad and bad.startswith("unchecked") else "invalid"
+        out["equilibria"] = (status, bad) if bad else ("valid", None)
+    else:
+        out["equilibria"] = ("not-claimed", None)
     return out
 
 
@@ -338,8 +479,8 @@ def main(argv):
         print(json.dumps({k: {"status": s, "failure": f} for k, (s, f) in verdicts.items()}))
     else:
         for k, (s, f) in verdicts.items():
-            print(f"{k:<9} {s}" + (f" ({f})" if f else ""))
-    claimed = [s for s, _ in verdicts.values() if s != "not-claimed"]
+            print(f"{k:<11} {s}" + (f" ({f})" if f else ""))
+    claimed = [s for s, _ in verdicts.values() if s not in ("not-claimed", "not-checked")]
     return 0 if claimed and all(s == "valid" for s in claimed) else 1
 
 
