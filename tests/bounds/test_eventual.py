@@ -415,3 +415,39 @@ def test_the_w_step_needs_sturm_not_only_the_ends(
 
     monkeypatch.setattr(eventual_module, "SturmDecider", EndsOnly)
     assert explain_eventual(forged, paper, start) == ()  # the weakened checker is fooled
+
+
+def test_phi_uses_the_whole_w_bound(
+    paper10: tuple[RadiusCertificate, EventualCertificate],
+    paper: Design,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Raise a stage's b (and B with it) until Phi is just non-positive at a cell's end: the
+    checker rejects it (``phi-lo`` or ``phi-hi``); Phi built with B/2 would accept it."""
+    from fuzzynsb.bounds import eventual as eventual_module
+
+    start, cert = paper10
+    n = cert.robots
+    st = cert.stages[0]
+    w = st.w
+
+    def zero(cell: eventual_module.RCell) -> Fraction:  # Phi is affine in B with slope -lam: zero here
+        phi = min(cell.phi(n, w.w_bound, cell.r_lo), cell.phi(n, w.w_bound, cell.r_hi))
+        assert phi > 0
+        return w.w_bound + phi / cell.lam
+
+    big = min(zero(c) for c in st.cells if c.lam > 0)  # the first cell to fail
+    b = big * 2 * w.a / (n - 1)
+    forged_w = dataclasses.replace(w, b=b, w_bound=big)
+    forged = dataclasses.replace(
+        cert, stages=(dataclasses.replace(st, w=forged_w), *cert.stages[1:])
+    )
+    got = explain_eventual(forged, paper, start)
+    assert got and set(got) <= {"phi-lo", "phi-hi"}
+    original = eventual_module.RCell.phi
+    monkeypatch.setattr(
+        eventual_module.RCell,
+        "phi",
+        lambda self, robots, w_bound, r: original(self, robots, w_bound / 2, r),
+    )
+    assert explain_eventual(forged, paper, start) == ()  # the weakened Phi is fooled
