@@ -431,7 +431,8 @@ def test_phi_uses_the_whole_w_bound(
     st = cert.stages[0]
     w = st.w
 
-    def zero(cell: eventual_module.RCell) -> Fraction:  # Phi is affine in B with slope -lam: zero here
+    def zero(cell: eventual_module.RCell) -> Fraction:
+        """Phi is affine in B with slope -lam: the B where it reaches zero."""
         phi = min(cell.phi(n, w.w_bound, cell.r_lo), cell.phi(n, w.w_bound, cell.r_hi))
         assert phi > 0
         return w.w_bound + phi / cell.lam
