@@ -83,6 +83,7 @@ def _rational_paths(obj: Any, path: tuple[Any, ...] = ()) -> list[tuple[Any, ...
 
 def test_genuine_files_agree(independent: ModuleType, files: list[Any]) -> None:
     for design, doc in files:
+        assert CertificateFile.from_dict(doc).to_dict() == doc  # lossless, whatever the start
         ours, theirs = _ours(design, doc), _theirs(independent, doc)
         assert ours == theirs
         assert ours["eventual"] == "valid"
