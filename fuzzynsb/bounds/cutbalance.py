@@ -48,7 +48,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Literal
 
-from fuzzynsb.bounds.certificate import ExactForce
+from fuzzynsb.bounds.certificate import ExactForce, usable_pieces
 from fuzzynsb.bounds.cutmodel import (
     CellShape,
     Matrix,
@@ -375,7 +375,9 @@ def cell_failures(cell: Cell, force: ExactForce, robots: int, *, line: bool = Fa
     """Names of the conditions one cell fails (empty: no equilibrium of ``robots`` robots has
     its farthest radius in the cell).
 
-    For a :class:`CellCertificate`: re-derives the cut forms from ``force``'s pieces
+    ``force`` when the pieces are not usable
+    (:func:`~fuzzynsb.bounds.certificate.usable_pieces`). For a :class:`CellCertificate`:
+    re-derives the cut forms from ``force``'s pieces
     (:func:`~fuzzynsb.bounds.cutmodel.cut_weights`), builds :math:`W` from the cell's
     rationals and checks ``cell-shape``, ``cell-size``, ``lambda-sign``, ``tau-sign``,
     ``margin-sign`` and ``dominance`` exactly. For an :class:`EnumeratedCell`: ``cell-shape``, and
@@ -383,6 +385,8 @@ def cell_failures(cell: Cell, force: ExactForce, robots: int, *, line: bool = Fa
     the model empty.
     """
     bad: set[str] = set()
+    if isinstance(usable_pieces(force), str):
+        return {"force"}
     if not (0 < cell.r_lo <= cell.r_hi and cell.width > 0):
         return {"cell-shape"}
     if isinstance(cell, EnumeratedCell):
@@ -428,6 +432,9 @@ def explain_cut_balance(
 ) -> tuple[str, ...]:
     """Names of the failed conditions of ``cert`` (empty: it proves its bound).
 
+    ``force`` first: the pieces must be usable
+    (:func:`~fuzzynsb.bounds.certificate.usable_pieces`: contiguous, continuous, positive
+    denominators), as every pair bound is derived from them.
     ``start-eventual`` (``eventual`` is a proved eventual certificate of the same ``N`` that
     :func:`~fuzzynsb.bounds.eventual.check_eventual` accepts, and ``top`` is at least its bound),
     ``cell-cover`` (cells contiguous from ``bound`` to at least ``top``), and per cell
@@ -435,6 +442,8 @@ def explain_cut_balance(
     ``dominance``.
     """
     bad: set[str] = set()
+    if isinstance(usable_pieces(force), str):
+        return ("force",)
     if cert.status != "proved" or cert.bound is None:
         return ("status",)
     if (

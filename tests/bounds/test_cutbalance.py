@@ -427,3 +427,31 @@ def test_max_windows_is_validated(weak: Design, count: object) -> None:
 def test_window_width_is_validated(weak: Design, width: float) -> None:
     with pytest.raises(ValueError, match="min_width"):
         certify_cut_balance(weak, _eventual(Q(14), robots=3), min_width=width)
+
+
+def test_the_force_is_validated_first() -> None:
+    """The same F with negated numerators and denominators (negative denominators): both
+    checkers name the force, before any pair bound is derived from it."""
+    from fuzzynsb.bounds.cutbalance import (
+        CutBalanceCertificate,
+        EnumeratedCell,
+        explain_cut_balance,
+    )
+    from fuzzynsb.bounds.farthest import certify_radius
+
+    paper = load_design("examples/paper.yaml")
+    assert paper.pieces is not None
+
+    class Negated:
+        distance_exact = paper.distance_exact
+        pieces = tuple(
+            dataclasses.replace(pc, p=-pc.p, q=-pc.q, r=-pc.r, s=-pc.s) for pc in paper.pieces
+        )
+
+    cell = EnumeratedCell(Q(20), Q(21), Q(1), 1000)
+    cert = CutBalanceCertificate(3, "proved", Q(20), Q(21), (cell,))
+    start = certify_radius(paper, robots=3)
+    ev = EventualCertificate("proved", 3, start.bound_exact, Q(21))
+    assert cell_failures(cell, Negated(), 3) == {"force"}
+    assert explain_cut_balance(cert, Negated(), start, ev) == ("force",)
+    assert "force" not in explain_cut_balance(cert, paper, start, ev)
