@@ -50,6 +50,7 @@ __all__ = [
     "EXIT_TERMINATED",
     "MAX_MESSAGE",
     "MAX_QUOTED",
+    "CertificateFileError",
     "FuzzyNSBError",
     "InputError",
     "LimitError",
@@ -173,6 +174,11 @@ class RuleFileError(InputError):
 
 class ScenarioError(InputError):
     """An invalid ``scenario.yaml`` file or ``--set`` override."""
+
+
+class CertificateFileError(InputError):
+    """A certificate file (``certificate.json``) that cannot be read, is malformed, or is not
+    about the design it is checked against (exit 2)."""
 
 
 class OutputError(InputError):

@@ -59,7 +59,7 @@ def test_paper_is_proved_below_the_all_time_bound(
     assert cert.bound < start.bound_exact
     assert check_eventual(cert, paper, start)
     assert explain_eventual(cert, paper, start) == ()
-    d = cert.to_dict()
+    d = cert.summary()
     assert d["status"] == "proved" and d["bound"] == float(cert.bound)
     assert d["assumptions"] and isinstance(d["theorem"], str)
 
@@ -242,7 +242,7 @@ def forgeries(
     return _forgeries(cert, start, nf2)
 
 
-@pytest.mark.parametrize("condition", CONDITIONS)
+@pytest.mark.parametrize("condition", [c for c in CONDITIONS if c != "force"])
 def test_each_condition_rejects_a_forgery(
     forgeries: dict[str, tuple[EventualCertificate, RadiusCertificate, bool]],
     nf2: Design,
@@ -319,3 +319,136 @@ def test_cover_ends_and_empty_parts_are_rejected(
     empty = SPart(parts[1].lo, parts[1].lo, parts[1].kind)
     with_empty = _replace_cell(cert, 0, j, parts=(parts[0], empty, *parts[1:]))
     assert explain_eventual(with_empty, nf2, start) == ("part-cover",)
+
+
+class _Negated:
+    """The same F with every numerator and denominator negated: denominators negative."""
+
+    def __init__(self, design: Design) -> None:
+        assert design.pieces is not None
+        self.distance_exact = design.distance_exact
+        self.pieces = tuple(
+            dataclasses.replace(pc, p=-pc.p, q=-pc.q, r=-pc.r, s=-pc.s) for pc in design.pieces
+        )
+
+
+def test_the_force_is_validated_before_any_inequality(
+    paper10: tuple[RadiusCertificate, EventualCertificate], paper: Design
+) -> None:
+    """Negated pieces describe the same F but flip every inequality multiplied through by a
+    denominator: the checker refuses the force itself, for the genuine certificate too."""
+    from fuzzynsb.bounds.certificate import piece_value
+
+    start, cert = paper10
+    neg = _Negated(paper)
+    assert paper.pieces is not None
+    for a, b in zip(paper.pieces, neg.pieces, strict=True):  # the same function
+        assert piece_value(a, (a.lo + a.hi) / 2) == piece_value(b, (b.lo + b.hi) / 2)
+    assert explain_eventual(cert, neg, start) == ("force",)
+    assert not check_eventual(cert, neg, start)
+
+
+def test_a_start_with_square_equal_to_b_is_refused(paper: Design) -> None:
+    """The V-based start needs R0^2 > B strictly: a forgery with R0^2 = B is rejected (the
+    mutation ``>`` to ``>=`` in ``_start_ok`` would accept it), R0^2 just above B is not."""
+    from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
+
+    vb = vdot_sum_sq_bound(paper, 5)
+    cert = certify_eventual(paper, vb)
+    assert cert.status == "proved" and cert.start is not None
+    assert explain_eventual(cert, paper, vb) == ()
+    exact = dataclasses.replace(vb, bound_sum_sq=cert.start**2)
+    assert explain_eventual(cert, paper, exact) == ("start",)
+    below = dataclasses.replace(vb, bound_sum_sq=cert.start**2 - Fraction(1, 10**30))
+    assert explain_eventual(cert, paper, below) == ()
+
+
+def _interior_forgery(cert: EventualCertificate, design: Design) -> EventualCertificate | None:
+    """Stage 0's W step with b lowered so that its polynomial dips below zero strictly inside
+    one segment while staying positive at every segment end (``None`` if no such dip)."""
+    from fuzzynsb.bounds.eventual import clip_segments, segments_in_s, w_poly
+    from fuzzynsb.bounds.polynomial import poly_eval
+
+    assert design.pieces is not None
+    st = cert.stages[0]
+    w = st.w
+    parts = clip_segments(segments_in_s(design.pieces, design.distance_exact), w.span)
+    inner, ends = None, []
+    for lo, hi, sg in parts:
+        if sg.den != (Fraction(1),):
+            return None
+        p = w_poly(sg, w.a, w.b)
+        ends += [poly_eval(p, lo), poly_eval(p, hi)]
+        if len(p) == 3 and p[2] > 0:  # convex quadratic: its vertex
+            s = -p[1] / (2 * p[2])
+            if lo < s < hi and (inner is None or poly_eval(p, s) < inner):
+                inner = poly_eval(p, s)
+    if inner is None or not inner < min(ends):
+        return None
+    b = w.b - inner - (min(ends) - inner) / 2  # the vertex now at -(gap/2), every end at >= gap/2
+    if b <= 0:
+        return None
+    n = cert.robots
+    forged_w = dataclasses.replace(w, b=b, w_bound=b * (n - 1) / (2 * w.a))
+    return dataclasses.replace(cert, stages=(dataclasses.replace(st, w=forged_w), *cert.stages[1:]))
+
+
+def test_the_w_step_needs_sturm_not_only_the_ends(
+    paper10: tuple[RadiusCertificate, EventualCertificate],
+    paper: Design,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A W step whose inequality fails strictly inside a segment, positive at every end: the
+    checker rejects it (``w-poly``); a checker testing only the ends would accept it."""
+    from fuzzynsb.bounds import eventual as eventual_module
+    from fuzzynsb.bounds.polynomial import poly_eval
+
+    start, cert = paper10
+    forged = _interior_forgery(cert, paper)
+    assert forged is not None
+    assert explain_eventual(forged, paper, start) == ("w-poly",)
+
+    class EndsOnly:
+        @staticmethod
+        def positive(p: tuple[Fraction, ...], lo: Fraction, hi: Fraction) -> bool:
+            return poly_eval(p, lo) > 0 and poly_eval(p, hi) > 0
+
+    monkeypatch.setattr(eventual_module, "SturmDecider", EndsOnly)
+    assert explain_eventual(forged, paper, start) == ()  # the weakened checker is fooled
+
+
+def test_phi_uses_the_whole_w_bound(
+    paper10: tuple[RadiusCertificate, EventualCertificate],
+    paper: Design,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Raise a stage's b (and B with it) until Phi is just non-positive at a cell's end: the
+    checker rejects it (``phi-lo`` or ``phi-hi``); Phi built with B/2 would accept it."""
+    from fuzzynsb.bounds import eventual as eventual_module
+
+    start, cert = paper10
+    n = cert.robots
+    st = cert.stages[0]
+    w = st.w
+
+    def zero(cell: eventual_module.RCell) -> Fraction:
+        """Phi is affine in B with slope -lam: the B where it reaches zero."""
+        phi = min(cell.phi(n, w.w_bound, cell.r_lo), cell.phi(n, w.w_bound, cell.r_hi))
+        assert phi > 0
+        return w.w_bound + phi / cell.lam
+
+    big = min(zero(c) for c in st.cells if c.lam > 0)  # the first cell to fail
+    b = big * 2 * w.a / (n - 1)
+    forged_w = dataclasses.replace(w, b=b, w_bound=big)
+    forged = dataclasses.replace(
+        cert, stages=(dataclasses.replace(st, w=forged_w), *cert.stages[1:])
+    )
+    got = explain_eventual(forged, paper, start)
+    assert got and set(got) <= {"phi-lo", "phi-hi"}
+    original = eventual_module.RCell.phi
+    monkeypatch.setattr(
+        eventual_module.RCell,
+        "phi",
+        lambda self, robots, w_bound, r: original(self, robots, w_bound / 2, r),
+    )
+    assert explain_eventual(forged, paper, start) == ()  # the weakened Phi is fooled
