@@ -12,7 +12,9 @@ so a command prints the same report on any machine; ``--time-limit SECONDS`` is 
 wall-clock cap per N, and a search it cuts short says so in the report and the JSON.
 
 ``--json`` prints one JSON object per N (one per line). ``--out DIR`` writes, atomically, for
-each N: ``N<k>/report.json``, ``N<k>/certificate.json`` and one
+each N: ``N<k>/report.json``, ``N<k>/certificate.json`` (every certificate, lossless; ``fuzzynsb
+check`` re-checks it, docs/checking.rst), ``N<k>/recheck.json`` (the sympy re-check of R*, its
+inequalities in LaTeX) and one
 ``N<k>/counterexample_<reading>.yaml`` scenario per falsified reading, which
 ``fuzzynsb simulate`` replays (its ``rules:`` points at the rules file), and, for a centroid
 design, ``N<k>/envelope.json``: the certified lower envelope the certificates were built on
