@@ -50,6 +50,7 @@ from fuzzynsb.fuzzy.centroid import CentroidSystem, compile_centroid
 from fuzzynsb.fuzzy.membership import membership, membership_exact
 from fuzzynsb.fuzzy.rules import load_rules
 from fuzzynsb.fuzzy.spec import RuleSpec, input_knots
+from fuzzynsb.io.html import html_table
 
 __all__ = [
     "Design",
@@ -247,6 +248,29 @@ class Design:
     pieces: tuple[Piece, ...] | None
     pieces_reason: str
     _evaluate: Callable[[FloatArray], FloatArray] = field(repr=False, compare=False)
+
+    def _summary(self) -> list[tuple[str, object]]:
+        spec = self.spec
+        return [
+            ("description", spec.description or "-"),
+            ("d", f"{self.distance:g}"),
+            ("sets", f"{2 * self.nf + 1} (Nf = {self.nf})"),
+            ("defuzzify", spec.defuzzify),
+            ("F", "exact rational pieces" if self.exact else f"numeric ({self.pieces_reason})"),
+        ]
+
+    def __repr__(self) -> str:
+        """One line: what the design is, not its every set (``spec`` has those)."""
+        name = f"{self.spec.description!r}, " if self.spec.description else ""
+        kind = "exact" if self.exact else "numeric"
+        return (
+            f"Design({name}d={self.distance:g}, {2 * self.nf + 1} sets, {self.spec.defuzzify},"
+            f" {kind})"
+        )
+
+    def _repr_html_(self) -> str:
+        """The notebook view: a short table."""
+        return html_table("fuzzynsb Design", self._summary())
 
     @property
     def distance(self) -> float:

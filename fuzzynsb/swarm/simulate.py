@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynsb.errors import SimulationError
+from fuzzynsb.io.html import html_table
 from fuzzynsb.swarm.dynamics import AggregationRun, euler, swarm_shape
 from fuzzynsb.swarm.multitask import multitask_velocity
 from fuzzynsb.swarm.nsb import DEFAULT_RCOND, NSBVelocity, nsb_velocity
@@ -133,6 +134,27 @@ class SimulationResult:
     centroid_goal: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0), repr=False)
     arrival_step: int | None = None
     substeps: SubstepCount | None = None
+
+    def _summary(self) -> list[tuple[str, object]]:
+        sc = self.scenario
+        shape = swarm_shape(self.final_positions)
+        rows: list[tuple[str, object]] = [
+            ("robots", f"{sc.robots.count} in {sc.dim}-D"),
+            ("status", f"{self.status} after {self.steps} steps (t = {self.steps * sc.time.dt:g})"),
+            ("final max radius", f"{shape.max_radius:.6g}"),
+            ("min pair distance", f"{float(self.min_pair.min()):.6g}"),
+        ]
+        if sc.obstacles:
+            rows.append(("min obstacle clearance", f"{float(self.min_clearance.min()):.6g}"))
+        return rows
+
+    def __repr__(self) -> str:
+        """One line: the run's size, how it ended and its final radius."""
+        return "SimulationResult(" + ", ".join(f"{k}: {v}" for k, v in self._summary()) + ")"
+
+    def _repr_html_(self) -> str:
+        """The notebook view: a short table (``metrics()`` has every figure)."""
+        return html_table("fuzzynsb simulation", self._summary())
 
     @property
     def final_positions(self) -> NDArray[np.float64]:

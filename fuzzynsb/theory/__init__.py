@@ -43,7 +43,7 @@ if TYPE_CHECKING:
     from fuzzynsb.theory.results import counterexample_scenario as counterexample_scenario
     from fuzzynsb.theory.simulation import simulate_starts as simulate_starts
     from fuzzynsb.theory.simulation import simulation_dt as simulation_dt
-    from fuzzynsb.theory.verify import VerifyReport as VerifyReport
+    from fuzzynsb.theory.report import VerifyReport as VerifyReport
     from fuzzynsb.theory.verify import verify_design as verify_design
     from fuzzynsb.theory.verify import verify_sizes as verify_sizes
 
@@ -72,7 +72,7 @@ _EXPORTS: dict[str, str] = {
     "counterexample_scenario": "fuzzynsb.theory.results",
     "simulate_starts": "fuzzynsb.theory.simulation",
     "simulation_dt": "fuzzynsb.theory.simulation",
-    "VerifyReport": "fuzzynsb.theory.verify",
+    "VerifyReport": "fuzzynsb.theory.report",
     "verify_design": "fuzzynsb.theory.verify",
     "verify_sizes": "fuzzynsb.theory.verify",
 }
