@@ -37,13 +37,13 @@ if TYPE_CHECKING:
     from fuzzynsb.theory.paper import paper_sigma as paper_sigma
     from fuzzynsb.theory.paper import reading_values as reading_values
     from fuzzynsb.theory.paper import vdot as vdot
+    from fuzzynsb.theory.report import VerifyReport as VerifyReport
     from fuzzynsb.theory.results import Counterexample as Counterexample
     from fuzzynsb.theory.results import FalsificationResult as FalsificationResult
     from fuzzynsb.theory.results import SearchBudget as SearchBudget
     from fuzzynsb.theory.results import counterexample_scenario as counterexample_scenario
     from fuzzynsb.theory.simulation import simulate_starts as simulate_starts
     from fuzzynsb.theory.simulation import simulation_dt as simulation_dt
-    from fuzzynsb.theory.report import VerifyReport as VerifyReport
     from fuzzynsb.theory.verify import verify_design as verify_design
     from fuzzynsb.theory.verify import verify_sizes as verify_sizes
 
