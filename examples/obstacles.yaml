@@ -3,6 +3,11 @@
 # in the upper-right corner and pass a field of point obstacles on the way.
 # The goal tolerance is larger than the swarm's natural radius (about d = 10 for 20 robots):
 # robots repel each other inside d, so they cannot all fit in a smaller circle (docs/nsb.rst).
+# This is the paper's composition as printed, and it does NOT meet its own safety numbers: a
+# robot ends 0.34 inside a safe circle, the goal task chatters (about 3,900 switches) and the
+# run stops at time.steps without settling; `simulate` flags all three. The NSB options of
+# docs/nsb.rst (examples/nsb_options.yaml: hysteresis, escape, the robot-robot safety task)
+# are the fix.
 # Run:  fuzzynsb simulate examples/obstacles.yaml --out runs/obs --animate runs/obs/swarm.gif
 rules: paper.yaml
 robots:

@@ -81,6 +81,7 @@ def format_metrics(metrics: dict[str, Any]) -> str:
     lines = [head]
     lines += [f"  {label:<36} {_num(metrics.get(key))}" for key, label in keys]
     lines += [f"  {label:<36} {_num(value)}" for label, value in format_report(metrics)]
+    lines += [f"  WARNING: {text}" for text in metrics.get("warnings", [])]
     return "\n".join(lines)
 
 

@@ -200,7 +200,31 @@ class SimulationResult:
             "goal_switches": self.goal_switches,
             "swarm_off_steps": self.swarm_off_steps,
             **self._option_metrics(),
+            "warnings": self.warnings(),
         }
+
+    def warnings(self) -> list[str]:
+        """What a reader of the run should not miss: a robot inside an obstacle's safe
+        distance, robots closer than the scenario's safety distance, a run that stopped at
+        ``time.steps`` before converging (``[]`` when none)."""
+        sc = self.scenario
+        out: list[str] = []
+        clearance = float(self.min_clearance.min()) if self.min_clearance.size else math.inf
+        if clearance < 0:
+            out.append(
+                f"a robot came {-clearance:.3g} inside an obstacle's safe distance"
+                " (min obstacle clearance < 0)"
+            )
+        least = sc.robots.safe_distance
+        pair = float(self.min_pair.min()) if self.min_pair.size else math.inf
+        if least is not None and pair < least:
+            out.append(f"two robots came within {pair:.3g} < the safe distance {least:g}")
+        if self.status == "max-steps" and not self.converged:
+            out.append(
+                f"the run stopped at time.steps = {self.steps} without settling (status"
+                " max-steps): its final numbers are a snapshot, not a rest state"
+            )
+        return out
 
     def _option_metrics(self) -> dict[str, Any]:
         """The figures of the options of ``docs/nsb.rst`` (present with a goal / adaptive)."""

@@ -116,6 +116,10 @@ def test_obstacle_example_clearance_and_goal() -> None:
         math.dist(p, o.at) - o.safe_distance for f in r.frames for p in f for o in sc.obstacles
     )
     assert m["min_obstacle_clearance"] == pytest.approx(cl, abs=1e-12)
+    # the report flags what the recomputation found: a robot inside a safe circle, and the
+    # run's end at time.steps without settling
+    assert (cl < 0) == any("inside an obstacle's safe distance" in w for w in m["warnings"])
+    assert (r.status == "max-steps") == any("max-steps" in w for w in m["warnings"])
 
 
 def test_same_seed_same_result(tmp_path: Path) -> None:
@@ -184,6 +188,7 @@ def test_converged_status(tmp_path: Path) -> None:
     assert 0 < gap < 0.5
     assert 0.02 * gap == pytest.approx(r.final_max_speed, rel=1e-9)
     assert r.frame_steps[-1] == r.steps
+    assert r.metrics()["warnings"] == []  # converged, no obstacles, no safety task
 
 
 def test_too_large_step_stops_with_step_and_hint(tmp_path: Path) -> None:
