@@ -168,6 +168,8 @@ def format_report(result: OptimizeResult, *, rules: str, output: str | None) -> 
         lines.append("Constraints of the returned design (exact check):")
         for chk in r.checks:
             lines.append(f"  {'pass' if chk.holds else 'FAIL'}  {chk.name}: {chk.detail}")
+    if r.after is not None and r.after.degenerate:
+        lines.append("WARNING: the returned design is degenerate: " + "; ".join(r.after.degenerate))
     lines.append("")
     lines.append(f"Result: {r.message}")
     if output is not None:

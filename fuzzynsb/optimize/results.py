@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from fractions import Fraction
 from typing import Any, Literal
 
 from fuzzynsb.bounds.certificate import RadiusCertificate
@@ -62,9 +63,25 @@ class DesignSummary:
     certificate: RadiusCertificate = field(repr=False, compare=False)
     eventual: float | None = None
 
+    @property
+    def degenerate(self) -> tuple[str, ...]:
+        """Why the design is degenerate, if it is: output centres that repeat (F is flat
+        between their input peaks, so the attraction stops growing there) or the paper's
+        :math:`\\sigma` undefined (:math:`\\alpha \\le 0`). Empty for a sound design."""
+        out: list[str] = []
+        centres = [Fraction(c) for c in self.centers]
+        same = [k + 1 for k in range(len(centres) - 1) if centres[k] == centres[k + 1]]
+        if same:
+            ks = ", ".join(f"a_{k} = a_{k + 1}" for k in same)
+            out.append(f"equal output centres ({ks}): F is flat between those input peaks")
+        if self.sigma is None:
+            out.append("the paper's sigma is undefined (alpha <= 0)")
+        return tuple(out)
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready mapping (the certificate summarised by status, theorem and reason)."""
         return {
+            "degenerate": list(self.degenerate),
             "R_star": self.bound,
             "R_star_exact": self.bound_exact,
             "status": self.status,

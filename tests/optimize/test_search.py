@@ -283,6 +283,11 @@ def test_property_never_worse_and_constraints_hold(design: Design, robots: int) 
         max_force=float(max(-design.force(-1e9), design.force(1e9))),
         min_repulsion=-float(design.force(-d / 2)),
     )
+    # a returned design whose centres repeat is reported as degenerate, and only then (the
+    # centres read back from the written design, not from the summary)
+    centres = list(res.design.centers)
+    repeats = any(a == b for a, b in zip(centres, centres[1:], strict=False))
+    assert repeats == any("equal output centres" in w for w in res.after.degenerate)
 
 
 @settings(max_examples=15)
