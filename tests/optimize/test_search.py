@@ -8,6 +8,7 @@ the result is compared with the input's and, for a small swarm, with a simulatio
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from fractions import Fraction
@@ -286,7 +287,7 @@ def test_property_never_worse_and_constraints_hold(design: Design, robots: int) 
     # a returned design whose centres repeat is reported as degenerate, and only then (the
     # centres read back from the written design, not from the summary)
     centres = list(res.design.centers)
-    repeats = any(a == b for a, b in zip(centres, centres[1:], strict=False))
+    repeats = any(a == b for a, b in itertools.pairwise(centres))
     assert repeats == any("equal output centres" in w for w in res.after.degenerate)
 
 
