@@ -125,19 +125,26 @@ def _watch(parent: int) -> None:  # pragma: no cover - runs in the worker proces
     os._exit(1)
 
 
+#: The signals the pool's helpers and workers ignore: the sweep's own process handles them.
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
 def _worker_init(parent: int) -> None:  # pragma: no cover - runs in the worker processes
-    """Ignore Ctrl-C (the parent stops the workers) and end with the sweep's process.
+    """Ignore Ctrl-C and SIGTERM (the parent stops the workers: a terminal or ``kill`` of the
+    process group reaches them too) and end with the sweep's process.
 
     A worker's parent is the fork server, and the worker holds the fork server's and the
     resource tracker's pipes open: if the sweep's process dies without stopping them (killed,
     or a signal it does not handle), the worker ends itself, and then the helpers end too.
     """
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for sig in _STOP_SIGNALS:
+        signal.signal(sig, signal.SIG_IGN)
     threading.Thread(target=_watch, args=(parent,), daemon=True, name="fuzzynsb-watch").start()
 
 
 def _start_helpers(ctx: BaseContext) -> None:
-    """Start the fork server (and with it the resource tracker) ignoring ``SIGINT``.
+    """Start the fork server (and with it the resource tracker) ignoring ``SIGINT`` and
+    ``SIGTERM``.
 
     An ignored signal stays ignored across ``exec``: a Ctrl-C at the terminal (sent to the
     whole process group) while the fork server imports the toolkit cannot print its
@@ -148,11 +155,12 @@ def _start_helpers(ctx: BaseContext) -> None:
         return
     from multiprocessing import forkserver
 
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    previous = {sig: signal.signal(sig, signal.SIG_IGN) for sig in _STOP_SIGNALS}
     try:
         forkserver.ensure_running()
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def _end_helpers() -> None:
@@ -165,8 +173,8 @@ def _end_helpers() -> None:
     server = getattr(forkserver, "_forkserver", None)
     pid = getattr(server, "_forkserver_pid", None)
     if pid is not None:  # it may still be importing the toolkit: end it now, not after that
-        with contextlib.suppress(OSError):
-            os.kill(pid, signal.SIGTERM)
+        with contextlib.suppress(OSError):  # (it ignores SIGTERM, see _start_helpers)
+            os.kill(pid, signal.SIGKILL)
     for helper in (
         getattr(forkserver, "_forkserver", None),
         getattr(resource_tracker, "_resource_tracker", None),
@@ -264,7 +272,7 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
     procs = dict(getattr(pool, "_processes", None) or {})  # the executor's own workers
     pool.shutdown(wait=False, cancel_futures=True)
     for proc in procs.values():
-        proc.terminate()
+        proc.kill()  # they ignore SIGTERM (_worker_init)
     for proc in procs.values():
         proc.join(timeout=5)
     manager = getattr(pool, "_executor_manager_thread", None)  # it holds the pool's queues
