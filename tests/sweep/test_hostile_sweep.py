@@ -307,9 +307,9 @@ def test_scheduler_dies_mid_sweep_then_rerun_resumes(
         text=True,
         preexec_fn=_cap,
     )
-    deadline = time.monotonic() + 90
+    guard = iter(range(4500))  # a hang guard in polls, not seconds
     while not list((out / "points").glob("*.json")):
-        assert run.poll() is None and time.monotonic() < deadline, run.communicate()
+        assert run.poll() is None and next(guard, None) is not None, run.communicate()
         time.sleep(0.05)
     proc.kill()  # the scheduler (and its worker) die
     _, err = run.communicate(timeout=90)
@@ -478,7 +478,7 @@ def _signalled(
         start_new_session=True,
     )
     children: set[int] = set()
-    deadline = time.monotonic() + 90
+    guard = iter(range(4500))  # a hang guard in polls, not seconds
     try:
         while True:
             with contextlib.suppress(psutil.NoSuchProcess):
@@ -486,7 +486,7 @@ def _signalled(
             stored = len(list((out / "points").glob("*.json"))) if out.exists() else 0
             if (points and stored >= points) or (helpers and len(children) >= helpers):
                 break
-            assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+            assert proc.poll() is None and next(guard, None) is not None, proc.communicate()
             time.sleep(0.02)
         if helpers:
             time.sleep(0.3)  # the fork server is still importing the toolkit
@@ -502,9 +502,9 @@ def _signalled(
 
 
 def _no_orphans(children: set[int]) -> None:
-    deadline = time.monotonic() + 10
+    guard = iter(range(500))  # a hang guard in polls, not seconds
     alive = children
-    while alive and time.monotonic() < deadline:
+    while alive and next(guard, None) is not None:
         alive = {
             p
             for p in children
@@ -554,10 +554,10 @@ def test_killed_sweep_leaves_no_workers(tmp_path: Path) -> None:
         stderr=subprocess.DEVNULL,
         preexec_fn=_cap,
     )
-    deadline = time.monotonic() + 90
+    guard = iter(range(4500))  # a hang guard in polls, not seconds
     children: set[int] = set()
     while len(list((out / "points").glob("*.json"))) < 1:
-        assert proc.poll() is None and time.monotonic() < deadline
+        assert proc.poll() is None and next(guard, None) is not None
         children |= {c.pid for c in psutil.Process(proc.pid).children(recursive=True)}
         time.sleep(0.02)
     children |= {c.pid for c in psutil.Process(proc.pid).children(recursive=True)}

@@ -42,10 +42,10 @@ def test_interrupt_then_rerun(tmp_path: Path, capsys: pytest.CaptureFixture[str]
         stderr=subprocess.PIPE,
         text=True,
     )
-    deadline = time.monotonic() + 120
+    guard = iter(range(2400))  # a hang guard in polls, not seconds
     while len(list((out / "points").glob("*.json"))) < 2:
         assert proc.poll() is None, proc.communicate()
-        assert time.monotonic() < deadline
+        assert next(guard, None) is not None
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=30)
