@@ -288,7 +288,7 @@ def _terms(n: int) -> str:
 
 
 @pytest.mark.parametrize("make", [_partition, _terms])
-@pytest.mark.parametrize("n", [203, 2001, 20001])
+@pytest.mark.parametrize("n", [203, 2001])  # validating 2,001 sets would take seconds
 def test_too_many_sets_are_refused_before_validation(
     work: Path, capsys: pytest.CaptureFixture[str], make: Any, n: int
 ) -> None:

@@ -27,6 +27,7 @@ same counts.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Iterator, Mapping, Sequence
@@ -80,10 +81,14 @@ __all__ = [
 DEFAULT_ROBOTS: tuple[int, ...] = (2, 5, 10, 20, 30, 50, 100)
 
 
+@functools.lru_cache(maxsize=32)
 def certified_force(design: Design) -> tuple[ExactForce, LowerEnvelope | None]:
     """What the certificates of ``design`` are built on: its exact pieces, or, for a
     ``defuzzify: centroid`` design, its certified lower envelope
     (:func:`fuzzynsb.fuzzy.envelope.lower_envelope`, checked here).
+
+    Kept for the process (equal designs give equal, immutable results), so verifying one
+    centroid design at several sizes, or again, builds and checks its envelope once.
 
     A design with neither (a center-average design with Gaussian sets, or a centroid design
     whose envelope cannot be certified: an output set narrower than its grid) is returned as
