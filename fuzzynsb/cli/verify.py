@@ -47,6 +47,7 @@ from fuzzynsb.io.limits import (
     check_verify_robots,
 )
 from fuzzynsb.io.validate import dimension, integer, number, positive_number, robot_count
+from fuzzynsb.plotting.output import FIGURE_SUFFIXES
 from fuzzynsb.theory.counts import DEFAULT_COUNTS, DEFAULT_COUNTS_UP_TO
 
 if TYPE_CHECKING:  # the engine loads sympy and scipy: only when ``verify`` runs
@@ -157,6 +158,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     p.add_argument(
         "--out", metavar="DIR", help="write reports, certificates and counterexample scenarios"
+    )
+    p.add_argument(
+        "--plot",
+        metavar="OUT.png",
+        help="draw the proved radii, the widest equilibrium and the paper's sigma against N",
     )
 
 
@@ -445,6 +451,37 @@ def _write_folder(
     return written
 
 
+def plot_rows(reports: list[VerifyReport]) -> list[dict[str, float | None]]:
+    """The numbers ``--plot`` draws, per size (the keys of
+    :data:`fuzzynsb.plotting.verify.SERIES`)."""
+    rows: list[dict[str, float | None]] = []
+    for r in reports:
+        eq = r.equilibria
+        cb = r.cut_balance
+        rows.append(
+            {
+                "robots": float(r.robots),
+                "R_star": r.bound,
+                "eventual": None if r.eventual.bound is None else float(r.eventual.bound),
+                "equilibrium_bound": None if cb is None or cb.bound is None else float(cb.bound),
+                "widest_equilibrium": (
+                    eq.worst_radius if eq is not None and eq.status == "found" else None
+                ),
+                "observed": r.falsification.observed["max_radius"],
+                "sigma": r.falsification.sigma,
+            }
+        )
+    return rows
+
+
+def _plot(path: str, design: Design, reports: list[VerifyReport], dim: int) -> None:
+    from fuzzynsb.plotting.output import save_figure
+    from fuzzynsb.plotting.verify import verify_figure
+
+    title = design.spec.description or Path(path).stem
+    save_figure(verify_figure(plot_rows(reports), title=title, dim=dim), path)
+
+
 def _counts(args: argparse.Namespace) -> dict[str, int]:
     """The counts given by ``--evaluations``, ``--runs``, ``--steps``, ``--continued``."""
     return {
@@ -470,6 +507,8 @@ def run(args: argparse.Namespace) -> int:
     rules = Path(args.rules)
     if args.out:
         check_output(args.out, key="--out", kind="folder")
+    if args.plot:
+        check_output(args.plot, key="--plot", suffixes=FIGURE_SUFFIXES)
     dim = dimension(args.dim, key="--dim")
     counts = _counts(args)
     time_limit = None
@@ -518,4 +557,6 @@ def run(args: argparse.Namespace) -> int:
     if table and not args.json:
         print()
         print(_table(reports))
+    if args.plot:
+        _plot(args.plot, design, reports, dim)
     return 0 if all(r.status == "proved" for r in reports) else 1

@@ -441,3 +441,44 @@ def test_equilibrium_bound_is_off_by_default(capsys: pytest.CaptureFixture[str])
     assert rc == 0
     d = json.loads(capsys.readouterr().out)
     assert d["equilibrium_bound"] is None and d["bracket_equilibria"] is None
+
+
+def test_plot_draws_the_reported_numbers(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``--plot``: a PNG, and the figure's points are the JSON's numbers (read from the JSON,
+    not from the code that builds the figure)."""
+    from matplotlib.figure import Figure
+
+    import fuzzynsb.cli.verify as cli_verify
+
+    drawn: list[Figure] = []
+    real = cli_verify._plot
+
+    def spy(path: str, design: Any, reports: Any, dim: int) -> None:
+        from fuzzynsb.plotting.verify import verify_figure
+
+        drawn.append(verify_figure(cli_verify.plot_rows(reports), title="t", dim=dim))
+        real(path, design, reports, dim)
+
+    argv = ["verify", str(EXAMPLES / "paper.yaml"), "--robots", "3", "--robots", "5", *QUICK]
+    out = tmp_path / "bracket.png"
+    monkeypatch.setattr(cli_verify, "_plot", spy)
+    assert main([*argv, "--json", "--plot", str(out)]) == 0
+    reports = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    lines = {ln.get_label(): ln for ln in drawn[0].axes[0].get_lines()}
+    assert list(lines["R* (proved, all time)"].get_ydata()) == [
+        r["corrected"]["bound"] for r in reports
+    ]
+    assert list(lines["eventual radius (proved)"].get_ydata()) == [
+        r["eventual"]["bound"] for r in reports
+    ]
+    assert list(lines["the paper's σ"].get_ydata()) == [r["paper"]["sigma"] for r in reports]
+    assert list(lines["the paper's σ"].get_xdata()) == [3.0, 5.0]
+
+
+def test_plot_path_is_checked_first(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["verify", str(EXAMPLES / "paper.yaml"), "--plot", str(tmp_path / "x.txt")]
+    assert main(argv) == 2
+    assert "--plot" in capsys.readouterr().err
