@@ -27,7 +27,7 @@ def _table(path: Path) -> list[dict[str, str]]:
 
 
 def test_interrupt_then_rerun(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    scenario = aggregation(tmp_path / "box.yaml", "{box: [[0, 0], [30, 30]]}", 600, seed=0)
+    scenario = aggregation(tmp_path / "box.yaml", "{box: [[0, 0], [30, 30]]}", 2500, seed=0)
     sweep = write(
         tmp_path / "s.yaml",
         f"task: simulate\nscenario: {scenario}\nrepeat: 2\ngrid:\n  robots: [3, 4, 5]\n",
