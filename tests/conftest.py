@@ -31,6 +31,20 @@ settings.register_profile("thorough", max_examples=1000, deadline=None)
 settings.register_profile("dev", max_examples=10, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
+#: Docstring examples that build certificates (seconds each): ``slow`` like the tests that do.
+SLOW_DOCTESTS = (
+    "fuzzynsb.fuzzy.envelope",
+    "fuzzynsb.optimize.search",
+    "fuzzynsb.bounds.eventual_search",
+)
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Mark the slow doctests (``python -m pytest -m "not slow"`` is the quick subset)."""
+    for item in items:
+        if isinstance(item, pytest.DoctestItem) and item.name.startswith(SLOW_DOCTESTS):
+            item.add_marker(pytest.mark.slow)
+
 
 @pytest.fixture
 def gaussian_center_average() -> RuleSpec:

@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import fuzzynsb
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -26,6 +28,7 @@ def test_import_loads_nothing_heavy() -> None:
     assert out.stdout.strip() == "[]"
 
 
+@pytest.mark.slow
 def test_design_simulate_verify_in_memory() -> None:
     """A scenario built in memory, simulated and verified, each with a one-line ``repr`` that
     names its numbers and an HTML table for notebooks."""

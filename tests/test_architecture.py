@@ -100,6 +100,7 @@ def test_imports_go_down_only(path: Path) -> None:
         )
 
 
+@pytest.mark.slow
 def test_no_import_cycles_between_modules() -> None:
     graph = {_dotted(p): {t for t in _imports(p) if t != _dotted(p)} for p in _modules()}
     known = set(graph)

@@ -165,6 +165,7 @@ def test_billion_laughs_in_a_process_is_quick_and_small(work: Path) -> None:
     assert after.ru_maxrss < 1_000_000  # KiB: far from the 7.4 GB it once took
 
 
+@pytest.mark.slow
 def test_endless_and_huge_files(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
     big = work / "big.yaml"
     big.write_text("# " + "x" * (17 * 2**20) + "\n")
@@ -177,6 +178,7 @@ def test_endless_and_huge_files(work: Path, capsys: pytest.CaptureFixture[str]) 
 # ----------------------------------------------------------------- 2. sizes and limits
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("overrides", "fragment"),
     [
@@ -287,6 +289,7 @@ def _terms(n: int) -> str:
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("make", [_partition, _terms])
 @pytest.mark.parametrize("n", [203, 2001])  # validating 2,001 sets would take seconds
 def test_too_many_sets_are_refused_before_validation(
@@ -302,6 +305,7 @@ def test_too_many_sets_are_refused_before_validation(
         assert f"{n} " in line and "over the limit of 201" in line, line
 
 
+@pytest.mark.slow
 def test_the_most_sets_are_a_valid_design(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
     for make in (_partition, _terms):
         (work / "most.yaml").write_text(make(201))
@@ -328,6 +332,7 @@ time: {{dt: 1.0e-5, steps: 1000, tol: 0}}
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("signum", "code", "line"),
     [
@@ -381,6 +386,7 @@ def busy_until(proc: subprocess.Popen[str], *, cpu_seconds: float, polls: int = 
     raise AssertionError(f"the process used less than {cpu_seconds} s of CPU")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("signal_error", "code", "message"),
     [(KeyboardInterrupt, 130, "fuzzynsb: interrupted"), (Terminated, 143, "fuzzynsb: terminated")],
@@ -485,6 +491,7 @@ def test_write_failure_is_one_line(
 # ------------------------------------------------------------- 5. all-or-nothing output sets
 
 
+@pytest.mark.slow
 def test_failed_animation_publishes_nothing(
     work: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -658,6 +665,7 @@ def test_special_files_and_links_are_refused_and_untouched(
     assert _node_state(nodes) == before
 
 
+@pytest.mark.slow
 def test_a_device_node_is_refused_by_a_process(work: Path) -> None:
     if os.geteuid() != 0:
         pytest.skip("mknod of a device node needs root")
@@ -669,6 +677,7 @@ def test_a_device_node_is_refused_by_a_process(work: Path) -> None:
     assert stat.S_ISCHR(node.lstat().st_mode) and _node_state(work) == before
 
 
+@pytest.mark.slow
 def test_a_link_to_stdout_is_refused_by_a_process(work: Path) -> None:
     link = work / "stdout.png"
     link.symlink_to("/dev/stdout")
@@ -690,6 +699,7 @@ def _closed_stdout() -> None:  # pragma: no cover - runs in the child
     os.close(1)
 
 
+@pytest.mark.slow
 def test_a_closed_stdout_is_silence(work: Path) -> None:
     for argv in (["design", str(PAPER)], ["design", str(PAPER), "--json", "--plot", "p.png"]):
         proc = subprocess.run(
@@ -706,6 +716,7 @@ def test_a_closed_stdout_is_silence(work: Path) -> None:
     assert (work / "p.png").stat().st_size > 10_000  # the file outputs are still written
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("argv", [["design", str(PAPER)], ["design", str(PAPER), "--json"]])
 def test_a_full_stdout_is_one_line(work: Path, argv: list[str]) -> None:
     with open("/dev/full", "w") as full:
@@ -714,6 +725,7 @@ def test_a_full_stdout_is_one_line(work: Path, argv: list[str]) -> None:
     assert "cannot write to standard output: No space left" in _one_error_line(proc.stderr)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("name", "value"),
     [
@@ -741,6 +753,7 @@ def test_bad_environment_variables_are_one_line(work: Path, name: str, value: st
     assert top.returncode == 0 and top.stderr == "" and "COMMAND" in top.stdout
 
 
+@pytest.mark.slow
 def test_good_environment_variables_pass(work: Path) -> None:
     env = _env_with(NUMBA_NUM_THREADS="1", MPLBACKEND="Agg")
     proc = cli("simulate", "scenario.yaml", "--out", "run", cwd=work, env=env)
@@ -748,6 +761,7 @@ def test_good_environment_variables_pass(work: Path) -> None:
     assert (work / "run" / "metrics.json").is_file()
 
 
+@pytest.mark.slow
 def test_an_ascii_terminal_gets_escapes(work: Path) -> None:
     text = PAPER.read_text()
     assert "\ndescription:" in "\n" + text
@@ -851,6 +865,7 @@ def test_usage_errors_are_one_line(
     assert line.startswith("fuzzynsb") and "--help" in line
 
 
+@pytest.mark.slow
 def test_one_robot_and_one_dimension_are_quiet(
     work: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -865,6 +880,7 @@ def test_one_robot_and_one_dimension_are_quiet(
         assert (out / "radius.png").stat().st_size > 10_000  # something is drawn
 
 
+@pytest.mark.slow
 def test_broken_pipe_is_quiet(work: Path) -> None:
     proc = subprocess.Popen(
         [sys.executable, "-m", "fuzzynsb", "design", str(PAPER)],

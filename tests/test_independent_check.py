@@ -81,6 +81,7 @@ def _rational_paths(obj: Any, path: tuple[Any, ...] = ()) -> list[tuple[Any, ...
     return []
 
 
+@pytest.mark.slow
 def test_genuine_files_agree(independent: ModuleType, files: list[Any]) -> None:
     for design, doc in files:
         assert CertificateFile.from_dict(doc).to_dict() == doc  # lossless, whatever the start
@@ -106,6 +107,7 @@ def _targets(doc: dict[str, Any]) -> list[tuple[str, tuple[Any, ...]]]:
     return out
 
 
+@pytest.mark.slow
 def test_tampered_files_agree(independent: ModuleType, files: list[Any]) -> None:
     """Change one number (a cell end, a bound, a multiplier, ...): the same verdicts."""
     invalid = 0

@@ -28,6 +28,7 @@ def test_every_lemma_has_a_proof_module() -> None:
     assert names == {lem.name for lem in LEMMAS}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", PROOFS, ids=[p.stem for p in PROOFS])
 def test_proof_obligation(path: Path, paper) -> None:  # type: ignore[no-untyped-def]
     mod = _load(path)

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
 from hypothesis import event, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
@@ -127,6 +128,7 @@ _N2_AT_RSTAR = build_design(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=_n(8))
 @given(design=designs(kinds=DESIGN_KINDS), robots=robots_st, dim=dims_st, seed=seeds_st)
 @example(design=_N2_AT_RSTAR, robots=2, dim=2, seed=0)
@@ -160,6 +162,7 @@ def test_simulated_radius_within_certified(design: Any, robots: int, dim: int, s
         assert r_end <= max(r0, r_star) + dt * robots * 2 * max(map(abs, design.centers))
 
 
+@pytest.mark.slow
 @settings(max_examples=_n(6))
 @given(
     design=designs(kinds=DESIGN_KINDS),
@@ -207,6 +210,7 @@ def test_converged_radius_within_eventual(
     assert _radius(run.positions) <= float(ev.bound) + 1e-3 * float(design.distance)
 
 
+@pytest.mark.slow
 @given(design=designs(kinds=DESIGN_KINDS), robots=robots_st, dim=dims_st, seed=seeds_st)
 def test_farthest_robot_moves_inward(design: Any, robots: int, dim: int, seed: int) -> None:
     cert = certify_radius(design, robots=robots, dim=dim)
@@ -260,6 +264,7 @@ def test_vdot_negative_where_v_statement_says(design: Any, robots: int, seed: in
     assert _vdot_closed(e, design) < 0
 
 
+@pytest.mark.slow
 @given(design=designs(kinds=DESIGN_KINDS), robots=robots_st, dim=dims_st, seed=seeds_st)
 def test_vdot_identity_vs_finite_difference(design: Any, robots: int, dim: int, seed: int) -> None:
     rng = np.random.default_rng(seed)

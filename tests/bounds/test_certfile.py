@@ -25,6 +25,10 @@ from fuzzynsb.fuzzy.envelope import LowerEnvelope, lower_envelope
 from fuzzynsb.fuzzy.rules import partition_spec
 from fuzzynsb.fuzzy.spec import spec_to_yaml
 
+#: Every test here builds or reads certificates of real searches (module fixtures): not in the
+#: quick subset (``-m "not slow"``).
+pytestmark = pytest.mark.slow
+
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
@@ -77,6 +81,7 @@ def _json(cf: CertificateFile) -> object:
     return json.loads(json.dumps(cf.to_dict(), allow_nan=False))
 
 
+@pytest.mark.slow
 def test_round_trip_is_exact(paper5: CertificateFile, centroid3: CertificateFile) -> None:
     for cf in (paper5, centroid3):
         back = CertificateFile.from_dict(_json(cf))
@@ -84,6 +89,7 @@ def test_round_trip_is_exact(paper5: CertificateFile, centroid3: CertificateFile
         assert back.to_dict() == cf.to_dict()
 
 
+@pytest.mark.slow
 def test_each_certificate_round_trips_alone(paper5: CertificateFile) -> None:
     eq = paper5.equilibria
     assert eq is not None and eq.status == "proved"
@@ -115,6 +121,7 @@ def test_the_file_names_its_design_theorems_and_rationals(paper5: CertificateFil
     assert all(isinstance(x, str) for x in stage["w"])
 
 
+@pytest.mark.slow
 def test_genuine_files_check(paper5: CertificateFile, centroid3: CertificateFile) -> None:
     paper = build_design(partition_spec([-10, 0, 10], [-1, 0, 1], distance=10))
     assert design_digest(spec_to_yaml(paper.spec)) != paper5.digest
@@ -147,6 +154,7 @@ def _bump(x: str, by: Fraction) -> str:
     return str(Fraction(x) + by)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("where", "edit"),
     [
@@ -192,6 +200,7 @@ def test_one_changed_number_is_caught(paper5: CertificateFile, where: str, edit)
     assert any(v.statement == where and v.status == "invalid" for v in got.verdicts), first
 
 
+@pytest.mark.slow
 def test_a_changed_multiplier_is_caught(paper5: CertificateFile) -> None:
     eq = paper5.equilibria
     assert eq is not None
@@ -226,6 +235,7 @@ def test_malformed_files_are_named(paper5: CertificateFile, edit, key: str) -> N
     assert "c.json" in str(info.value) and key in str(info.value)
 
 
+@pytest.mark.slow
 def test_a_not_proved_statement_is_not_claimed(paper5: CertificateFile) -> None:
     rad = dataclasses.replace(paper5.radius, status="not-proved")
     got = check_file(dataclasses.replace(paper5, radius=rad), build_design(_spec_of(paper5)))
@@ -234,6 +244,7 @@ def test_a_not_proved_statement_is_not_claimed(paper5: CertificateFile) -> None:
     assert verdict["eventual"] == "invalid"  # it starts from the radius, which is not proved
 
 
+@pytest.mark.slow
 def test_files_follow_the_json_schema(paper5: CertificateFile, centroid3: CertificateFile) -> None:
     """docs/_static/certificate.schema.json describes what to_dict writes (needs jsonschema)."""
     jsonschema = pytest.importorskip("jsonschema")

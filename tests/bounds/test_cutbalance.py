@@ -72,6 +72,7 @@ def _span(r_hi: Q, width: Q, b: int, c: int) -> tuple[float, float]:
     return max(lo_c - hi_b, 0.0), min(hi_c - lo_b, float(2 * r_hi))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["weak", "wiggly", "paper", "trapezoids"])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_pair_bounds_are_below_every_pair_term(name: str, dim: int) -> None:
@@ -119,6 +120,7 @@ def _window_vector(e: np.ndarray, r_lo: Q, r_hi: Q, width: Q) -> tuple[np.ndarra
     return v, R
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dim", [1, 2])
 def test_equilibria_satisfy_the_model(weak: Design, dim: int) -> None:
     """Every equilibrium found, placed in a cell around its radius, satisfies every cut."""
@@ -141,6 +143,7 @@ def test_equilibria_satisfy_the_model(weak: Design, dim: int) -> None:
             assert v @ np.array(M, float) @ v <= 1e-9
 
 
+@pytest.mark.slow
 def test_proved_cell_passes_and_excludes_no_equilibrium(
     weak: Design, cell: CellCertificate
 ) -> None:
@@ -189,6 +192,7 @@ class _Start:
     bound_exact = Q(50)
 
 
+@pytest.mark.slow
 def test_certificate_conditions(
     weak: Design, cell: CellCertificate, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -233,6 +237,7 @@ def test_line_pair_bounds_are_below_every_line_term(name: str) -> None:
         assert bound >= planar[(b, c)]  # never weaker than the projected bound
 
 
+@pytest.mark.slow
 def test_line_equilibria_satisfy_the_line_model(weak: Design) -> None:
     res = find_equilibria(weak, robots=6, dim=1, starts=4)
     assert res.status == "found"
@@ -251,6 +256,7 @@ def test_line_equilibria_satisfy_the_line_model(weak: Design) -> None:
             assert v @ np.array(M, float) @ v <= 1e-9
 
 
+@pytest.mark.slow
 def test_a_line_cell_holds_for_the_line_only() -> None:
     """The checker uses the model the certificate names: a line cell fails the planar check."""
     wiggly = load_design("examples/wiggly.yaml")
@@ -282,6 +288,7 @@ def _brute_force(design: Design, robots: int, r_lo: Q, r_hi: Q, width: Q) -> lis
     return found
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("name", "robots", "r_lo", "r_hi", "width", "verdict"),
     [
@@ -306,6 +313,7 @@ def test_enumeration_agrees_with_brute_force(
     assert got.point is None or got.point in every
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("name", "robots", "dim"), [("weak", 5, 1), ("weak", 5, 2), ("wiggly", 4, 2)]
 )
@@ -342,6 +350,7 @@ def test_enumerated_cells_are_checked(weak: Design) -> None:
     assert cell_failures(dataclasses.replace(cell, r_lo=Q(22)), weak, 5) == {"cell-shape"}
 
 
+@pytest.mark.slow
 def test_enumeration_extends_the_bound_for_small_swarms(weak: Design) -> None:
     """Below where the programmes stop, exhaustion proves more (weak, N = 3: the programmes
     stop at 17.19, the widest equilibrium is 9.76). The cells start from a stand-in bound."""
@@ -375,6 +384,7 @@ def test_enumeration_refuses_too_many_windows(weak: Design) -> None:
         enumerate_cell(weak, 5, CellShape(Q(40), Q(50), Q(1, 5)), max_nodes=10)
 
 
+@pytest.mark.slow
 def test_narrower_windows_prove_lower_cells() -> None:
     """For a swarm a few ``d`` across the smallest window width binds (wiggly, N = 3: the
     programmes alone prove nothing below a stand-in bound of 8.2 with windows of ``d/10``, and
@@ -392,6 +402,7 @@ def test_narrower_windows_prove_lower_cells() -> None:
     assert widest < got.bound
 
 
+@pytest.mark.slow
 def test_more_windows_prove_lower_cells() -> None:
     """For a swarm many window widths across the window count binds: with counts (8, 12) the
     programmes prove nothing below a stand-in bound of 20 (weak, N = 3); with

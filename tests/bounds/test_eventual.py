@@ -27,6 +27,10 @@ from fuzzynsb.bounds.farthest import RadiusCertificate, certify_radius
 from fuzzynsb.fuzzy.design import Design, load_design
 from tests.reference import euler, radius
 
+#: Every test here builds or reads certificates of real searches (module fixtures): not in the
+#: quick subset (``-m "not slow"``).
+pytestmark = pytest.mark.slow
+
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
@@ -50,6 +54,7 @@ def nf2_10(nf2: Design) -> tuple[RadiusCertificate, EventualCertificate]:
 # --------------------------------------------------------------------------- results
 
 
+@pytest.mark.slow
 def test_paper_is_proved_below_the_all_time_bound(
     paper10: tuple[RadiusCertificate, EventualCertificate], paper: Design
 ) -> None:
@@ -71,6 +76,7 @@ def test_not_proved_without_a_start(paper: Design) -> None:
     assert cert.status == "not-proved" and cert.bound is None and "R*" in cert.reason
 
 
+@pytest.mark.slow
 def test_minorant_and_w_step_hold_on_dense_samples(
     paper10: tuple[RadiusCertificate, EventualCertificate], paper: Design
 ) -> None:
@@ -242,6 +248,7 @@ def forgeries(
     return _forgeries(cert, start, nf2)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("condition", [c for c in CONDITIONS if c != "force"])
 def test_each_condition_rejects_a_forgery(
     forgeries: dict[str, tuple[EventualCertificate, RadiusCertificate, bool]],
@@ -257,6 +264,7 @@ def test_each_condition_rejects_a_forgery(
         assert got == (condition,)
 
 
+@pytest.mark.slow
 def test_forged_parts_are_really_false(
     forgeries: dict[str, tuple[EventualCertificate, RadiusCertificate, bool]], nf2: Design
 ) -> None:
@@ -273,6 +281,7 @@ def test_forged_parts_are_really_false(
     assert bad
 
 
+@pytest.mark.slow
 def test_starts_from_the_v_bound_where_r_star_fails() -> None:
     """Weak attraction: R* is not proved, the V-based statement is, and the bootstrap improves on
     its sqrt(B) (the start must have a square strictly above B)."""
@@ -348,6 +357,7 @@ def test_the_force_is_validated_before_any_inequality(
     assert not check_eventual(cert, neg, start)
 
 
+@pytest.mark.slow
 def test_a_start_with_square_equal_to_b_is_refused(paper: Design) -> None:
     """The V-based start needs R0^2 > B strictly: a forgery with R0^2 = B is rejected (the
     mutation ``>`` to ``>=`` in ``_start_ok`` would accept it), R0^2 just above B is not."""

@@ -49,6 +49,7 @@ def _state_of(
     raise AssertionError(f"no state for depth {depth}, lateral {lateral}")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["wiggly", "weak", "paper"])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_banded_bounds_are_below_every_pair_term(name: str, dim: int) -> None:
@@ -116,6 +117,7 @@ def _brute_force(design: Design, robots: int, cell: CellShape, band: Q) -> list[
     return found
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("r_lo", "r_hi", "verdict"),
     [(Q(15), Q(16), "empty"), (Q(14), Q(15), "point"), (Q(12), Q(13), "point")],
@@ -135,6 +137,7 @@ def test_banded_search_agrees_with_brute_force(
     assert enumerate_cell(wiggly, 4, cell, max_nodes=10**6).status == "point"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "robots", "dim"), [("wiggly", 5, 2), ("wiggly", 4, 3)])
 def test_no_banded_cell_around_an_equilibrium_is_empty(name: str, robots: int, dim: int) -> None:
     """Soundness: the banded model of a cell around a real equilibrium's radius is not empty."""
@@ -170,6 +173,7 @@ def test_band_states_cover_every_lateral_distance() -> None:
         band_states(r_hi, width, Q(0))
 
 
+@pytest.mark.slow
 def test_banded_cells_are_checked(wiggly: Design) -> None:
     shape = CellShape(Q(15), Q(31, 2), Q(1))
     assert enumerate_cell(wiggly, 5, shape, max_nodes=10**6).status == "point"
@@ -188,6 +192,7 @@ def test_banded_cells_are_checked(wiggly: Design) -> None:
     assert cell_failures(dataclasses.replace(cell, r_lo=Q(16)), wiggly, 5) == {"cell-shape"}
 
 
+@pytest.mark.slow
 def test_bands_extend_the_bound_off_a_line(wiggly: Design) -> None:
     """Below where the window model stops, the banded model proves more (wiggly, N = 5, from
     a stand-in eventual bound of 16)."""
@@ -218,6 +223,7 @@ def test_band_options_are_validated(wiggly: Design, kwargs: dict[str, float]) ->
             certify_cut_balance(wiggly, ev, **kwargs)  # type: ignore[arg-type]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("line", [True, False])
 def test_a_known_equilibrium_is_never_excluded(line: bool) -> None:
     """weak.yaml, N = 3: robots at -R, 0, R with R = 205/21 (about 9.7619) are an equilibrium

@@ -301,6 +301,7 @@ def random_interp_force(draw: st.DrawFn) -> StandIn:
     return interp_force(u, a, d)
 
 
+@pytest.mark.slow
 @settings(max_examples=12)
 @given(st.data(), st.integers(2, 40))
 def test_random_designs_sound(data: st.DataObject, n: int) -> None:

@@ -6,10 +6,12 @@ import math
 from fractions import Fraction
 
 import numpy as np
+import pytest
 
 from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
 
 
+@pytest.mark.slow
 def test_vdot_bound_sound_on_samples(paper) -> None:  # type: ignore[no-untyped-def]
     """Brute force: sampled configurations above the bound have V' < 0."""
     rng = np.random.default_rng(0)

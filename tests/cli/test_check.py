@@ -17,6 +17,10 @@ from fuzzynsb.cli import main
 from fuzzynsb.fuzzy.design import load_design
 from fuzzynsb.fuzzy.spec import spec_to_yaml
 
+#: Every test here builds or reads certificates of real searches (module fixtures): not in the
+#: quick subset (``-m "not slow"``).
+pytestmark = pytest.mark.slow
+
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
@@ -46,6 +50,7 @@ def _write(tmp_path: Path, d: object, name: str = "certificate.json") -> Path:
     return p
 
 
+@pytest.mark.slow
 def test_a_genuine_file_checks(
     tmp_path: Path, cert_dict: dict[str, object], capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -66,6 +71,7 @@ def test_a_genuine_file_checks(
     }
 
 
+@pytest.mark.slow
 def test_a_changed_bound_exits_1_naming_it(
     tmp_path: Path, cert_dict: dict[str, object], capsys: pytest.CaptureFixture[str]
 ) -> None:

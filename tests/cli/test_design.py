@@ -54,6 +54,7 @@ def test_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert data["nf"] == 3 and data["peaks"][3] == 0.0
 
 
+@pytest.mark.slow
 def test_plot_is_written_atomically(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "sub" / "force.png"
     assert main(["design", str(EXAMPLES / "nf2.yaml"), "--plot", str(out)]) == 0

@@ -12,6 +12,7 @@ import copy
 from pathlib import Path
 from typing import Any
 
+import pytest
 import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -90,6 +91,7 @@ def test_optimize_section_mutations_never_crash(section: dict[str, Any]) -> None
 SCENARIO = yaml.safe_load((EXAMPLES / "obstacles.yaml").read_text())
 
 
+@pytest.mark.slow
 @settings(max_examples=60)
 @given(st.data())
 def test_scenario_mutations_never_crash(tmp_path_factory: Any, data: st.DataObject) -> None:
@@ -103,6 +105,7 @@ def test_scenario_mutations_never_crash(tmp_path_factory: Any, data: st.DataObje
         load_scenario(target)
 
 
+@pytest.mark.slow
 @settings(max_examples=60)
 @given(st.data())
 def test_scenario_overrides_never_crash(tmp_path_factory: Any, data: st.DataObject) -> None:
@@ -138,6 +141,7 @@ def test_scenario_overrides_never_crash(tmp_path_factory: Any, data: st.DataObje
         load_scenario(target, overrides=[f"{key}={value}"])
 
 
+@pytest.mark.slow
 @settings(max_examples=40)
 @given(st.data())
 def test_mutated_scenarios_run_or_exit_2_through_the_cli(

@@ -30,6 +30,7 @@ def scen(tmp_path: Path) -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_out_dir(scen: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "run"
     assert main(["simulate", str(scen), "--out", str(out)]) == 0
@@ -86,6 +87,7 @@ def test_animate(scen: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str])
     assert [p.name for p in gif.parent.iterdir()] == ["swarm.gif"]  # no temporaries left
 
 
+@pytest.mark.slow
 def test_3d_outputs(scen: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     args = [
         "simulate", str(scen), "--set", "robots.dim=3", "--set", "robots.init.box=[[0,0,0],[30,30,30]]",
@@ -140,6 +142,7 @@ def test_help_lists_simulate(capsys: pytest.CaptureFixture[str]) -> None:
     assert "--set KEY=VALUE" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_1d_outputs(scen: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     args = [
         "simulate", str(scen), "--set", "robots.dim=1", "--set", "robots.init.box=[[0],[30]]",

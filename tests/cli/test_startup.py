@@ -45,6 +45,7 @@ def loaded(*argv: str, cwd: Path) -> tuple[int, set[str]]:
     return int(code), {m.split(".")[0] for m in modules}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("argv", "allowed"),
     [
@@ -77,6 +78,7 @@ def test_commands_import_only_what_they_need(
     assert modules <= allowed, sorted(modules - allowed)
 
 
+@pytest.mark.slow
 def test_plot_option_loads_matplotlib(tmp_path: Path) -> None:
     """The pin is on the path, not on the package: ``--plot`` does load matplotlib."""
     code, modules = loaded("design", str(EXAMPLES / "paper.yaml"), "--plot", "f.png", cwd=tmp_path)

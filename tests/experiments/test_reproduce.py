@@ -29,6 +29,10 @@ from fuzzynsb.errors import ScenarioError
 from fuzzynsb.experiments.reproduce import reproduce
 from fuzzynsb.fuzzy.design import load_design
 
+#: Every test here builds or reads certificates of real searches (module fixtures): not in the
+#: quick subset (``-m "not slow"``).
+pytestmark = pytest.mark.slow
+
 ROOT = Path(__file__).resolve().parents[2]
 PAPER_TXT = Path("/work/shared/reference/paper-micromachines-2017-8-357.txt")
 U = np.array([-10, -6, -3, 0, 10, 25, 50], dtype=float)
@@ -62,6 +66,7 @@ def _csv(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(fh))
 
 
+@pytest.mark.slow
 def test_quick_writes_every_file(quick: dict[str, Any]) -> None:
     assert quick["code"] == 0, quick["stderr"]
     # not a terminal: no progress bar drawn
@@ -80,6 +85,7 @@ def test_quick_writes_every_file(quick: dict[str, Any]) -> None:
             assert im.format == "PNG" and im.size[0] > 300 and im.size[1] > 300
 
 
+@pytest.mark.slow
 def test_table_columns_and_rows(quick: dict[str, Any]) -> None:
     out: Path = quick["out"]
     with open(out / "table1.csv", newline="", encoding="utf-8") as fh:

@@ -24,6 +24,7 @@ def test_convert_reports_and_writes(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert main(["convert", str(EXAMPLES / "paper.yaml"), str(out), "--to", "xls"]) == 2
 
 
+@pytest.mark.slow
 def test_optimize_writes_the_users_format(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -43,6 +44,7 @@ def test_optimize_writes_the_users_format(
     assert load_spec(best_fis).centers_exact == b.spec.centers_exact
 
 
+@pytest.mark.slow
 def test_verify_replays_of_a_fis_without_distance_load(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

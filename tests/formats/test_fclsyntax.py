@@ -138,6 +138,7 @@ def test_cli_one_line_exit_2(
     assert words in err[0]
 
 
+@pytest.mark.slow
 def test_token_limit(tmp_path: Path) -> None:
     text = "FUNCTION_BLOCK x\n" + "TERM t := 1;\n" * (MAX_TOKENS // 5 + 1)
     err = _refusal(text, tmp_path)

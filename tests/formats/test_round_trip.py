@@ -61,6 +61,7 @@ def _same(a: Design, b: Design) -> None:
     assert a.spec.rules == b.spec.rules
 
 
+@pytest.mark.slow
 @given(designs(kinds=DESIGN_KINDS))
 def test_round_trip_property(design: Design) -> None:
     for fmt in FORMATS:

@@ -153,6 +153,7 @@ def test_random_inputs_match_skfuzzy(name: str, data: st.DataObject) -> None:
     np.testing.assert_allclose(f(u), pair.skfuzzy(u), rtol=0, atol=TOL)
 
 
+@pytest.mark.slow
 def test_dense_grid_coarse_system() -> None:
     pair, f = get("coarse")
     u = np.linspace(-0.5, 10.5, 1201)
@@ -190,6 +191,7 @@ def systems(draw: st.DrawFn) -> Pair:
     return Pair(x, ins, y, outs, rules)
 
 
+@pytest.mark.slow
 @given(pair=systems(), data=st.data())
 def test_random_systems_match_skfuzzy(pair: Pair, data: st.DataObject) -> None:
     bad = uncovered_inputs(pair.system)

@@ -204,6 +204,7 @@ def test_control_system_builds_and_runs() -> None:
     assert -1.0 <= sim.output["f"] <= 1.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["gaussian", "paper"])
 def test_centroid_design_matches_control_system_simulation(name: str) -> None:
     """``defuzzify: centroid`` through Design equals scikit-fuzzy's own engine within 1e-9."""

@@ -30,6 +30,10 @@ from fuzzynsb.fuzzy.envelope import (
 )
 from tests.reference import skfuzzy_outputs
 
+#: Every test here builds or reads certificates of real searches (module fixtures): not in the
+#: quick subset (``-m "not slow"``).
+pytestmark = pytest.mark.slow
+
 Q = Fraction
 
 
@@ -47,6 +51,7 @@ def _skfuzzy(design: Design, values: np.ndarray) -> np.ndarray:
     return skfuzzy_outputs(ctrl.ControlSystemSimulation(design.control_system()), values)
 
 
+@pytest.mark.slow
 def test_envelope_checks_and_is_below_scikit_fuzzy(gaussian: Design, env: LowerEnvelope) -> None:
     assert envelope_failures(env, gaussian) == set()
     rng = np.random.default_rng(0)
@@ -56,6 +61,7 @@ def test_envelope_checks_and_is_below_scikit_fuzzy(gaussian: Design, env: LowerE
     assert np.all(lo <= sk + 1e-12)
 
 
+@pytest.mark.slow
 def test_triangular_centroid_design(tmp_path: object) -> None:
     """The paper's sets under centroid defuzzification: certified and below scikit-fuzzy."""
     import yaml
@@ -75,6 +81,7 @@ def test_triangular_centroid_design(tmp_path: object) -> None:
     assert low.gap(design, samples=4001) < 0.05
 
 
+@pytest.mark.slow
 def test_envelope_is_close_to_f(gaussian: Design, env: LowerEnvelope) -> None:
     # measured 0.0197 (the band loses about half an output spacing, the chords 1/250 more)
     u = np.linspace(-12.0, 55.0, 20_001)
@@ -94,6 +101,7 @@ def test_pieces_are_continuous_and_cover_the_universe(env: LowerEnvelope) -> Non
         assert a.hi == b.lo and a(a.hi) == b(b.lo)
 
 
+@pytest.mark.slow
 def test_raised_floor_fails_band(gaussian: Design, env: LowerEnvelope) -> None:
     floors = list(env.floors)
     j = 300  # u in [20, 20.1]
@@ -102,6 +110,7 @@ def test_raised_floor_fails_band(gaussian: Design, env: LowerEnvelope) -> None:
     assert envelope_failures(bad, gaussian) == {"band"}
 
 
+@pytest.mark.slow
 def test_raised_knot_fails_below(gaussian: Design, env: LowerEnvelope) -> None:
     values = list(env.values)
     values[len(values) // 2] += Q(1, 10)
@@ -177,6 +186,7 @@ def systems(draw: st.DrawFn) -> CentroidSystem:
     return CentroidSystem(x, np.array(ins), rules, y, np.array(outs))
 
 
+@pytest.mark.slow
 @given(system=systems(), data=st.data())
 def test_floor_holds_for_scikit_fuzzy(system: CentroidSystem, data: st.DataObject) -> None:
     if uncovered_inputs(system).size:

@@ -58,6 +58,7 @@ def test_the_depth_counts_through_aliases(monkeypatch: pytest.MonkeyPatch, text:
         parse_yaml_text(text, Path("d.yaml"))
 
 
+@pytest.mark.slow
 def test_a_large_alias_free_file_is_refused_early_and_says_so() -> None:
     rows = 2 * yamldoc.MAX_DOCUMENT_NODES  # twice the budget (12 MB), no alias anywhere
     text = "x:\n" + "  - 1\n" * rows

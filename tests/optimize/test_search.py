@@ -87,6 +87,7 @@ def _sigma_by_hand(design: Design, robots: int) -> float:
 # --------------------------------------------------------------------------- CLI, examples
 
 
+@pytest.mark.slow
 def test_cli_paper_example_lowers_certified_radius(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -124,6 +125,7 @@ def test_cli_paper_example_lowers_certified_radius(
     assert code == 0, text
 
 
+@pytest.mark.slow
 def test_cli_json_with_limits_and_verify_consistency(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -158,6 +160,7 @@ def test_cli_json_with_limits_and_verify_consistency(
     assert obj["solver"]["time"] >= 0
 
 
+@pytest.mark.slow
 def test_partition_example_written_as_partition(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -172,6 +175,7 @@ def test_partition_example_written_as_partition(
     _check_written(after, max_force=1.0, min_repulsion=-f_half)
 
 
+@pytest.mark.slow
 def test_infeasible_constraints_exit_1_and_named(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -190,6 +194,7 @@ def test_infeasible_constraints_exit_1_and_named(
     assert {c["name"] for c in obj["conflict"]} == {"max_force", "min_repulsion"}
 
 
+@pytest.mark.slow
 def test_infeasible_min_slope_named(capsys: pytest.CaptureFixture[str]) -> None:
     # F'(0-) >= 1 needs F(-3) <= -3 on the paper design's peaks, beyond max_force 1
     argv = ["optimize", str(EXAMPLES / "paper.yaml"), "--min-slope", "1", "--json"]
@@ -199,6 +204,7 @@ def test_infeasible_min_slope_named(capsys: pytest.CaptureFixture[str]) -> None:
     assert "min_slope" in names and "max_force" in names
 
 
+@pytest.mark.slow
 def test_objective_paper_lowers_sigma(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "paper_sigma.yaml"
     src = EXAMPLES / "paper.yaml"
@@ -212,6 +218,7 @@ def test_objective_paper_lowers_sigma(tmp_path: Path, capsys: pytest.CaptureFixt
     assert _sigma_by_hand(after, 30) == pytest.approx(10 * math.sqrt(25 / 60), rel=1e-6)
 
 
+@pytest.mark.slow
 def test_solver_failure_is_an_error(capsys: pytest.CaptureFixture[str]) -> None:
     des = load_design(EXAMPLES / "nf2.yaml")
     with pytest.raises(OptimizationError):
@@ -221,6 +228,7 @@ def test_solver_failure_is_an_error(capsys: pytest.CaptureFixture[str]) -> None:
     assert "error" in err
 
 
+@pytest.mark.slow
 def test_plot_written(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     png = tmp_path / "opt.png"
     argv = ["optimize", str(EXAMPLES / "nf2.yaml"), "--plot", str(png), "--plot-step", "49"]
@@ -236,6 +244,7 @@ def test_plot_written(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
 # --------------------------------------------------------------------------- the library
 
 
+@pytest.mark.slow
 def test_input_kept_when_nothing_better() -> None:
     # Nf = 1: F(-5) = a_1 / 2 <= -1/2 and |a_1| <= 1 force a_1 = -1; a_3 <= 1 is already
     # at its limit, so no admissible design has a smaller certified radius.
@@ -246,6 +255,7 @@ def test_input_kept_when_nothing_better() -> None:
     assert res.after is not None and res.after.bound == _certified(des, 10)
 
 
+@pytest.mark.slow
 def test_simulated_radius_within_new_bound() -> None:
     from fuzzynsb.swarm.dynamics import aggregate
 
@@ -259,6 +269,7 @@ def test_simulated_radius_within_new_bound() -> None:
     assert float(np.sqrt((e * e).sum(axis=1)).max()) <= res.after.bound
 
 
+@pytest.mark.slow
 def test_dim1_certified() -> None:
     des = load_design(EXAMPLES / "strong.yaml")
     res = optimize_design(des, options=OptimizeOptions(robots=20, dim=1, objective="corrected"))
@@ -268,6 +279,7 @@ def test_dim1_certified() -> None:
     assert res.after.bound <= _certified(des, 20, dim=1)
 
 
+@pytest.mark.slow
 @settings(max_examples=8)
 @given(designs(nf=st.integers(1, 3)), st.integers(2, 40))
 def test_property_never_worse_and_constraints_hold(design: Design, robots: int) -> None:
@@ -319,6 +331,7 @@ def _write(tmp_path: Path, text: str) -> Path:
 BASE = "distance: 10\npartition:\n  u: [-10, -5, 0, 10, 30]\n  a: [-1, -0.5, 0, 0.3, 1]\n"
 
 
+@pytest.mark.slow
 def test_optimize_section_is_used_and_cli_wins(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -386,6 +399,7 @@ def _never_proved(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(opt, "certify_radius", refuse)
 
 
+@pytest.mark.slow
 def test_nothing_certified_is_exit_1(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
@@ -405,6 +419,7 @@ def test_nothing_certified_is_exit_1(
     assert code == 1 and not out.exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("status", ["infeasible_inaccurate", "unbounded", "solver_error"])
 def test_unexpected_solver_status_is_an_error(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], status: str
@@ -438,6 +453,7 @@ def test_bad_command_line_values_are_exit_2(
     assert f"error: {key}:" in err and "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_eventual_objective_is_certified_independently() -> None:
     """``objective="eventual"``: the returned design's eventual radius, recomputed from its
     written text with the exact checker, is the reported one and is below the input's."""
@@ -462,6 +478,7 @@ def test_eventual_objective_is_certified_independently() -> None:
     assert res.to_dict()["after"]["eventual"] == res.after.eventual
 
 
+@pytest.mark.slow
 def test_cli_eventual_objective(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "best.yaml"
     code, text, _ = _run(

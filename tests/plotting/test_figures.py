@@ -87,6 +87,7 @@ def test_figure5_draws_every_path_and_both_radii() -> None:
     assert float(np.asarray(farthest.get_ydata())[-1]) == pytest.approx(expected, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_figure6_and_figure7_panels() -> None:
     runs = (_run(3, field=True), _run(5, field=True))
     fig6 = figure6(Fig6Data(results=runs))

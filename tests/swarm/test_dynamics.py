@@ -157,6 +157,7 @@ def test_lyapunov_derivative_identity() -> None:
     assert lhs == pytest.approx(rhs, rel=1e-10)
 
 
+@pytest.mark.slow
 def test_aggregate_keeps_centroid_and_converges() -> None:
     rng = np.random.default_rng(2)
     p0 = rng.uniform(0, 80, (12, 2))

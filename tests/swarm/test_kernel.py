@@ -130,6 +130,7 @@ def exact_field(p: np.ndarray, design: Design) -> list[list[Fraction]]:
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_symmetric_kernel_against_exact_rationals(designs: dict[str, Design], dim: int) -> None:
     """Tiny N: each robot's velocity within 1e-13 of its terms' size from the exact sum."""
@@ -148,6 +149,7 @@ def test_symmetric_kernel_against_exact_rationals(designs: dict[str, Design], di
                 assert abs(Fraction(got[i, k]) - exact[i][k]) <= Fraction(1e-13) * Fraction(size)
 
 
+@pytest.mark.slow
 def test_symmetric_kernel_across_blocks_and_chunks(designs: dict[str, Design]) -> None:
     """N = 1100 (3 column blocks, 69 row groups over 8 chunks), coincident robots at the seams."""
     rows, cols = loops.ROWS, loops.COLS
@@ -244,6 +246,7 @@ def test_no_pair_sized_allocation(designs: dict[str, Design]) -> None:
     assert peak < 2_000_000 < 3000**2 * 8
 
 
+@pytest.mark.slow
 def test_no_pair_sized_allocation_inside_the_kernels() -> None:
     """The compiled buffers are not traced by tracemalloc: the process's peak RSS is."""
     code = (

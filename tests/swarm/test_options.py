@@ -47,6 +47,7 @@ def pair_gaps(frames: np.ndarray) -> np.ndarray:
 # ----------------------------------------------------------------------------- paper's mode
 
 
+@pytest.mark.slow
 def test_explicit_defaults_are_the_papers_run_bit_for_bit() -> None:
     base = ["time.steps=400", "time.save_every=1"]
     paper = simulate(load_scenario(EXAMPLES / "obstacles.yaml", overrides=base))
@@ -90,6 +91,7 @@ def test_neighbour_rows_against_brute_force() -> None:
                 np.testing.assert_allclose(row, (p[i] - p[j]) / np.linalg.norm(p[i] - p[j]))
 
 
+@pytest.mark.slow
 @settings(max_examples=16)
 @given(
     robots=st.integers(3, 12),
@@ -131,6 +133,7 @@ def test_safe_distance_respected_up_to_one_step(
         assert run.min_clearance.min() >= -step
 
 
+@pytest.mark.slow
 def test_safety_keeps_the_swarm_apart_past_the_obstacles() -> None:
     over = ["robots.count=20", "time.steps=3000", "time.dt=0.1", "time.save_every=1"]
     paper = simulate(load_scenario(EXAMPLES / "obstacles.yaml", overrides=over))
@@ -179,6 +182,7 @@ def test_centroid_task_velocity_is_the_exact_null_space_projection() -> None:
     np.testing.assert_allclose(r.velocity.reshape(-1), want, atol=1e-9)
 
 
+@pytest.mark.slow
 @settings(max_examples=8)
 @given(robots=st.integers(2, 10), seed=st.integers(0, 10_000), n_obstacles=st.integers(0, 4))
 def test_centroid_goal_reached_when_reachable(
@@ -239,6 +243,7 @@ def hysteresis_run() -> tuple[Any, Any]:
     return sc, simulate(sc)
 
 
+@pytest.mark.slow
 def test_hysteresis_cuts_switches_without_losing_clearance(
     hysteresis_run: tuple[Any, Any],
 ) -> None:
@@ -249,6 +254,7 @@ def test_hysteresis_cuts_switches_without_losing_clearance(
     assert hyst["min_obstacle_clearance"] >= paper_m["min_obstacle_clearance"] - 0.05
 
 
+@pytest.mark.slow
 def test_hysteresis_goal_task_off_only_within_the_tolerance(
     hysteresis_run: tuple[Any, Any],
 ) -> None:
@@ -266,6 +272,7 @@ def test_hysteresis_goal_task_off_only_within_the_tolerance(
 # ----------------------------------------------------------------------------- deadlock
 
 
+@pytest.mark.slow
 def test_goal_behind_obstacle_deadlock_reported_and_escaped() -> None:
     one = [
         "robots={init: {positions: [[0, 0]]}}",

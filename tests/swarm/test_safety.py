@@ -129,6 +129,7 @@ def test_one_filtered_step_keeps_every_distance(robots: int, seed: int, dt: floa
     assert (np.linalg.norm(q[:, None] - obs[None], axis=2) - safe_o).min() >= -1e-9
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("robots", [40])
 def test_all_options_on_the_obstacle_field(robots: int) -> None:
     over = [f"robots.count={robots}", "time.steps=3600", "time.save_every=1", *ALL]

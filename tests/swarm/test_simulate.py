@@ -99,6 +99,7 @@ def test_steps_agree_with_reference(tmp_path: Path) -> None:
     assert touched, "the fixture should make some robot use the obstacle task"
 
 
+@pytest.mark.slow
 def test_obstacle_example_clearance_and_goal() -> None:
     sc = load_scenario(EXAMPLES / "obstacles.yaml", overrides=["time.save_every=1"])
     r = simulate(sc)
@@ -242,6 +243,7 @@ def test_overlapping_obstacles_do_not_throw_robots(tmp_path: Path) -> None:
     assert r.min_clearance.min() < 0  # the discs were in the way
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None)
 @given(
     dim=st.integers(1, 3),

@@ -76,6 +76,7 @@ def study(tmp_path_factory: pytest.TempPathFactory) -> tuple[SweepSpec, SweepRes
     return spec, run_sweep(spec, folder / "local", workers=1)
 
 
+@pytest.mark.slow
 def test_cluster_equals_local(
     cluster: Any, tmp_path: Path, study: tuple[SweepSpec, SweepResult]
 ) -> None:
@@ -86,6 +87,7 @@ def test_cluster_equals_local(
     assert {r["seed"] for r in remote.rows} == {0, 1}
 
 
+@pytest.mark.slow
 def test_killed_worker_sweep_completes(
     cluster: Any, tmp_path: Path, study: tuple[SweepSpec, SweepResult]
 ) -> None:

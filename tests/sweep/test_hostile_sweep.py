@@ -91,6 +91,7 @@ def _table(path: Path) -> list[dict[str, str]]:
 # ----------------------------------------------------------------- sizes, on the spec
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("body", "fragment"),
     [
@@ -117,6 +118,7 @@ def test_sizes_refused_on_the_spec(tmp_path: Path, body: str, fragment: str | No
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_seed_limit_is_verify_seed_limit(tmp_path: Path) -> None:
     # the largest seed verify --seed takes is accepted by a sweep, one more is refused
     top = write(
@@ -127,6 +129,7 @@ def test_seed_limit_is_verify_seed_limit(tmp_path: Path) -> None:
     assert "grid.seed" in refused(tmp_path, str(over), "--out", str(tmp_path / "out"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rules", ["/dev/zero", "/dev/urandom", "."])
 def test_rules_not_a_regular_file(tmp_path: Path, rules: str) -> None:
     f = write(tmp_path / "s.yaml", f"task: certify\nrules: {rules}\ngrid: {{robots: [3]}}\n")
@@ -135,6 +138,7 @@ def test_rules_not_a_regular_file(tmp_path: Path, rules: str) -> None:
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_rules_file_over_the_document_limit(tmp_path: Path) -> None:
     big = tmp_path / "big.yaml"
     with open(big, "wb") as fh:  # sparse: 40 MiB of NULs without the disk space
@@ -143,6 +147,7 @@ def test_rules_file_over_the_document_limit(tmp_path: Path) -> None:
     assert "larger than" in refused(tmp_path, str(f), "--out", str(tmp_path / "out"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "grid", ["{robots.count: [1000000]}", "{robots: [1000000]}", "{time.steps: [100000000000]}"]
 )
@@ -154,6 +159,7 @@ def test_simulate_work_refused_before_any_point(tmp_path: Path, grid: str) -> No
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_simulate_work_of_a_combination_is_refused(tmp_path: Path) -> None:
     # each value alone is small; the point with the most robots and the most steps is not
     scenario = aggregation(tmp_path / "box.yaml", "{box: [[0, 0], [30, 30]]}", 400)
@@ -213,6 +219,7 @@ def bad_server(request: pytest.FixtureRequest) -> Iterator[Server]:
     server.close()
 
 
+@pytest.mark.slow
 def test_server_that_is_not_a_scheduler(tmp_path: Path, bad_server: Server) -> None:
     f = _certify(tmp_path)
     line = refused(
@@ -230,6 +237,7 @@ def test_server_that_is_not_a_scheduler(tmp_path: Path, bad_server: Server) -> N
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "address",
     ["foo", "udp://", "inproc://", "", "tcp://:8786", "tcp://h:99999", "tcp://127.0.0.1:1"],
@@ -292,6 +300,7 @@ def _simulate_sweep(tmp: Path, steps: int = 3000, repeat: int = 4) -> Path:
     )
 
 
+@pytest.mark.slow
 def test_scheduler_dies_mid_sweep_then_rerun_resumes(
     tmp_path: Path, cluster: tuple[str, Any]
 ) -> None:
@@ -324,6 +333,7 @@ def test_scheduler_dies_mid_sweep_then_rerun_resumes(
     assert (summary["reused"], summary["computed"]) == (kept, 12 - kept)
 
 
+@pytest.mark.slow
 def test_cluster_sweep_interrupted(tmp_path: Path, cluster: tuple[str, Any]) -> None:
     address, _ = cluster
     f, out = _simulate_sweep(tmp_path), tmp_path / "out"
@@ -375,6 +385,7 @@ def _old_format(path: Path) -> None:  # a row without its digest
     path.write_text(json.dumps(json.loads(path.read_text())["row"]))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("damage", [_nested, _edited, _nan, _huge, _fifo, _old_format])
 def test_corrupt_point_is_recomputed_with_a_warning(
     tmp_path: Path, stored: tuple[Path, Path, list[dict[str, str]]], damage: Any
@@ -409,6 +420,7 @@ def test_store_in_process_warns_and_recomputes(tmp_path: Path) -> None:
 # ----------------------------------------------------------------- outputs and specs, up front
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("where", ["/proc/self/x", "file/sub", "file"])
 def test_output_checked_before_any_point(tmp_path: Path, where: str) -> None:
     (tmp_path / "file").write_text("a file")
@@ -424,6 +436,7 @@ def test_read_only_output_folder(tmp_path: Path) -> None:  # pragma: no cover - 
     assert "--out" in refused(tmp_path, str(_certify(tmp_path)), "--out", str(ro / "out"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("grid", "fragment"),
     [
@@ -438,6 +451,7 @@ def test_invalid_design_value_refused_up_front(tmp_path: Path, grid: str, fragme
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_invalid_base_design_refused_up_front(tmp_path: Path) -> None:
     bad = write(tmp_path / "bad.yaml", STRONG.read_text().replace("distance:", "distance: -1 #"))
     f = write(tmp_path / "s.yaml", f"task: certify\nrules: {bad}\ngrid: {{robots: [3, 4]}}\n")
@@ -445,6 +459,7 @@ def test_invalid_base_design_refused_up_front(tmp_path: Path) -> None:
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("grid", "fragment"),
     [("{gains.k_zz: [1]}", "k_zz"), ("{dim: [2, 3]}", "dim=3"), ("{time.dt: [0.05, -1]}", "dt")],
@@ -526,6 +541,7 @@ SIGNALS = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("sig", "code"), SIGNALS)
 @pytest.mark.parametrize("when", ["starting", "running"])
 def test_local_sweep_signalled(tmp_path: Path, sig: int, code: int, when: str) -> None:
@@ -542,6 +558,7 @@ def test_local_sweep_signalled(tmp_path: Path, sig: int, code: int, when: str) -
     _no_orphans(children)
 
 
+@pytest.mark.slow
 def test_killed_sweep_leaves_no_workers(tmp_path: Path) -> None:
     # SIGKILL cannot be handled: the workers notice their sweep has gone and end, and the fork
     # server and the resource tracker end with them

@@ -26,6 +26,7 @@ def _table(path: Path) -> list[dict[str, str]]:
         return [{k: v for k, v in r.items() if k != "elapsed"} for r in csv.DictReader(fh)]
 
 
+@pytest.mark.slow
 def test_interrupt_then_rerun(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     scenario = aggregation(tmp_path / "box.yaml", "{box: [[0, 0], [30, 30]]}", 2500, seed=0)
     sweep = write(
@@ -65,6 +66,7 @@ def test_interrupt_then_rerun(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert (out / "radius.png").is_file()
 
 
+@pytest.mark.slow
 def test_interrupt_in_process_keeps_finished_points(tmp_path: Path) -> None:
     scenario = aggregation(tmp_path / "box.yaml", "{box: [[0, 0], [30, 30]]}", 300, seed=0)
     spec = load_sweep(

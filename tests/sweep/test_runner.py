@@ -32,6 +32,7 @@ def _grid(tmp_path: Path, box_scenario: Path) -> Path:
     )
 
 
+@pytest.mark.slow
 def test_local_processes_equal_in_process(tmp_path: Path, box_scenario: Path) -> None:
     spec = load_sweep(_grid(tmp_path, box_scenario))
     one = run_sweep(spec, tmp_path / "one", workers=1)
@@ -46,6 +47,7 @@ def test_local_processes_equal_in_process(tmp_path: Path, box_scenario: Path) ->
     assert len(list((tmp_path / "two" / "points").glob("*.json"))) == 16
 
 
+@pytest.mark.slow
 def test_rerun_reuses_and_retries(tmp_path: Path, box_scenario: Path) -> None:
     spec = load_sweep(_grid(tmp_path, box_scenario))
     first = run_sweep(spec, tmp_path / "out")
@@ -82,6 +84,7 @@ def flaky(point: Flaky) -> dict[str, Any]:
     return run_point(point.job)
 
 
+@pytest.mark.slow
 def test_dead_local_worker_is_replaced(tmp_path: Path, box_scenario: Path) -> None:
     spec = load_sweep(
         write(

@@ -29,6 +29,7 @@ def test_simulate_matches_reference_euler(tmp_path: Path, scenario: Path) -> Non
         assert row["result"]["steps"] == 300
 
 
+@pytest.mark.slow
 def test_distance_is_the_scaled_design(tmp_path: Path) -> None:
     # strong.yaml scaled by 3 by hand: every input and output number times 3
     hand = write(
@@ -47,6 +48,7 @@ def test_distance_is_the_scaled_design(tmp_path: Path) -> None:
     assert a["R_star_status"] == "proved"
 
 
+@pytest.mark.slow
 def test_certified_radius_dominates_a_simulation(tmp_path: Path) -> None:
     f = write(
         tmp_path / "s.yaml",
@@ -61,6 +63,7 @@ def test_certified_radius_dominates_a_simulation(tmp_path: Path) -> None:
     assert row["result"]["eventual"] <= row["result"]["R_star"]
 
 
+@pytest.mark.slow
 def test_design_edit_changes_the_force(tmp_path: Path) -> None:
     # a[4] is the output centre at u = 10: 0.4 in strong.yaml, 0.2 in the edited point
     f = write(
@@ -101,6 +104,7 @@ def test_rules_axis_replaces_the_scenarios_design(tmp_path: Path, scenario: Path
     assert rows[0]["final_max_radius"] != pytest.approx(rows[1]["final_max_radius"])
 
 
+@pytest.mark.slow
 def test_verify_point_agrees_with_certify(tmp_path: Path) -> None:
     rules = EXAMPLES / "paper.yaml"
     counts = "counts: {evaluations: 20, runs: 1, steps: 500, continued: 1}\n"

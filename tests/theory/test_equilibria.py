@@ -88,6 +88,7 @@ def fd_hessian(p: np.ndarray, design: Design, h: float = 1e-4) -> np.ndarray:
     return out
 
 
+@pytest.mark.slow
 def test_every_equilibrium_solves_eq8_by_a_double_loop(
     search_1d: EquilibriumSearch, search_2d: EquilibriumSearch
 ) -> None:
@@ -99,6 +100,7 @@ def test_every_equilibrium_solves_eq8_by_a_double_loop(
             assert eq.residual <= res.threshold == pytest.approx(1e-9)
 
 
+@pytest.mark.slow
 def test_widest_chain_matches_a_long_euler_run(paper: Design, search_1d: EquilibriumSearch) -> None:
     n, d, dt = 10, paper.distance, 0.05
     x = 12.0 * np.arange(n, dtype=np.float64)
@@ -144,6 +146,7 @@ def _reduced_eigenvalues(hess: np.ndarray, p: np.ndarray) -> np.ndarray:
     return np.linalg.eigvalsh(comp.T @ hess @ comp)
 
 
+@pytest.mark.slow
 def test_stability_agrees_with_a_quadrature_hessian(paper: Design) -> None:
     res = find_equilibria(paper, robots=5, dim=2, **SMALL)
     checked = {True: 0, False: 0}
@@ -209,6 +212,7 @@ def test_equilibria_are_distinct_up_to_rigid_motions(search_2d: EquilibriumSearc
     assert radii == sorted(radii, reverse=True)
 
 
+@pytest.mark.slow
 def test_budgets_are_counts(paper: Design) -> None:
     small = find_equilibria(paper, robots=6, dim=2, starts=0, descent_steps=0, continuation=0)
     more = find_equilibria(paper, robots=6, dim=2, starts=3, descent_steps=50, continuation=2)
@@ -232,6 +236,7 @@ def test_summary_and_validation(paper: Design, search_2d: EquilibriumSearch) -> 
         find_equilibria(paper, robots=3, starts=-1)
 
 
+@pytest.mark.slow
 def test_centroid_design_without_exact_pieces() -> None:
     design = load_design(EXAMPLES / "gaussian.yaml")
     res = find_equilibria(design, robots=4, dim=1, starts=1, descent_steps=100, continuation=2)
@@ -258,6 +263,7 @@ def test_slope_takes_the_smaller_side_at_breakpoints(paper: Design) -> None:
     np.testing.assert_allclose(force_slope(paper, u), expected, atol=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "dim"), [("paper", 2), ("weak", 3), ("wiggly", 3)])
 def test_no_gap_wider_than_d_in_any_projection(name: str, dim: int) -> None:
     """Lemma G of docs/eventual.rst: at an equilibrium the sorted projections on any direction

@@ -52,6 +52,7 @@ def test_vdot_counterexample_rechecked(paper) -> None:  # type: ignore[no-untype
     assert _vdot_ref(p, paper) >= 0
 
 
+@pytest.mark.slow
 def test_simulation_counterexample_converged(result30) -> None:  # type: ignore[no-untyped-def]
     sigma = math.sqrt(100 / (2 * 30 * 0.02))
     assert result30.sigma == pytest.approx(sigma)
@@ -88,6 +89,7 @@ def test_small_swarm_not_falsified(paper) -> None:  # type: ignore[no-untyped-de
     assert res.observed["diameter"] == pytest.approx(10.0, abs=1e-3)
 
 
+@pytest.mark.slow
 def test_scenario_replays(result30, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     from fuzzynsb.cli import main
 
@@ -107,6 +109,7 @@ def test_scenario_replays(result30, tmp_path: Path) -> None:  # type: ignore[no-
     assert metrics["robots"] == 30
 
 
+@pytest.mark.slow
 def test_count_budget_is_reproducible(paper, result30) -> None:  # type: ignore[no-untyped-def]
     """On counts the engine never reads the clock: a second run finds exactly the same."""
     again = falsify_paper(paper, 30, 2, budget=SearchBudget(SHORT, seed=1))

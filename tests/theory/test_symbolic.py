@@ -20,6 +20,7 @@ from fuzzynsb.theory.symbolic import (
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("robots", [2, 3, 4, 5])
 def test_identities_hold(robots: int) -> None:
     assert centroid_invariance(robots).status == "holds"

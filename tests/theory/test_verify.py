@@ -38,6 +38,7 @@ KEYS = {
 }
 
 
+@pytest.mark.slow
 def test_report_keys_and_consistency() -> None:
     design = load_design(EXAMPLES / "paper.yaml")
     rep = verify_design(design, 10, 2, seed=0, counts=Counts(100, 6, 5000, 2))
@@ -61,6 +62,7 @@ def test_report_keys_and_consistency() -> None:
     json.dumps(d)  # JSON-ready
 
 
+@pytest.mark.slow
 def test_cli_json_and_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     rules = tmp_path / "paper.yaml"
     rules.write_text((EXAMPLES / "paper.yaml").read_text())
@@ -83,6 +85,7 @@ def test_cli_json_and_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     assert replay["final_max_radius"] <= obj["eventual"]["bound"]
 
 
+@pytest.mark.slow
 def test_time_limit_cut_is_reported(capsys: pytest.CaptureFixture[str]) -> None:
     """A cap that ends the search before its counts shows in the JSON and the report."""
     argv = ["verify", str(EXAMPLES / "paper.yaml"), "--robots", "5", *QUICK]
@@ -101,6 +104,7 @@ def test_time_limit_cut_is_reported(capsys: pytest.CaptureFixture[str]) -> None:
     assert "cut short by --time-limit" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_same_counts_same_report(capsys: pytest.CaptureFixture[str]) -> None:
     """On counts the report does not depend on the clock: a second run prints the same JSON,
     elapsed times aside, although the two runs take different times."""
@@ -120,6 +124,7 @@ def test_same_counts_same_report(capsys: pytest.CaptureFixture[str]) -> None:
     assert runs[0] == runs[1]
 
 
+@pytest.mark.slow
 def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
     code = main(["verify", str(EXAMPLES / "strong.yaml"), "--robots", "5", *QUICK])
     assert code == 0
@@ -128,6 +133,7 @@ def test_cli_human(capsys: pytest.CaptureFixture[str]) -> None:
     assert "eventual:" in text and "widest equilibrium" in text and "bracket" in text
 
 
+@pytest.mark.slow
 def test_cli_human_answer_first(capsys: pytest.CaptureFixture[str]) -> None:
     """The answer (proved radii, the widest equilibrium, the paper's verdict) comes first, with
     the same numbers as the JSON, and no raw LaTeX anywhere."""
@@ -177,6 +183,7 @@ def test_cli_bad_input(argv: list[str], capsys: pytest.CaptureFixture[str]) -> N
     assert "error" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_not_proved_exit_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     # center-average with gaussian sets: no exact pieces and no certified envelope, so
     # certification must refuse
@@ -191,6 +198,7 @@ def test_not_proved_exit_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     assert code == 1
 
 
+@pytest.mark.slow
 def test_centroid_design_is_certified_on_its_envelope() -> None:
     """gaussian.yaml: every bound is certified on the lower envelope, and simulated swarms
     (random, line and two-cluster starts, plain Euler written here) end inside the eventual
@@ -221,6 +229,7 @@ def test_centroid_design_is_certified_on_its_envelope() -> None:
         assert radius(p) <= bound
 
 
+@pytest.mark.slow
 def test_out_writes_the_envelope_of_a_centroid_design(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -261,6 +270,7 @@ def test_out_writes_the_envelope_of_a_centroid_design(
     assert not (tmp_path / "p" / "N3" / "envelope.json").exists()
 
 
+@pytest.mark.slow
 def test_weak_attraction_falls_back_to_v_bound(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -285,6 +295,7 @@ def test_weak_attraction_falls_back_to_v_bound(
     assert code == 0
 
 
+@pytest.mark.slow
 def test_equilibrium_search_by_size(monkeypatch: pytest.MonkeyPatch) -> None:
     """Full dimension up to EQUILIBRIA_FULL_MAX, on the line only up to EQUILIBRIA_CHAIN_MAX,
     then not searched (reported as such, no bracket)."""
@@ -303,6 +314,7 @@ def test_equilibrium_search_by_size(monkeypatch: pytest.MonkeyPatch) -> None:
     assert d["bracket"] is None and d["eventual"]["status"] == "proved"
 
 
+@pytest.mark.slow
 def test_entry_time_holds_along_a_simulation() -> None:
     """From R(t0) > r1 the swarm is inside r1 by (R(t0) - r1)/mu (plain Euler, written here)."""
     import numpy as np
@@ -327,6 +339,7 @@ def test_entry_time_holds_along_a_simulation() -> None:
     assert radius(p) <= r1 + 1e-2 * d
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dim", [1, 2])
 def test_equilibrium_bound_in_the_report(dim: int) -> None:
     """``--equilibrium-bound``: a proved bound over equilibria between the two other ends
@@ -349,6 +362,7 @@ def test_equilibrium_bound_in_the_report(dim: int) -> None:
     assert check_cut_balance(rep.cut_balance, design, start, rep.eventual)
 
 
+@pytest.mark.slow
 def test_narrower_cells_give_a_lower_bound(capsys: pytest.CaptureFixture[str]) -> None:
     """``--min-cell-ratio``: the default 1.004 reaches lower than wider cells (measured: wiggly,
     N = 4, on the line, 10.63 with 1.02 and 10.56 with the default)."""
@@ -370,6 +384,7 @@ def test_band_nodes_help_states_the_default(capsys: pytest.CaptureFixture[str]) 
     assert f"default {BAND_NODES:,};" in " ".join(capsys.readouterr().out.split())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("option", "keyword", "default", "value"),
     [
@@ -412,6 +427,7 @@ def test_window_width_help_states_the_default(capsys: pytest.CaptureFixture[str]
     assert f"(default {WINDOW_WIDTH};" in " ".join(capsys.readouterr().out.split())
 
 
+@pytest.mark.slow
 def test_human_report_names_the_lowest_cell(capsys: pytest.CaptureFixture[str]) -> None:
     """The human report says where the bound stopped: the lowest cell, its window count and
     width (the count is the ceiling of 2 R_b / w, recomputed here from the printed numbers)."""
@@ -436,6 +452,7 @@ def test_max_windows_help_states_the_range(capsys: pytest.CaptureFixture[str]) -
     assert f"[{MAX_WINDOWS}, {WINDOW_LIMIT}] (default {MAX_WINDOWS};" in help_text
 
 
+@pytest.mark.slow
 def test_equilibrium_bound_is_off_by_default(capsys: pytest.CaptureFixture[str]) -> None:
     rc = main(["verify", str(EXAMPLES / "paper.yaml"), "--robots", "2", "--json", *QUICK])
     assert rc == 0
@@ -443,6 +460,7 @@ def test_equilibrium_bound_is_off_by_default(capsys: pytest.CaptureFixture[str])
     assert d["equilibrium_bound"] is None and d["bracket_equilibria"] is None
 
 
+@pytest.mark.slow
 def test_plot_draws_the_reported_numbers(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
