@@ -2,9 +2,20 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
+
+from fuzzynsb.bounds.certfile import CertificateFile
+from fuzzynsb.bounds.check import check_certificate
+from fuzzynsb.bounds.cutbalance_search import certify_cut_balance
+from fuzzynsb.bounds.eventual_search import certify_eventual
+from fuzzynsb.bounds.farthest import certify_radius
+from fuzzynsb.bounds.vbound import vdot_sum_sq_bound
+from fuzzynsb.fuzzy.design import Design
+from fuzzynsb.fuzzy.envelope import LowerEnvelope, lower_envelope
+from fuzzynsb.fuzzy.spec import spec_to_yaml
 
 
 def euler(
@@ -52,3 +63,30 @@ def ball(rng: np.random.Generator, count: int, dim: int, radius: float) -> np.nd
     inside = rng.uniform(0, 1, count) ** (1 / dim)
     inside[: count // 2] = 1.0
     return x * (radius * inside)[:, None]
+
+
+@functools.cache
+def make_file(design: Design, robots: int, dim: int, *, equilibria: bool) -> CertificateFile:
+    """Every certificate of ``design`` for ``robots`` robots, as the searches make them (kept
+    for the session: the test modules that check certificate files share them)."""
+    force: Design | LowerEnvelope = design
+    env = None
+    if design.pieces is None:
+        env = lower_envelope(design)
+        force = env
+    rad = certify_radius(force, robots=robots, dim=dim)
+    ok = check_certificate(rad, force)
+    vb = vdot_sum_sq_bound(force, robots)
+    ev = certify_eventual(force, rad if ok else vb)
+    cb = certify_cut_balance(force, ev, line=dim == 1) if equilibria else None
+    return CertificateFile.of(
+        spec_to_yaml(design.spec),
+        force=force,
+        dim=dim,
+        radius=rad,
+        entry=None,
+        vbound=vb,
+        eventual=ev,
+        equilibria=cb,
+        envelope=env,
+    )

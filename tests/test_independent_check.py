@@ -16,7 +16,7 @@ from fuzzynsb.bounds.certcheck import check_file
 from fuzzynsb.bounds.certfile import CertificateFile
 from fuzzynsb.fuzzy.design import Design, build_design, load_design
 from fuzzynsb.fuzzy.rules import partition_spec
-from tests.bounds.test_certfile import make_file
+from tests.reference import make_file
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECKED = ("radius", "entry", "eventual", "equilibria")

@@ -12,49 +12,21 @@ import pytest
 
 from fuzzynsb.bounds.certcheck import check_file
 from fuzzynsb.bounds.certfile import SCHEMA_VERSION, CertificateFile, design_digest
-from fuzzynsb.bounds.check import check_certificate
 from fuzzynsb.bounds.cutbalance import CellCertificate, CutBalanceCertificate, EnumeratedCell
-from fuzzynsb.bounds.cutbalance_search import certify_cut_balance
 from fuzzynsb.bounds.eventual import EventualCertificate
-from fuzzynsb.bounds.eventual_search import certify_eventual
-from fuzzynsb.bounds.farthest import RadiusCertificate, certify_radius
-from fuzzynsb.bounds.vbound import VdotBound, vdot_sum_sq_bound
+from fuzzynsb.bounds.farthest import RadiusCertificate
+from fuzzynsb.bounds.vbound import VdotBound
 from fuzzynsb.errors import CertificateFileError
 from fuzzynsb.fuzzy.design import Design, build_design, load_design
-from fuzzynsb.fuzzy.envelope import LowerEnvelope, lower_envelope
 from fuzzynsb.fuzzy.rules import partition_spec
 from fuzzynsb.fuzzy.spec import spec_to_yaml
+from tests.reference import make_file
 
 #: Every test here builds or reads certificates of real searches (module fixtures): not in the
 #: quick subset (``-m "not slow"``).
 pytestmark = pytest.mark.slow
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-
-
-def make_file(design: Design, robots: int, dim: int, *, equilibria: bool) -> CertificateFile:
-    """Every certificate of ``design`` for ``robots`` robots, as the searches make them."""
-    force: Design | LowerEnvelope = design
-    env = None
-    if design.pieces is None:
-        env = lower_envelope(design)
-        force = env
-    rad = certify_radius(force, robots=robots, dim=dim)
-    ok = check_certificate(rad, force)
-    vb = vdot_sum_sq_bound(force, robots)
-    ev = certify_eventual(force, rad if ok else vb)
-    cb = certify_cut_balance(force, ev, line=dim == 1) if equilibria else None
-    return CertificateFile.of(
-        spec_to_yaml(design.spec),
-        force=force,
-        dim=dim,
-        radius=rad,
-        entry=None,
-        vbound=vb,
-        eventual=ev,
-        equilibria=cb,
-        envelope=env,
-    )
 
 
 @pytest.fixture(scope="module")
