@@ -327,6 +327,14 @@ def parse_rules(
     """
     doc = data if isinstance(data, YamlDocument) else None
     reader = Reader.of(doc, source=source, error=RuleFileError, magnitude=MAX_MAGNITUDE)
+    raw = data.data if isinstance(data, YamlDocument) else data
+    if isinstance(raw, Mapping) and {"robots", "time"} & set(raw) and "input" not in raw:
+        raise reader.fail(  # a scenario given where a design is wanted
+            (),
+            "this is a scenario file (it has robots/time), not a rules file",
+            "a rules.yaml with distance, input, output and rules (docs/rules.rst); run a"
+            " scenario with fuzzynsb simulate",
+        )
     root = reader.mapping(
         (),
         data.data if isinstance(data, YamlDocument) else data,

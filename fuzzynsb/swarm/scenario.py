@@ -504,6 +504,15 @@ def load_scenario(path: str | Path, *, overrides: Sequence[str] = ()) -> Scenari
     reader = Reader.of(
         doc, source=source, error=ScenarioError, overridden=touched, magnitude=MAX_MAGNITUDE
     )
+    if isinstance(data, dict) and not set(data) & {"robots", "time", "obstacles", "goal"}:
+        design_keys = sorted(set(data) & {"input", "output", "partition", "defuzzify"})
+        if design_keys:  # a rules file given where a scenario is wanted
+            raise reader.fail(
+                (),
+                f"this is a rules file (design keys {', '.join(design_keys)}), not a scenario",
+                "a scenario.yaml with robots and time, whose 'rules:' names this file"
+                " (docs/scenario.rst); inspect a design with fuzzynsb design",
+            )
     top = reader.mapping((), data, keys=_TOP_KEYS)
     if "rules" not in top:
         raise reader.missing(("rules",), "the path of a rules file (relative to this file)")

@@ -101,3 +101,21 @@ def test_missing_file_and_usage_errors(tmp_path: Path, capsys: pytest.CaptureFix
     assert main(["design"]) == 2
     assert main(["nosuchcommand"]) == 2
     assert main(["--version"]) == 0
+
+
+@pytest.mark.parametrize(
+    ("argv", "kind"),
+    [
+        (["simulate", str(EXAMPLES / "paper.yaml")], "this is a rules file"),
+        (["simulate", str(EXAMPLES / "strong.yaml")], "this is a rules file"),
+        (["design", str(EXAMPLES / "aggregation.yaml")], "this is a scenario file"),
+        (["verify", str(EXAMPLES / "obstacles.yaml"), "--robots", "2"], "this is a scenario file"),
+    ],
+)
+def test_a_file_of_the_other_kind_is_named(
+    argv: list[str], kind: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A rules file where a scenario is wanted (and the reverse) says what it is, in one line."""
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and kind in err[0] and Path(argv[1]).name in err[0], err
