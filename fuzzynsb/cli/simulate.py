@@ -22,7 +22,6 @@ from typing import Any
 from fuzzynsb.cli.commands import add_command
 from fuzzynsb.io.atomic import check_output, outputs
 from fuzzynsb.io.jsontext import json_text
-from fuzzynsb.io.limits import check_simulation
 from fuzzynsb.plotting.output import ANIMATION_SUFFIXES
 
 __all__ = ["format_metrics", "register", "run"]
@@ -102,21 +101,14 @@ def run(args: argparse.Namespace) -> int:
     from fuzzynsb.io.atomic import write_json
     from fuzzynsb.io.progress import Progress
     from fuzzynsb.swarm.scenario import load_scenario
-    from fuzzynsb.swarm.simulate import simulate
+    from fuzzynsb.swarm.simulate import check_work, simulate
 
     if args.out:
         check_output(args.out, key="--out", kind="folder")
     if args.animate:
         check_output(args.animate, key="--animate", suffixes=ANIMATION_SUFFIXES)
     scenario = load_scenario(args.scenario, overrides=list(args.overrides))
-    grid = scenario.time
-    check_simulation(
-        robots=scenario.robots.count,
-        dim=scenario.robots.dim,
-        steps=grid.steps,
-        frames=grid.steps // grid.save_every + 2,
-        file=args.scenario,
-    )
+    check_work(scenario, file=args.scenario)
     bar = Progress(scenario.time.steps, label="simulate", stream=sys.stderr)
     try:
         result = simulate(scenario, progress=bar.advance)

@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -36,13 +37,34 @@ from numpy.typing import NDArray
 
 from fuzzynsb.errors import SimulationError
 from fuzzynsb.io.html import html_table
+from fuzzynsb.io.limits import check_simulation
 from fuzzynsb.swarm.dynamics import AggregationRun, euler, swarm_shape
 from fuzzynsb.swarm.multitask import multitask_velocity
 from fuzzynsb.swarm.nsb import DEFAULT_RCOND, NSBVelocity, nsb_velocity
 from fuzzynsb.swarm.scenario import Scenario
 from fuzzynsb.swarm.stepping import SubstepCount, substep_euler
 
-__all__ = ["SimulationResult", "format_report", "obstacle_clearance", "simulate", "uses_options"]
+__all__ = [
+    "SimulationResult",
+    "check_work",
+    "format_report",
+    "obstacle_clearance",
+    "simulate",
+    "uses_options",
+]
+
+
+def check_work(scenario: Scenario, *, file: str | Path | None = None) -> None:
+    """Refuse a run over the limits of :func:`fuzzynsb.io.limits.check_simulation` (pair
+    interactions and memory), before it starts: ``fuzzynsb simulate`` and a sweep's points."""
+    grid = scenario.time
+    check_simulation(
+        robots=scenario.robots.count,
+        dim=scenario.robots.dim,
+        steps=grid.steps,
+        frames=grid.steps // grid.save_every + 2,
+        file=file,
+    )
 
 
 def obstacle_clearance(

@@ -33,11 +33,10 @@ from fuzzynsb.errors import FuzzyNSBError, InputError, RuleFileError
 from fuzzynsb.fuzzy.design import Design, build_design
 from fuzzynsb.fuzzy.rules import parse_rules
 from fuzzynsb.fuzzy.transforms import scale_design
-from fuzzynsb.io.limits import check_simulation
 from fuzzynsb.io.yamldoc import YamlDocument, load_yaml, parse_yaml_text
 from fuzzynsb.swarm.overrides import apply_overrides
 from fuzzynsb.swarm.scenario import Scenario, load_scenario
-from fuzzynsb.swarm.simulate import simulate
+from fuzzynsb.swarm.simulate import check_work, simulate
 from fuzzynsb.sweep.points import PointJob
 from fuzzynsb.theory.paper import READINGS, paper_bound, reading_values
 from fuzzynsb.theory.verify import verify_design
@@ -186,14 +185,7 @@ def point_scenario(job: PointJob) -> Scenario:
     if job.scenario is None:
         raise RuleFileError("the point names no scenario file", expected="a scenario file")
     sc = load_scenario(job.scenario, overrides=overrides)
-    grid = sc.time
-    check_simulation(
-        robots=sc.robots.count,
-        dim=sc.robots.dim,
-        steps=grid.steps,
-        frames=grid.steps // grid.save_every + 2,
-        file=job.scenario,
-    )
+    check_work(sc, file=job.scenario)
     if job.design_edits or job.distance is not None:
         sc = dataclasses.replace(sc, design=point_design(job, sc.design))
     return sc
